@@ -4,6 +4,8 @@
 #include <cstring>
 
 #include "firmware/core/crc32.hpp"
+#include "firmware/signal/q31_format.hpp"
+#include "firmware/signal/tracking_arithmetic.hpp"
 
 namespace rths {
 namespace {
@@ -42,6 +44,38 @@ bool spectral_radius_below_one(const CoefficientImage& image) {
   return std::isfinite(norm_squared) && norm_squared < 1e-6;
 }
 
+bool signal_exponent_in_range(int exponent) {
+  return exponent >= q31::kMinSignalExponent && exponent <= q31::kMaxSignalExponent;
+}
+
+// The Q31 scaling is usable: every exponent in range and every coefficient row of the scaled
+// system representable with a rounding shift of at least one (the rows that
+// Q31StateSpaceController and Q31BiquadCascade form at configuration).
+bool fixed_point_scaling_usable(const CoefficientImage& image) {
+  const int n = image.controller_order;
+  if (!signal_exponent_in_range(image.output_exponent) || !signal_exponent_in_range(image.filter_exponent)) return false;
+  for (int j = 0; j < kControllerInputs; ++j)
+    if (!signal_exponent_in_range(image.input_exponent[j])) return false;
+  for (int i = 0; i < n; ++i)
+    if (!signal_exponent_in_range(image.state_exponent[i])) return false;
+  double row[kMaxControllerOrder + kControllerInputs];
+  for (int i = 0; i <= n; ++i) {  // the n state rows, then the output row
+    const bool output_row = i == n;
+    const int e = output_row ? image.output_exponent : image.state_exponent[i];
+    for (int j = 0; j < n; ++j)
+      row[j] = (output_row ? image.c[j] : image.a[i][j]) * q31::power_of_two(image.state_exponent[j] - e);
+    for (int j = 0; j < kControllerInputs; ++j)
+      row[n + j] = (output_row ? image.d[j] : image.b[i][j]) * q31::power_of_two(image.input_exponent[j] - e);
+    if (q31::row_exponent(row, n + kControllerInputs) > q31::kMaxCoefficientExponent) return false;
+  }
+  for (int s = 0; s < image.filter_sections; ++s) {
+    const BiquadCoefficients& c = image.feedback_filter[s];
+    const double section[5] = {c.b0, c.b1, c.b2, c.a1, c.a2};
+    if (q31::row_exponent(section, 5) > q31::kMaxCoefficientExponent) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 std::uint32_t coefficient_image_crc(const CoefficientImage& image) {
@@ -70,6 +104,9 @@ Status check_coefficient_image(const CoefficientImage& image, std::uint32_t tick
       return Status::unstable_controller;
   }
   if (!spectral_radius_below_one(image)) return Status::unstable_controller;
+  const bool scaled = (image.flags & kFlagFixedPointScaled) != 0;
+  if ((kControllerIsQ31 && !scaled) || (scaled && !fixed_point_scaling_usable(image)))
+    return Status::bad_fixed_point_scaling;
   return Status::ok;
 }
 
@@ -80,6 +117,12 @@ CoefficientImage make_inner_loop_only_image(std::uint32_t sample_rate_hz) {
   image.strategy = static_cast<std::uint16_t>(TrackingStrategy::inner_loop_only);
   image.sample_rate_hz = sample_rate_hz;
   image.d[0] = 1.0;  // x_c = x_d
+  // Its Q31 scaling needs no design: the output is the input, and both get +-4 in, twice the
+  // +-2 in of the 4 in stroke (the range the host tool scales designs for).
+  image.flags = kFlagFixedPointScaled;
+  image.input_exponent[0] = image.input_exponent[1] = 2;
+  image.output_exponent = 2;
+  image.filter_exponent = 2;
   seal_coefficient_image(image);
   return image;
 }

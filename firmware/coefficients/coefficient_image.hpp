@@ -34,6 +34,10 @@ enum class TrackingStrategy : std::uint16_t {
 
 // Bits of CoefficientImage::flags.
 inline constexpr std::uint32_t kFlagBumpless = 1u << 0;  // may be activated while running
+// The Q31 exponents below were computed for this set's coefficients (by the host tool, or by
+// make_inner_loop_only_image for its trivial system). The fixed-point build refuses a set
+// without it; every build refuses a set that has it but whose scaling is out of range.
+inline constexpr std::uint32_t kFlagFixedPointScaled = 1u << 1;
 
 struct BiquadCoefficients {
   // y = b0 x + b1 x1 + b2 x2 - a1 y1 - a2 y2 (a0 normalised to 1)
@@ -56,8 +60,10 @@ struct CoefficientImage {
   double c[kMaxControllerOrder];
   double d[kControllerInputs];
 
-  // Fixed-point scaling for a Q-format build: signal = q * 2^exponent. Computed by the host
-  // tool from the design's worst-case gains; unused (zero) in the floating-point build.
+  // Fixed-point scaling for the Q31 build: a signal with exponent e is q * 2^(e - 31), |value|
+  // < 2^e (firmware/signal/q31_format.hpp). Computed by the host tool from the design's
+  // worst-case (l1) gains for inputs inside the rig's displacement range
+  // (host-tools/design/fixed_point_scaling.hpp); unused by the floating-point build.
   std::int8_t state_exponent[kMaxControllerOrder];
   std::int8_t input_exponent[kControllerInputs];
   std::int8_t output_exponent;
@@ -81,8 +87,8 @@ void seal_coefficient_image(CoefficientImage& image);
 
 // Validates an image completely before it may become active: magic, layout version, CRC,
 // dimensions, finite values, the tick's sample rate, and the controller's stability (its
-// state matrix must have spectral radius below one). Runs at configuration time, never in
-// the tick.
+// state matrix must have spectral radius below one), and the Q31 scaling (required by the
+// fixed-point build). Runs at configuration time, never in the tick.
 Status check_coefficient_image(const CoefficientImage& image, std::uint32_t tick_rate_hz);
 
 // An image for the inner loop alone (x_c = x_d, no filter): the safe default that a board

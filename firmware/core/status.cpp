@@ -18,6 +18,8 @@ const char* describe(Status status) {
     case Status::refused_while_running: return "refused while a test is running";
     case Status::activation_pending: return "the previous activation has not been taken by the tick yet";
     case Status::store_failed: return "the persistent coefficient store could not be written";
+    case Status::bad_fixed_point_scaling:
+      return "fixed-point scaling missing or not representable in Q31 (re-export the set with `rths design`)";
   }
   return "unknown status";
 }

@@ -20,6 +20,7 @@ enum class Status : std::uint8_t {
   refused_while_running,
   activation_pending,  // calibration: the previous activation is not yet taken by the tick
   store_failed,        // calibration: the persistent store could not be written
+  bad_fixed_point_scaling,  // Q31 exponents missing, out of range, or a row not representable
 };
 
 // A short English phrase for each status, for consoles and host tools.

@@ -1,6 +1,6 @@
 #pragma once
 #include "firmware/core/real.hpp"
-#include "firmware/signal/state_space_controller.hpp"
+#include "firmware/signal/tracking_arithmetic.hpp"
 // Anti-windup and bumpless transfer of the tracking controller (docs/safety-concept.md,
 // "Saturation, anti-windup and bumpless transfer"), called by the tick after the supervisor.
 //
@@ -15,7 +15,8 @@
 // the supervisor's trip begins from rest.
 namespace rths {
 
-inline void commit_with_anti_windup(StateSpaceController& controller, real desired_feedthrough, real desired,
+template <class Controller>
+inline void commit_with_anti_windup(Controller& controller, real desired_feedthrough, real desired,
                                     real filtered, real requested, real written, bool altered) {
   if (!(requested - requested == real(0))) {
     controller.reset();

@@ -8,8 +8,7 @@
 #include "firmware/coefficients/coefficient_image.hpp"
 #include "firmware/safety/anti_windup.hpp"
 #include "firmware/safety/safety_supervisor.hpp"
-#include "firmware/signal/biquad_cascade.hpp"
-#include "firmware/signal/state_space_controller.hpp"
+#include "firmware/signal/tracking_arithmetic.hpp"
 #include "firmware/substructure/ground_motion_buffer.hpp"
 #include "firmware/substructure/numerical_substructure.hpp"
 #include "firmware/tick/rig_configuration.hpp"
@@ -143,9 +142,9 @@ class ControlTick {
   AdcChannelScaling displacement_scaling_;
   AdcChannelScaling force_scaling_;
   DacChannelScaling command_scaling_;
-  BiquadCascade filter_;
+  FeedbackFilter filter_;
   NumericalSubstructure substructure_;
-  StateSpaceController controller_;
+  TrackingController controller_;
   SafetySupervisor safety_;
   real desired_feedthrough_ = 0;  // d[0] of the controller: x_c per unit x_d this tick
   GroundMotionBuffer ground_motion_;

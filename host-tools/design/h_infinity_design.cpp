@@ -1,4 +1,5 @@
 #include "host-tools/design/h_infinity_design.hpp"
+#include "host-tools/design/fixed_point_scaling.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -144,6 +145,7 @@ HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
   image.d[1] = -c.d(0, 0);
   image.filter_sections = static_cast<std::uint16_t>(d.filter.sections.size());
   for (std::size_t s = 0; s < d.filter.sections.size(); ++s) image.feedback_filter[s] = d.filter.sections[s];
+  scale_for_fixed_point(image);
   seal_coefficient_image(image);
   d.image = image;
   return d;

@@ -1,4 +1,5 @@
 #include "host-tools/design/linear_inverse_compensation.hpp"
+#include "host-tools/design/fixed_point_scaling.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -16,6 +17,7 @@ CoefficientImage make_linear_inverse_image(double alpha, std::uint32_t sample_ra
   image.b[0][0] = 1.0;
   image.c[0] = -(alpha - 1.0);
   image.d[0] = alpha;
+  scale_for_fixed_point(image);
   seal_coefficient_image(image);
   return image;
 }

@@ -1,4 +1,5 @@
 #include "host-tools/design/model_based_feedforward.hpp"
+#include "host-tools/design/fixed_point_scaling.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -65,6 +66,7 @@ CoefficientImage make_model_based_feedforward_image(const FeedforwardParameters&
   }
   image.d[0] = total.d(0, 0);
   image.d[1] = 0;
+  scale_for_fixed_point(image);
   seal_coefficient_image(image);
   return image;
 }

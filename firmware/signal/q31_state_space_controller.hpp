@@ -1,0 +1,105 @@
+#pragma once
+#include <cstdint>
+
+#include "firmware/coefficients/coefficient_image.hpp"
+#include "firmware/core/real.hpp"
+#include "firmware/signal/q31_format.hpp"
+// The tracking controller in Q31 (the fixed-point build, firmware/signal/tracking_arithmetic.hpp):
+// the same system and interface as FloatingPointStateSpaceController, with the state held as
+// Q31 numbers in the exponents the host tool computed (CoefficientImage::state_exponent and
+// friends, q31_format.hpp). The inputs and the output cross to `real` at the controller's
+// boundary, so the rest of the tick does not change.
+//
+// Scaled coordinates: state i is q_i * 2^(e_i - 31). Row i of the update then needs
+//   a'_ij = a_ij 2^(e_j - e_i),  b'_ij = b_ij 2^(u_j - e_i)
+// (u_j: the input exponents), stored in Q31 with the row's exponent k_i; the next state is the
+// 64-bit sum of the row's products shifted right by 31 - k_i. The output row likewise with e_y.
+namespace rths {
+
+class Q31StateSpaceController {
+ public:
+  // Takes an image that check_coefficient_image() accepted (it checks that every row here is
+  // representable) and clears the state.
+  void configure(const CoefficientImage& image) {
+    order_ = image.controller_order;
+    saturations_ = 0;
+    for (int j = 0; j < kControllerInputs; ++j)
+      input_scale_[j] = real(q31::power_of_two(q31::kFractionBits - image.input_exponent[j]));
+    for (int i = 0; i < order_; ++i) {
+      const int e = image.state_exponent[i];
+      double row[kMaxControllerOrder + kControllerInputs];
+      for (int j = 0; j < order_; ++j) row[j] = image.a[i][j] * q31::power_of_two(image.state_exponent[j] - e);
+      for (int j = 0; j < kControllerInputs; ++j)
+        row[order_ + j] = image.b[i][j] * q31::power_of_two(image.input_exponent[j] - e);
+      const int k = q31::row_exponent(row, order_ + kControllerInputs);
+      state_shift_[i] = q31::kFractionBits - k;
+      for (int j = 0; j < order_; ++j) a_[i][j] = q31::coefficient(row[j], k);
+      for (int j = 0; j < kControllerInputs; ++j) b_[i][j] = q31::coefficient(row[order_ + j], k);
+      state_scale_[i] = real(q31::power_of_two(q31::kFractionBits - e));
+      state_unit_[i] = real(q31::power_of_two(e - q31::kFractionBits));
+      state_[i] = 0;
+    }
+    double row[kMaxControllerOrder + kControllerInputs];
+    for (int j = 0; j < order_; ++j) row[j] = image.c[j] * q31::power_of_two(image.state_exponent[j] - image.output_exponent);
+    for (int j = 0; j < kControllerInputs; ++j)
+      row[order_ + j] = image.d[j] * q31::power_of_two(image.input_exponent[j] - image.output_exponent);
+    const int k = q31::row_exponent(row, order_ + kControllerInputs);
+    output_shift_ = q31::kFractionBits - k;
+    for (int j = 0; j < order_; ++j) c_[j] = q31::coefficient(row[j], k);
+    for (int j = 0; j < kControllerInputs; ++j) d_[j] = q31::coefficient(row[order_ + j], k);
+    output_unit_ = real(q31::power_of_two(image.output_exponent - q31::kFractionBits));
+  }
+
+  void reset() {
+    for (int i = 0; i < order_; ++i) state_[i] = 0;
+  }
+
+  // Sets the state from values in the signal's units (bumpless transfer).
+  void preset_state(const real* state) {
+    for (int i = 0; i < order_; ++i) state_[i] = q31::from_real(state[i], state_scale_[i]);
+  }
+
+  real output(real desired_displacement, real filtered_measured_displacement) const {
+    const std::int32_t u0 = q31::from_real(desired_displacement, input_scale_[0]);
+    const std::int32_t u1 = q31::from_real(filtered_measured_displacement, input_scale_[1]);
+    q31::Accumulator sum = q31::product(d_[0], u0) + q31::product(d_[1], u1);
+    for (int i = 0; i < order_; ++i) sum += q31::product(c_[i], state_[i]);
+    return real(q31::round_and_saturate(sum, output_shift_, output_saturations_)) * output_unit_;
+  }
+
+  void commit(real desired_displacement, real filtered_measured_displacement) {
+    const std::int32_t u0 = q31::from_real(desired_displacement, input_scale_[0]);
+    const std::int32_t u1 = q31::from_real(filtered_measured_displacement, input_scale_[1]);
+    std::int32_t next[kMaxControllerOrder];
+    for (int i = 0; i < order_; ++i) {
+      q31::Accumulator sum = q31::product(b_[i][0], u0) + q31::product(b_[i][1], u1);
+      for (int j = 0; j < order_; ++j) sum += q31::product(a_[i][j], state_[j]);
+      next[i] = q31::round_and_saturate(sum, state_shift_[i], saturations_);
+    }
+    for (int i = 0; i < order_; ++i) state_[i] = next[i];
+  }
+
+  int order() const { return order_; }
+  real state(int i) const { return real(state_[i]) * state_unit_[i]; }
+  // Results clipped since configure(): zero whenever the inputs stay inside the range the
+  // host tool scaled for (host-tools/design/fixed_point_scaling.hpp); telemetry, not control.
+  std::uint32_t saturations() const { return saturations_ + output_saturations_; }
+
+ private:
+  std::int32_t a_[kMaxControllerOrder][kMaxControllerOrder]{};
+  std::int32_t b_[kMaxControllerOrder][kControllerInputs]{};
+  std::int32_t c_[kMaxControllerOrder]{};
+  std::int32_t d_[kControllerInputs]{};
+  int state_shift_[kMaxControllerOrder]{};
+  int output_shift_ = q31::kFractionBits;
+  real input_scale_[kControllerInputs]{};  // 2^(31 - u_j)
+  real state_scale_[kMaxControllerOrder]{};
+  real state_unit_[kMaxControllerOrder]{};  // 2^(e_i - 31)
+  real output_unit_ = 0;
+  std::int32_t state_[kMaxControllerOrder]{};
+  int order_ = 0;
+  std::uint32_t saturations_ = 0;
+  mutable std::uint32_t output_saturations_ = 0;
+};
+
+}  // namespace rths

@@ -1,0 +1,9 @@
+# The fixed-point (Q31) and single-precision controller and filter against the double-precision
+# design (issue 8): the host tool's scaling, and step and frequency responses with SNR in dB.
+add_executable(fixed_point_tests
+  fixed_point_scaling_test.cpp
+  fixed_point_accuracy_test.cpp
+  q31_format_test.cpp)
+target_link_libraries(fixed_point_tests PRIVATE rths_host_tools GTest::gtest_main)
+target_compile_definitions(fixed_point_tests PRIVATE RTHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(fixed_point_tests PROPERTIES LABELS fixed_point DISCOVERY_TIMEOUT 60)

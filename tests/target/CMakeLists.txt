@@ -38,9 +38,10 @@ add_test(NAME target_flash_through_gdb
 set_tests_properties(target_flash_through_gdb PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run TIMEOUT 400
                      RUN_SERIAL ON)
 
-# The measured alternatives of issue 8 (bsp/mps2-an386/CMakeLists.txt): the Cortex-M7 with a
+# The variants of issue 8 (bsp/mps2-an386/CMakeLists.txt): the Cortex-M7 with a
 # double-precision FPU must agree with the host bit for bit like the M4F image; the M4F with
-# rths::real = float must stay within the tolerances of check_float_tolerance.sh.
+# rths::real = float, and the M4F with the Q31 controller, must stay within stated tolerances
+# of the host's double run (check_within_tolerance.sh).
 set(RTHS_TARGET_IMAGE_DIR ${RTHS_TARGET_BUILD_DIR}/bsp/mps2-an386)
 add_test(NAME target_an500_qemu_run
          COMMAND ${RTHS_TARGET_SCRIPTS}/run_target_image.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an500.elf $<TARGET_FILE:rths>
@@ -60,11 +61,35 @@ add_test(NAME target_float_qemu_run
 set_tests_properties(target_float_qemu_run PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image
                      FIXTURES_SETUP rths_target_run_float TIMEOUT 180)
 add_test(NAME target_float_within_tolerance
-         COMMAND ${RTHS_TARGET_SCRIPTS}/check_float_tolerance.sh ${RTHS_TARGET_RUN_DIR}-float)
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_within_tolerance.sh ${RTHS_TARGET_RUN_DIR}-float float 1e-3 1e-3 1e-2)
 add_test(NAME target_float_timer_driven
          COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR}-float)
 set_tests_properties(target_float_within_tolerance target_float_timer_driven PROPERTIES LABELS target
                      FIXTURES_REQUIRED rths_target_run_float)
+# Float (linear inverse): measured peaks equal to all printed digits, rms tracking error 1.7e-4,
+# peak tracking error 1.5e-3 relative; tolerances 1e-3, 1e-3, 1e-2.
+
+# The Q31 controller and filter (RTHS_CONTROLLER_IS_Q31) with the H-infinity worst case. The
+# differences come from the Q31 rounding inside the loop (about 5e-6 in for 1 in signals,
+# tests/fixed-point) relative to this test's small motions (0.03 in): measured peaks within
+# 6.3e-4, rms tracking error 4.4e-5, peak tracking error 1.06e-2 relative (1.3e-5 in, an eighth
+# of the LVDT's 1e-4 in rms noise). Tolerances 2e-3, 1e-3, 3e-2: the last is 3.5e-5 in, a third
+# of the sensor noise.
+set(RTHS_TARGET_Q31_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case-5hz.json)
+add_test(NAME target_q31_qemu_run
+         COMMAND ${RTHS_TARGET_SCRIPTS}/run_target_image.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-q31.elf $<TARGET_FILE:rths>
+                 ${RTHS_TARGET_Q31_TEST_FILE} ${RTHS_TARGET_RUN_DIR}-q31)
+set_tests_properties(target_q31_qemu_run PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image
+                     FIXTURES_SETUP rths_target_run_q31 TIMEOUT 180)
+add_test(NAME target_q31_within_tolerance
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_within_tolerance.sh ${RTHS_TARGET_RUN_DIR}-q31 Q31 2e-3 1e-3 3e-2)
+add_test(NAME target_q31_no_heap_and_size
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_image_symbols.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-q31.elf)
+set_tests_properties(target_q31_no_heap_and_size PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image)
+add_test(NAME target_q31_timer_driven
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR}-q31)
+set_tests_properties(target_q31_within_tolerance target_q31_timer_driven PROPERTIES LABELS target
+                     FIXTURES_REQUIRED rths_target_run_q31)
 
 # The image's portable pieces, on the host: the printf-free decimal formatting that the
 # summary comparison relies on, and the fractional tick period.
@@ -101,3 +126,7 @@ add_test(NAME target_an500_static_stack_depth
          COMMAND ${RTHS_TARGET_SCRIPTS}/static_stack_depth.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an500.elf
                  ${RTHS_TARGET_RUN_DIR}-an500 ${RTHS_TARGET_IMAGE_DIR}/CMakeFiles/rths_mps2_an500.dir)
 set_tests_properties(target_an500_static_stack_depth PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run_an500)
+add_test(NAME target_q31_static_stack_depth
+         COMMAND ${RTHS_TARGET_SCRIPTS}/static_stack_depth.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-q31.elf
+                 ${RTHS_TARGET_RUN_DIR}-q31 ${RTHS_TARGET_IMAGE_DIR}/CMakeFiles/rths_mps2_an386_q31.dir)
+set_tests_properties(target_q31_static_stack_depth PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run_q31)

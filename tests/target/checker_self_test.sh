@@ -56,6 +56,15 @@ expect_rejected instructions_per_count "$scripts/check_timer_driven.sh" "$work/c
 doctor half_rate 's/^target: fpgaio_centiseconds=.*/target: fpgaio_centiseconds=7998/'
 expect_rejected virtual_clock_off "$scripts/check_timer_driven.sh" "$work/half_rate"
 
+# The tolerance check (float and Q31 images): a history that differs only in its checksum is
+# accepted; one whose rms tracking error is off by a factor 1.1 is not.
+doctor other_bits 's/^history checksum: \(.*\)$/history checksum: 1\1/'
+"$scripts/check_within_tolerance.sh" "$work/other_bits" test 1e-3 1e-3 1e-2 >/dev/null
+doctor rms_off 's/^history checksum: \(.*\)$/history checksum: 1\1/; s/^rms tracking error: \([0-9.e-]*\)$/rms tracking error: 1.1*\1/'
+awk -F': ' '/^rms tracking error: 1.1\*/ { printf "rms tracking error: %.9g\n", 1.1 * substr($2, 5); next } { print }' \
+    "$work/rms_off/target.txt" >"$work/rms_off/target.scaled" && mv "$work/rms_off/target.scaled" "$work/rms_off/target.txt"
+expect_rejected rms_outside_tolerance "$scripts/check_within_tolerance.sh" "$work/rms_off" test 1e-3 1e-3 1e-2
+
 # The static stack bound must not be below what the image measured.
 "$scripts/static_stack_depth.sh" "$image" "$run" "$@" >/dev/null
 doctor deep_stack 's/^target: stack_used_run_bytes=.*/target: stack_used_run_bytes=60000/'

@@ -127,7 +127,11 @@ extern "C" void systick_handler() {
   tick_timer.program_next_period();
   tick.run_once();
   const std::uint32_t after_tick = clock.elapsed();
-  rig.advance();  // the replay rig holds the new command for one period
+  // Not the firmware (mps2_board.hpp): the replay rig holds the new command for one period,
+  // its converters are sampled for the next tick, and the tick's record goes to the summary.
+  rig.advance();
+  board.sample_sensors();
+  board.publish_record();
   const std::uint32_t after_rig = clock.elapsed();
 
   const std::uint32_t tick_counts = after_tick - start;
@@ -164,6 +168,8 @@ int main() {
     print_summary();
     return 0;
   }
+
+  board.sample_sensors();  // the first tick's converter readings, at rest
 
   // The configuration's depth, then a fresh paint for the run's own.
   configuration_stack_bytes = stack_used_bytes();

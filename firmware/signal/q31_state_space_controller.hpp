@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdint>
+#include <cstring>
 
 #include "firmware/coefficients/coefficient_image.hpp"
 #include "firmware/core/real.hpp"
@@ -23,6 +24,7 @@ class Q31StateSpaceController {
   void configure(const CoefficientImage& image) {
     order_ = image.controller_order;
     saturations_ = 0;
+    last_inputs_ = {0, 0, 0, 0};  // 0 converts to 0 at any scale
     for (int j = 0; j < kControllerInputs; ++j)
       input_scale_[j] = real(q31::power_of_two(q31::kFractionBits - image.input_exponent[j]));
     for (int i = 0; i < order_; ++i) {
@@ -60,16 +62,16 @@ class Q31StateSpaceController {
   }
 
   real output(real desired_displacement, real filtered_measured_displacement) const {
-    const std::int32_t u0 = q31::from_real(desired_displacement, input_scale_[0]);
-    const std::int32_t u1 = q31::from_real(filtered_measured_displacement, input_scale_[1]);
+    const QuantisedInputs& u = quantise(desired_displacement, filtered_measured_displacement);
+    const std::int32_t u0 = u.desired, u1 = u.filtered;
     q31::Accumulator sum = q31::product(d_[0], u0) + q31::product(d_[1], u1);
     for (int i = 0; i < order_; ++i) sum += q31::product(c_[i], state_[i]);
     return real(q31::round_and_saturate(sum, output_shift_, output_saturations_)) * output_unit_;
   }
 
   void commit(real desired_displacement, real filtered_measured_displacement) {
-    const std::int32_t u0 = q31::from_real(desired_displacement, input_scale_[0]);
-    const std::int32_t u1 = q31::from_real(filtered_measured_displacement, input_scale_[1]);
+    const QuantisedInputs& u = quantise(desired_displacement, filtered_measured_displacement);
+    const std::int32_t u0 = u.desired, u1 = u.filtered;
     std::int32_t next[kMaxControllerOrder];
     for (int i = 0; i < order_; ++i) {
       q31::Accumulator sum = q31::product(b_[i][0], u0) + q31::product(b_[i][1], u1);
@@ -86,6 +88,22 @@ class Q31StateSpaceController {
   std::uint32_t saturations() const { return saturations_ + output_saturations_; }
 
  private:
+  // The inputs in Q31. The tick passes commit() the inputs it gave output() unless the
+  // supervisor altered the command (anti-windup), so the last conversion is kept and reused
+  // when the values are bit-for-bit the same: it saves two of the four soft-float conversions
+  // a tick on the M4F.
+  struct QuantisedInputs {
+    real desired_value, filtered_value;
+    std::int32_t desired, filtered;
+  };
+  const QuantisedInputs& quantise(real desired, real filtered) const {
+    if (!same_bits(desired, last_inputs_.desired_value) || !same_bits(filtered, last_inputs_.filtered_value)) {
+      last_inputs_ = {desired, filtered, q31::from_real(desired, input_scale_[0]), q31::from_real(filtered, input_scale_[1])};
+    }
+    return last_inputs_;
+  }
+  static bool same_bits(real a, real b) { return std::memcmp(&a, &b, sizeof(real)) == 0; }
+
   std::int32_t a_[kMaxControllerOrder][kMaxControllerOrder]{};
   std::int32_t b_[kMaxControllerOrder][kControllerInputs]{};
   std::int32_t c_[kMaxControllerOrder]{};
@@ -100,6 +118,7 @@ class Q31StateSpaceController {
   int order_ = 0;
   std::uint32_t saturations_ = 0;
   mutable std::uint32_t output_saturations_ = 0;
+  mutable QuantisedInputs last_inputs_{0, 0, 0, 0};
 };
 
 }  // namespace rths

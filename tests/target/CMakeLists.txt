@@ -8,7 +8,7 @@ set(RTHS_TARGET_SCRIPTS ${CMAKE_CURRENT_SOURCE_DIR})
 set(RTHS_TARGET_BUILD_DIR ${CMAKE_BINARY_DIR}/mps2-an386)
 set(RTHS_TARGET_IMAGE ${RTHS_TARGET_BUILD_DIR}/bsp/mps2-an386/rths-mps2-an386.elf)
 set(RTHS_TARGET_RUN_DIR ${CMAKE_CURRENT_BINARY_DIR}/run)
-set(RTHS_TARGET_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-linear-inverse-5hz.json)
+set(RTHS_TARGET_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case-5hz.json)  # H-infinity
 
 add_test(NAME target_image_build
          COMMAND ${RTHS_TARGET_SCRIPTS}/build_target_image.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${RTHS_TARGET_TEST_FILE})
@@ -24,8 +24,12 @@ add_test(NAME target_agrees_with_host
          COMMAND ${RTHS_TARGET_SCRIPTS}/check_host_agreement.sh ${RTHS_TARGET_RUN_DIR})
 set_tests_properties(target_agrees_with_host PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run)
 
+# Worst-tick budgets, percent of the 976.6 us period at the AN386's 25 MHz (docs/target.md,
+# "Instructions per tick"): the M4F in software double must fit (measured 90 %); the lab's
+# choices, the M7 (7 %) and the M4F with the Q31 controller (38 %), and the float build (9 %)
+# are held well inside it.
 add_test(NAME target_timer_driven
-         COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR})
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR} 100)
 set_tests_properties(target_timer_driven PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run)
 
 add_test(NAME target_no_heap_and_size
@@ -43,6 +47,14 @@ set_tests_properties(target_flash_through_gdb PROPERTIES LABELS target FIXTURES_
 # rths::real = float, and the M4F with the Q31 controller, must stay within stated tolerances
 # of the host's double run (check_within_tolerance.sh).
 set(RTHS_TARGET_IMAGE_DIR ${RTHS_TARGET_BUILD_DIR}/bsp/mps2-an386)
+# Tolerances of the float and Q31 images against the host's double run, relative: peaks
+# (desired and measured displacement, force, command), rms tracking error, peak tracking error.
+# Measured on the H-infinity worst case (docs/target.md): peaks within 3.3e-4 (float) and
+# 6.3e-4 (Q31), rms tracking error 2.2e-4 and 4.4e-5, peak tracking error 1.21e-2 and 1.06e-2.
+# The peak tracking error is one sample's maximum of a 0.0012 in error, so 3e-2 of it is
+# 3.5e-5 in, a third of the emulated LVDT's 1e-4 in rms noise; the other tolerances leave a
+# margin of at least 3 and still fail on a difference that would show in the results.
+set(RTHS_TOLERANCES 2e-3 1e-3 3e-2)
 add_test(NAME target_an500_qemu_run
          COMMAND ${RTHS_TARGET_SCRIPTS}/run_target_image.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an500.elf $<TARGET_FILE:rths>
                  ${RTHS_TARGET_TEST_FILE} ${RTHS_TARGET_RUN_DIR}-an500 mps2-an500)
@@ -51,7 +63,7 @@ set_tests_properties(target_an500_qemu_run PROPERTIES LABELS target FIXTURES_REQ
 add_test(NAME target_an500_agrees_with_host
          COMMAND ${RTHS_TARGET_SCRIPTS}/check_host_agreement.sh ${RTHS_TARGET_RUN_DIR}-an500)
 add_test(NAME target_an500_timer_driven
-         COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR}-an500)
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR}-an500 15)
 set_tests_properties(target_an500_agrees_with_host target_an500_timer_driven PROPERTIES LABELS target
                      FIXTURES_REQUIRED rths_target_run_an500)
 
@@ -61,33 +73,25 @@ add_test(NAME target_float_qemu_run
 set_tests_properties(target_float_qemu_run PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image
                      FIXTURES_SETUP rths_target_run_float TIMEOUT 180)
 add_test(NAME target_float_within_tolerance
-         COMMAND ${RTHS_TARGET_SCRIPTS}/check_within_tolerance.sh ${RTHS_TARGET_RUN_DIR}-float float 1e-3 1e-3 1e-2)
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_within_tolerance.sh ${RTHS_TARGET_RUN_DIR}-float float ${RTHS_TOLERANCES})
 add_test(NAME target_float_timer_driven
-         COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR}-float)
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR}-float 15)
 set_tests_properties(target_float_within_tolerance target_float_timer_driven PROPERTIES LABELS target
                      FIXTURES_REQUIRED rths_target_run_float)
-# Float (linear inverse): measured peaks equal to all printed digits, rms tracking error 1.7e-4,
-# peak tracking error 1.5e-3 relative; tolerances 1e-3, 1e-3, 1e-2.
 
-# The Q31 controller and filter (RTHS_CONTROLLER_IS_Q31) with the H-infinity worst case. The
-# differences come from the Q31 rounding inside the loop (about 5e-6 in for 1 in signals,
-# tests/fixed-point) relative to this test's small motions (0.03 in): measured peaks within
-# 6.3e-4, rms tracking error 4.4e-5, peak tracking error 1.06e-2 relative (1.3e-5 in, an eighth
-# of the LVDT's 1e-4 in rms noise). Tolerances 2e-3, 1e-3, 3e-2: the last is 3.5e-5 in, a third
-# of the sensor noise.
-set(RTHS_TARGET_Q31_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case-5hz.json)
+# The Q31 controller and filter (RTHS_CONTROLLER_IS_Q31, the rest of the tick in double).
 add_test(NAME target_q31_qemu_run
          COMMAND ${RTHS_TARGET_SCRIPTS}/run_target_image.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-q31.elf $<TARGET_FILE:rths>
-                 ${RTHS_TARGET_Q31_TEST_FILE} ${RTHS_TARGET_RUN_DIR}-q31)
+                 ${RTHS_TARGET_TEST_FILE} ${RTHS_TARGET_RUN_DIR}-q31)
 set_tests_properties(target_q31_qemu_run PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image
                      FIXTURES_SETUP rths_target_run_q31 TIMEOUT 180)
 add_test(NAME target_q31_within_tolerance
-         COMMAND ${RTHS_TARGET_SCRIPTS}/check_within_tolerance.sh ${RTHS_TARGET_RUN_DIR}-q31 Q31 2e-3 1e-3 3e-2)
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_within_tolerance.sh ${RTHS_TARGET_RUN_DIR}-q31 Q31 ${RTHS_TOLERANCES})
 add_test(NAME target_q31_no_heap_and_size
          COMMAND ${RTHS_TARGET_SCRIPTS}/check_image_symbols.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-q31.elf)
 set_tests_properties(target_q31_no_heap_and_size PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image)
 add_test(NAME target_q31_timer_driven
-         COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR}-q31)
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR}-q31 50)
 set_tests_properties(target_q31_within_tolerance target_q31_timer_driven PROPERTIES LABELS target
                      FIXTURES_REQUIRED rths_target_run_q31)
 

@@ -6,9 +6,12 @@
 #    second, independent timer (CMSDK timer 1), so the fractional reload holds the rate exact;
 #  - the first-to-last span agrees with (ticks - 1) / 1024 s within one count, and with
 #    QEMU's own virtual clock (the FPGA's 100 Hz counter) within 1 centisecond.
-# It also prints the instructions per tick measured on the virtual clock.
+# It also prints the instructions per tick measured on the virtual clock, and holds the worst
+# tick to BUDGET_PERCENT of the period at the AN386's 25 MHz (default 100: it must fit).
+#   check_timer_driven.sh RUN_DIR [BUDGET_PERCENT]
 set -eu
 run=$1
+budget_percent=${2:-100}
 file="$run/target.txt"
 value() {
   v=$(sed -n "s/^target: $1=//p" "$file")
@@ -56,10 +59,12 @@ calibration_error=$((calibration_counts * 40 - calibration_instructions))
 
 # Budgets. Stack: the painted depth must leave a quarter of the stack unused (and the run,
 # which the tick's interrupt adds to, must be a small part). Time: the worst tick must fit
-# one period at the AN386's 25 MHz even at one instruction per cycle (a necessary condition).
+# BUDGET_PERCENT of one period at the AN386's 25 MHz even at one instruction per cycle (a
+# necessary condition: 24 414 instructions are one period).
 [ $((stack_configuration * 4)) -le $((stack_size * 3)) ] || fail "configuration used $stack_configuration of $stack_size stack bytes (budget 75%)"
 [ $((stack_run * 8)) -le "$stack_size" ] || fail "the run used $stack_run of $stack_size stack bytes (budget 12.5%)"
-[ $((tick_max * 40)) -lt 24414 ] || fail "worst tick $((tick_max * 40)) instructions: more than one period at 25 MHz"
+[ $((tick_max * 40 * 100)) -le $((24414 * budget_percent)) ] ||
+  fail "worst tick $((tick_max * 40)) instructions: more than $budget_percent% of the period at 25 MHz ($((24414 * budget_percent / 100)))"
 
 echo "ticks $ticks, ISR entries $isr, WFI wake-ups $wakeups"
 echo "tick start vs ideal grid: $earliest .. $latest (1/1024 counts of 25 MHz; bound +-1024 = 40 ns)"

@@ -53,6 +53,9 @@ doctor slow_rate 's/^target: first_to_last_tick_counts=\([0-9]*\)/target: first_
 expect_rejected span_off "$scripts/check_timer_driven.sh" "$work/slow_rate"
 doctor calibration 's/^target: calibration_counts=.*/target: calibration_counts=2500/'
 expect_rejected instructions_per_count "$scripts/check_timer_driven.sh" "$work/calibration"
+doctor slow_tick 's/^target: tick_counts_max=.*/target: tick_counts_max=320/'
+"$scripts/check_timer_driven.sh" "$work/slow_tick" 60 >/dev/null  # 12 800 instructions: 52 %
+expect_rejected tick_over_budget "$scripts/check_timer_driven.sh" "$work/slow_tick" 50
 doctor half_rate 's/^target: fpgaio_centiseconds=.*/target: fpgaio_centiseconds=7998/'
 expect_rejected virtual_clock_off "$scripts/check_timer_driven.sh" "$work/half_rate"
 

@@ -14,7 +14,8 @@
 // Scaled coordinates: state i is q_i * 2^(e_i - 31). Row i of the update then needs
 //   a'_ij = a_ij 2^(e_j - e_i),  b'_ij = b_ij 2^(u_j - e_i)
 // (u_j: the input exponents), stored in Q31 with the row's exponent k_i; the next state is the
-// 64-bit sum of the row's products shifted right by 31 - k_i. The output row likewise with e_y.
+// 64-bit sum of the row's products shifted right by 31 - k_i. The output row likewise with e_y,
+// except that its sum is not rounded to 32 bits (output()).
 namespace rths {
 
 class Q31StateSpaceController {
@@ -46,10 +47,9 @@ class Q31StateSpaceController {
     for (int j = 0; j < kControllerInputs; ++j)
       row[order_ + j] = image.d[j] * q31::power_of_two(image.input_exponent[j] - image.output_exponent);
     const int k = q31::row_exponent(row, order_ + kControllerInputs);
-    output_shift_ = q31::kFractionBits - k;
     for (int j = 0; j < order_; ++j) c_[j] = q31::coefficient(row[j], k);
     for (int j = 0; j < kControllerInputs; ++j) d_[j] = q31::coefficient(row[order_ + j], k);
-    output_unit_ = real(q31::power_of_two(image.output_exponent - q31::kFractionBits));
+    output_unit_ = real(q31::power_of_two(image.output_exponent + k - 2 * q31::kFractionBits));
   }
 
   void reset() {
@@ -66,7 +66,11 @@ class Q31StateSpaceController {
     const std::int32_t u0 = u.desired, u1 = u.filtered;
     q31::Accumulator sum = q31::product(d_[0], u0) + q31::product(d_[1], u1);
     for (int i = 0; i < order_; ++i) sum += q31::product(c_[i], state_[i]);
-    return real(q31::round_and_saturate(sum, output_shift_, output_saturations_)) * output_unit_;
+    // The output leaves the controller as `real` straight from the accumulator, not rounded
+    // to 32 bits first: its worst-case (l1) scale is far above its typical size (H-infinity:
+    // 2^13 in for +-4 in inputs, at Nyquist), and a Q31 rounding at that scale would be the
+    // largest error of the controller. The bound keeps |sum| < 2^62, so it cannot overflow.
+    return real(static_cast<std::int64_t>(sum)) * output_unit_;
   }
 
   void commit(real desired_displacement, real filtered_measured_displacement) {
@@ -85,7 +89,7 @@ class Q31StateSpaceController {
   real state(int i) const { return real(state_[i]) * state_unit_[i]; }
   // Results clipped since configure(): zero whenever the inputs stay inside the range the
   // host tool scaled for (host-tools/design/fixed_point_scaling.hpp); telemetry, not control.
-  std::uint32_t saturations() const { return saturations_ + output_saturations_; }
+  std::uint32_t saturations() const { return saturations_; }
 
  private:
   // The inputs in Q31. The tick passes commit() the inputs it gave output() unless the
@@ -109,15 +113,13 @@ class Q31StateSpaceController {
   std::int32_t c_[kMaxControllerOrder]{};
   std::int32_t d_[kControllerInputs]{};
   int state_shift_[kMaxControllerOrder]{};
-  int output_shift_ = q31::kFractionBits;
   real input_scale_[kControllerInputs]{};  // 2^(31 - u_j)
   real state_scale_[kMaxControllerOrder]{};
   real state_unit_[kMaxControllerOrder]{};  // 2^(e_i - 31)
-  real output_unit_ = 0;
+  real output_unit_ = 0;  // 2^(e_y + k_y - 62): one unit of the output row's accumulator
   std::int32_t state_[kMaxControllerOrder]{};
   int order_ = 0;
   std::uint32_t saturations_ = 0;
-  mutable std::uint32_t output_saturations_ = 0;
   mutable QuantisedInputs last_inputs_{0, 0, 0, 0};
 };
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "firmware/signal/q31_state_space_controller.hpp"
@@ -26,6 +27,11 @@ TEST(FixedPointScaling, EveryExponentHoldsItsBoundWithoutAWastedBit) {
     SCOPED_TRACE(model.name);
     const CoefficientImage& image = model.image;
     const host::FixedPointBounds bounds = host::fixed_point_bounds(image);
+    std::printf("%-26s inputs 2^%d 2^%d, output 2^%d, filter 2^%d (||F||_1 %.4f), states", model.name.c_str(),
+                image.input_exponent[0], image.input_exponent[1], image.output_exponent, image.filter_exponent,
+                bounds.filter_l1_gain);
+    for (int i = 0; i < image.controller_order; ++i) std::printf(" %d", image.state_exponent[i]);
+    std::printf("\n");
     EXPECT_EQ(image.input_exponent[0], 2);  // +-4 in
     for (int i = 0; i < image.controller_order; ++i) {
       EXPECT_LE(bounds.state_bounds[i], full_scale(image.state_exponent[i])) << "state " << i;

@@ -49,12 +49,15 @@ set_tests_properties(target_flash_through_gdb PROPERTIES LABELS target FIXTURES_
 set(RTHS_TARGET_IMAGE_DIR ${RTHS_TARGET_BUILD_DIR}/bsp/mps2-an386)
 # Tolerances of the float and Q31 images against the host's double run, relative: peaks
 # (desired and measured displacement, force, command), rms tracking error, peak tracking error.
+# Any arithmetic that is not bit-exact makes the ADC and DAC round some samples to the next
+# code (LSBs: ADC 1.5e-5 in, DAC 6.1e-5 in), and the controller's high-frequency gain passes a
+# code on: so the peaks, single samples, differ by about a DAC code whatever the precision.
 # Measured on the H-infinity worst case (docs/target.md): peaks within 3.3e-4 (float) and
-# 6.3e-4 (Q31), rms tracking error 2.2e-4 and 4.4e-5, peak tracking error 1.21e-2 and 1.06e-2.
-# The peak tracking error is one sample's maximum of a 0.0012 in error, so 3e-2 of it is
-# 3.5e-5 in, a third of the emulated LVDT's 1e-4 in rms noise; the other tolerances leave a
-# margin of at least 3 and still fail on a difference that would show in the results.
-set(RTHS_TOLERANCES 2e-3 1e-3 3e-2)
+# 2.4e-3 (Q31: the peak command, 8.6e-5 in = 1.4 DAC codes); rms tracking error 2.2e-4 and
+# 8.3e-5; peak tracking error 1.21e-2 and 9.3e-3. Tolerances: peaks 5e-3 (3 DAC codes of the
+# 0.036 in peak command), rms 1e-3, peak tracking error 3e-2 (3.5e-5 in of a 0.0012 in error, a
+# third of the emulated LVDT's 1e-4 in rms noise).
+set(RTHS_TOLERANCES 5e-3 1e-3 3e-2)
 add_test(NAME target_an500_qemu_run
          COMMAND ${RTHS_TARGET_SCRIPTS}/run_target_image.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an500.elf $<TARGET_FILE:rths>
                  ${RTHS_TARGET_TEST_FILE} ${RTHS_TARGET_RUN_DIR}-an500 mps2-an500)

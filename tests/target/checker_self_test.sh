@@ -93,5 +93,7 @@ int main(void) { return exp(x) > 2.0; }
 C
 arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -O1 --specs=nano.specs --specs=nosys.specs "$work/libm.c" -lm -o "$work/libm.elf"
 expect_rejected exp_linked "$scripts/check_image_symbols.sh" "$work/libm.elf"
+expect_rejected over_flash_budget "$scripts/check_image_symbols.sh" "$image" 65536
+expect_rejected over_ram_budget "$scripts/check_image_symbols.sh" "$image" 131072 16384
 
 exit $failed

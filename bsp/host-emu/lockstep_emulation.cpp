@@ -5,8 +5,10 @@
 #include "bsp/host-emu/realtime_pacer.hpp"
 
 namespace rths {
+namespace {
 
-EmulationResult run_lockstep_emulation(const EmulationInputs& inputs) {
+template <class Arithmetic>
+EmulationResult run_with(const EmulationInputs& inputs) {
   EmulationResult result;
   EmulatedRig rig;
   result.status = rig.configure(inputs.emulated_rig);
@@ -14,7 +16,7 @@ EmulationResult run_lockstep_emulation(const EmulationInputs& inputs) {
   HostBoard board(rig);
   // The tick holds its ground-motion buffer (fixed storage, 512 KiB): heap-allocated once here
   // on the host so that runs can be made side by side; on the target it is a static object.
-  auto tick = std::make_unique<ControlTick<HostBoard>>(board);
+  auto tick = std::make_unique<ControlTick<HostBoard, Arithmetic>>(board);
   result.status = tick->configure(inputs.rig, inputs.structure, inputs.coefficients);
   if (result.status != Status::ok) return result;
   result.status = tick->ground_motion().load(inputs.ground_acceleration, inputs.ground_samples);
@@ -51,6 +53,13 @@ EmulationResult run_lockstep_emulation(const EmulationInputs& inputs) {
   result.history = std::move(board.history);
   result.true_displacement = std::move(board.true_displacement);
   return result;
+}
+
+}  // namespace
+
+EmulationResult run_lockstep_emulation(const EmulationInputs& inputs) {
+  if (inputs.controller_arithmetic == ControllerArithmetic::q31) return run_with<Q31Arithmetic>(inputs);
+  return run_with<FloatingPointArithmetic>(inputs);
 }
 
 }  // namespace rths

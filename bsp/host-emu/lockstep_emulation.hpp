@@ -17,6 +17,9 @@ struct EmulationInputs {
   EmulatedRigConfiguration emulated_rig;
   StructureConfiguration structure;
   CoefficientImage coefficients;
+  // The filter's and controller's arithmetic: floating point (`rths::real`), or Q31 as the
+  // fixed-point image runs it (bit for bit, docs/target.md).
+  ControllerArithmetic controller_arithmetic = ControllerArithmetic::floating_point;
   const double* ground_acceleration;  // on the tick grid
   std::uint32_t ground_samples;
   std::uint32_t ticks;

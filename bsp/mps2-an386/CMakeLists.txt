@@ -15,24 +15,33 @@ endif()
 set(RTHS_TARGET_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case-5hz.json
     CACHE FILEPATH "The RTHS test compiled into the image (default: the thesis's worst case, H-infinity)")
 
+set(RTHS_TARGET_Q31_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case-5hz-q31.json
+    CACHE FILEPATH "The RTHS test compiled into the Q31 image (controller_arithmetic q31)")
+
+# `rths export-target TEST.json OUT.cpp`: a test as C++ data for an image.
 set(RTHS_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
-set(RTHS_TARGET_TEST_SOURCE ${RTHS_GENERATED_DIR}/target_test_data.cpp)
 file(GLOB RTHS_EXAMPLE_RIGS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/rigs/*.json)
 file(GLOB RTHS_EXAMPLE_DESIGNS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/designs/*.json)
-add_custom_command(
-  OUTPUT ${RTHS_TARGET_TEST_SOURCE}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${RTHS_GENERATED_DIR}
-  COMMAND ${RTHS_HOST_RTHS} export-target ${RTHS_TARGET_TEST_FILE} ${RTHS_TARGET_TEST_SOURCE}
-  DEPENDS ${RTHS_HOST_RTHS} ${RTHS_TARGET_TEST_FILE} ${RTHS_EXAMPLE_RIGS} ${RTHS_EXAMPLE_DESIGNS}
-  COMMENT "Exporting ${RTHS_TARGET_TEST_FILE} for the image"
-  VERBATIM)
+function(rths_export_test test_file output)
+  add_custom_command(
+    OUTPUT ${output}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${RTHS_GENERATED_DIR}
+    COMMAND ${RTHS_HOST_RTHS} export-target ${test_file} ${output}
+    DEPENDS ${RTHS_HOST_RTHS} ${test_file} ${RTHS_EXAMPLE_RIGS} ${RTHS_EXAMPLE_DESIGNS}
+    COMMENT "Exporting ${test_file} for the image"
+    VERBATIM)
+endfunction()
+set(RTHS_TARGET_TEST_SOURCE ${RTHS_GENERATED_DIR}/target_test_data.cpp)
+rths_export_test(${RTHS_TARGET_TEST_FILE} ${RTHS_TARGET_TEST_SOURCE})
+set(RTHS_TARGET_Q31_TEST_SOURCE ${RTHS_GENERATED_DIR}/target_test_data_q31.cpp)
+rths_export_test(${RTHS_TARGET_Q31_TEST_FILE} ${RTHS_TARGET_Q31_TEST_SOURCE})
 
-set(RTHS_IMAGE_SOURCES
+set(RTHS_IMAGE_CODE
   ${CMAKE_CURRENT_SOURCE_DIR}/startup.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/semihosting.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/decimal_format.cpp
-  ${RTHS_TARGET_TEST_SOURCE})
+  ${CMAKE_CURRENT_SOURCE_DIR}/decimal_format.cpp)
+set(RTHS_IMAGE_SOURCES ${RTHS_IMAGE_CODE} ${RTHS_TARGET_TEST_SOURCE})
 set(RTHS_LINKER_SCRIPT ${PROJECT_SOURCE_DIR}/linker/mps2-an386.ld)
 find_program(RTHS_ARM_SIZE arm-none-eabi-size REQUIRED)
 
@@ -69,13 +78,18 @@ rths_finish_image(rths_mps2_an386 rths-mps2-an386)
 #  - rths-mps2-an500: the Cortex-M7 of QEMU's mps2-an500 (same memory map, timers and 25 MHz
 #    clock as the AN386) with its double-precision FPU (fpv5-d16), `rths::real` = double;
 #  - rths-mps2-an386-q31: the M4F with the controller and feedback filter in Q31
-#    (RTHS_CONTROLLER_IS_Q31, firmware/signal/tracking_arithmetic.hpp), the rest in double.
+#    (RTHS_CONTROLLER_IS_Q31, firmware/signal/tracking_arithmetic.hpp), the rest in double,
+#    running the same test with controller_arithmetic q31 (RTHS_TARGET_Q31_TEST_FILE), which
+#    the host emulation runs bit for bit the same.
 # The later -mcpu/-mfpu on the command line override the toolchain file's.
 get_target_property(RTHS_FIRMWARE_SOURCE_LIST rths_firmware SOURCES)
 get_target_property(RTHS_SPECIMEN_SOURCE_LIST rths_specimen SOURCES)
 function(rths_add_image_variant target output_name)
-  cmake_parse_arguments(PARSE_ARGV 2 VARIANT "" "" "FLAGS;DEFINITIONS")
-  add_executable(${target} ${RTHS_IMAGE_SOURCES} ${RTHS_FIRMWARE_SOURCE_LIST} ${RTHS_SPECIMEN_SOURCE_LIST})
+  cmake_parse_arguments(PARSE_ARGV 2 VARIANT "" "TEST_SOURCE" "FLAGS;DEFINITIONS")
+  if(NOT VARIANT_TEST_SOURCE)
+    set(VARIANT_TEST_SOURCE ${RTHS_TARGET_TEST_SOURCE})
+  endif()
+  add_executable(${target} ${RTHS_IMAGE_CODE} ${VARIANT_TEST_SOURCE} ${RTHS_FIRMWARE_SOURCE_LIST} ${RTHS_SPECIMEN_SOURCE_LIST})
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_options(${target} PRIVATE ${VARIANT_FLAGS})
   target_compile_definitions(${target} PRIVATE ${VARIANT_DEFINITIONS})
@@ -84,7 +98,8 @@ function(rths_add_image_variant target output_name)
 endfunction()
 rths_add_image_variant(rths_mps2_an386_float rths-mps2-an386-float DEFINITIONS RTHS_REAL_IS_FLOAT)
 rths_add_image_variant(rths_mps2_an500 rths-mps2-an500 FLAGS -mcpu=cortex-m7 -mfpu=fpv5-d16)
-rths_add_image_variant(rths_mps2_an386_q31 rths-mps2-an386-q31 DEFINITIONS RTHS_CONTROLLER_IS_Q31)
+rths_add_image_variant(rths_mps2_an386_q31 rths-mps2-an386-q31 DEFINITIONS RTHS_CONTROLLER_IS_Q31
+                       TEST_SOURCE ${RTHS_TARGET_Q31_TEST_SOURCE})
 
 # `cmake --build --preset mps2-an386 --target flash`: programs a board through a GDB server
 # (OpenOCD for a real probe: `openocd -f board/...cfg` listens on 3333), verifies every section

@@ -160,6 +160,13 @@ int main() {
   copy_configuration(structure, kStructureConfigurationBytes);
   copy_configuration(coefficients, kCoefficientImageBytes);
 
+  if (kControllerArithmetic != rths::BuildArithmetic::kind) {
+    TextLine line;
+    print(line.text("target: the test was exported for ").text(rths::arithmetic_name(kControllerArithmetic))
+              .text(" controller arithmetic, this image computes in ").text(rths::arithmetic_name(rths::BuildArithmetic::kind))
+              .text(": set controller_arithmetic in the test file"));
+    return 1;
+  }
   if (refuse("rig", rig.configure(emulated_rig_configuration))) return 1;
   if (refuse("configuration", tick.configure(rig_configuration, structure, coefficients))) return 1;
   if (refuse("ground motion", tick.ground_motion().load(kGroundAcceleration, kGroundAccelerationSamples))) return 1;

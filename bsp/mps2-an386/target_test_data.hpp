@@ -3,6 +3,7 @@
 
 #include "bsp/specimen/emulated_rig.hpp"
 #include "firmware/coefficients/coefficient_image.hpp"
+#include "firmware/signal/tracking_arithmetic.hpp"
 #include "firmware/substructure/structure_configuration.hpp"
 #include "firmware/tick/rig_configuration.hpp"
 // The RTHS test compiled into the image: written by the host tool
@@ -21,6 +22,9 @@ extern const unsigned char kCoefficientImageBytes[sizeof(CoefficientImage)];
 extern const double kGroundAcceleration[];  // on the tick grid, structure units
 extern const std::uint32_t kGroundAccelerationSamples;
 extern const std::uint32_t kTestTicks;  // ticks the run lasts
+// The filter's and controller's arithmetic the test asks for: the image refuses to run a test
+// made for another build (its host comparison would be of a different computation).
+extern const ControllerArithmetic kControllerArithmetic;
 
 // The lines `rths run` prints before "ticks:" (test name, structure, controller, ground motion),
 // formatted by the host tool; the image prints them unchanged.

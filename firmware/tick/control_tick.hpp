@@ -25,9 +25,11 @@
 //   AdcFrame read_adc();                  InterlockInputs read_interlock_inputs();
 //   void write_dac(std::int32_t counts);  void write_interlock_outputs(const InterlockOutputs&);
 //   void record(const TickRecord&);       (telemetry; may do nothing)
+// `Arithmetic` is the filter's and controller's (firmware/signal/tracking_arithmetic.hpp): the
+// build's on the target; the host emulation also runs the Q31 one.
 namespace rths {
 
-template <class Board>
+template <class Board, class Arithmetic = BuildArithmetic>
 class ControlTick {
  public:
   explicit ControlTick(Board& board) : board_(board) {}
@@ -38,6 +40,7 @@ class ControlTick {
                    const CoefficientImage& coefficients) {
     const Status image_status = check_coefficient_image(coefficients, kTickRateHz);
     if (image_status != Status::ok) return image_status;
+    if (!arithmetic_can_run(coefficients)) return Status::bad_fixed_point_scaling;
     if (SafetySupervisor::check(rig.limits) != Status::ok || (rig.dac_bits != 16 && rig.dac_bits != 18))
       return Status::bad_limit;
     NumericalSubstructure candidate;
@@ -121,6 +124,9 @@ class ControlTick {
   void apply_pending_coefficients() {
     const CoefficientImage* image = calibration_->take_pending();
     if (image == nullptr) return;
+    // The pages checked the set for the build's arithmetic; a host tick in Q31 also needs
+    // the scaling (a set without it keeps the running one).
+    if (!arithmetic_can_run(*image)) return;
     filter_.configure(*image);
     controller_.configure(*image);
     desired_feedthrough_ = real(image->d[0]);
@@ -133,6 +139,10 @@ class ControlTick {
     }
   }
 
+  static bool arithmetic_can_run(const CoefficientImage& image) {
+    return Arithmetic::kind != ControllerArithmetic::q31 || (image.flags & kFlagFixedPointScaled) != 0;
+  }
+
   // Anti-windup and bumpless transfer: firmware/safety/anti_windup.hpp.
   void commit_controller(real desired, real filtered, real requested, real written, bool altered) {
     commit_with_anti_windup(controller_, desired_feedthrough_, desired, filtered, requested, written, altered);
@@ -142,9 +152,9 @@ class ControlTick {
   AdcChannelScaling displacement_scaling_;
   AdcChannelScaling force_scaling_;
   DacChannelScaling command_scaling_;
-  FeedbackFilter filter_;
+  typename Arithmetic::FeedbackFilter filter_;
   NumericalSubstructure substructure_;
-  TrackingController controller_;
+  typename Arithmetic::TrackingController controller_;
   SafetySupervisor safety_;
   real desired_feedthrough_ = 0;  // d[0] of the controller: x_c per unit x_d this tick
   GroundMotionBuffer ground_motion_;

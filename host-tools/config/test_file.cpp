@@ -122,7 +122,8 @@ TestSetup read_test_file(const std::string& path) { return parse_test(read_json_
 
 TestSetup parse_test(const nlohmann::json& json, const std::string& path) {
   const JsonFields fields(json, path, "");
-  fields.only({"name", "structure", "controller", "ground_motion", "rig", "duration_s", "free_vibration_s"});
+  fields.only({"name", "structure", "controller", "controller_arithmetic", "ground_motion", "rig", "duration_s",
+               "free_vibration_s"});
   TestSetup setup{};
   setup.file = path;
   setup.name = fields.text_or("name", std::filesystem::path(path).stem().string());
@@ -132,6 +133,17 @@ TestSetup parse_test(const nlohmann::json& json, const std::string& path) {
   setup.structure = to_structure_configuration(setup.partition, structure);
 
   setup.coefficients = parse_controller(fields.object("controller"), path, setup.controller_description);
+  // Which arithmetic the filter and controller run in: the image's (docs/target.md).
+  const std::string arithmetic = fields.text_or("controller_arithmetic", "floating_point");
+  if (arithmetic == "q31") {
+    if (!(setup.coefficients.flags & kFlagFixedPointScaled))
+      fields.fail(fields.field_path("controller_arithmetic"),
+                  "the controller's coefficient set has no Q31 scaling (export it again with `rths design`)");
+    setup.controller_arithmetic = ControllerArithmetic::q31;
+    setup.controller_description += " (Q31 controller and filter)";
+  } else if (arithmetic != "floating_point") {
+    fields.fail(fields.field_path("controller_arithmetic"), "must be \"floating_point\" or \"q31\", found '" + arithmetic + "'");
+  }
 
   if (fields.raw("rig").is_string()) {
     setup.rig = read_rig_file(relative_to(path, fields.text("rig")));

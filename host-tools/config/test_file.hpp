@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "firmware/coefficients/coefficient_image.hpp"
+#include "firmware/signal/tracking_arithmetic.hpp"
 #include "firmware/substructure/structure_configuration.hpp"
 #include "host-tools/config/rig_file.hpp"
 #include "host-tools/config/thesis_table1.hpp"
@@ -17,6 +18,7 @@ struct TestSetup {
   PartitionedStructure partition;  // 1-DOF view of the structure (reference and parts)
   StructureConfiguration structure;
   CoefficientImage coefficients;
+  ControllerArithmetic controller_arithmetic = ControllerArithmetic::floating_point;
   std::string controller_description;
   Rig rig;
   std::string ground_motion_file;

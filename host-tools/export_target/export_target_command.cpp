@@ -77,7 +77,9 @@ int export_target_command(const std::vector<std::string>& arguments) {
     out << (i % 4 == 0 ? "\n    " : " ") << formatted("%a,", setup.ground_acceleration[i]);
   }
   out << "\n};\n\n";
-  out << "const std::uint32_t kTestTicks = " << setup.ticks << ";\n\n";
+  out << "const std::uint32_t kTestTicks = " << setup.ticks << ";\n";
+  out << "const ControllerArithmetic kControllerArithmetic = ControllerArithmetic::"
+      << (setup.controller_arithmetic == ControllerArithmetic::q31 ? "q31" : "floating_point") << ";\n\n";
 
   const std::vector<std::string> header = summary_header_lines(setup);
   out << "const char* const kSummaryHeaderLines[] = {\n";

@@ -36,6 +36,7 @@ EmulationInputs emulation_inputs(const TestSetup& setup) {
   inputs.emulated_rig = setup.rig.emulated;
   inputs.structure = setup.structure;
   inputs.coefficients = setup.coefficients;
+  inputs.controller_arithmetic = setup.controller_arithmetic;
   inputs.ground_acceleration = setup.ground_acceleration.data();
   inputs.ground_samples = static_cast<std::uint32_t>(setup.ground_acceleration.size());
   inputs.ticks = setup.ticks;

@@ -55,6 +55,7 @@ TEST(BadTestFile, EachBadFieldIsNamed) {
       {"/rig/actuator/denominator", nlohmann::json::array({1.0}), "rig.actuator.denominator"},
       {"/rig/specimen/stiffnes", 1.0, "rig.specimen.stiffnes"},
       {"/durration_s", 5.0, "durration_s"},
+      {"/controller_arithmetic", "q32", "controller_arithmetic"},
   };
   for (const Case& c : cases) {
     nlohmann::json test = base_test();

@@ -9,9 +9,11 @@ set(RTHS_TARGET_BUILD_DIR ${CMAKE_BINARY_DIR}/mps2-an386)
 set(RTHS_TARGET_IMAGE ${RTHS_TARGET_BUILD_DIR}/bsp/mps2-an386/rths-mps2-an386.elf)
 set(RTHS_TARGET_RUN_DIR ${CMAKE_CURRENT_BINARY_DIR}/run)
 set(RTHS_TARGET_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case-5hz.json)  # H-infinity
+set(RTHS_TARGET_Q31_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case-5hz-q31.json)  # the same, Q31
 
 add_test(NAME target_image_build
-         COMMAND ${RTHS_TARGET_SCRIPTS}/build_target_image.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${RTHS_TARGET_TEST_FILE})
+         COMMAND ${RTHS_TARGET_SCRIPTS}/build_target_image.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${RTHS_TARGET_TEST_FILE}
+                 ${RTHS_TARGET_Q31_TEST_FILE})
 set_tests_properties(target_image_build PROPERTIES LABELS target FIXTURES_SETUP rths_target_image TIMEOUT 600)
 
 add_test(NAME target_qemu_run
@@ -82,21 +84,28 @@ add_test(NAME target_float_timer_driven
 set_tests_properties(target_float_within_tolerance target_float_timer_driven PROPERTIES LABELS target
                      FIXTURES_REQUIRED rths_target_run_float)
 
-# The Q31 controller and filter (RTHS_CONTROLLER_IS_Q31, the rest of the tick in double).
+# The Q31 controller and filter (RTHS_CONTROLLER_IS_Q31, the rest of the tick in double), on
+# the same test with controller_arithmetic q31: the host emulation runs the same Q31 code, so
+# image and host must agree bit for bit; against the double run (the test file without q31)
+# the image must stay within the tolerances above.
 add_test(NAME target_q31_qemu_run
          COMMAND ${RTHS_TARGET_SCRIPTS}/run_target_image.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-q31.elf $<TARGET_FILE:rths>
-                 ${RTHS_TARGET_TEST_FILE} ${RTHS_TARGET_RUN_DIR}-q31)
+                 ${RTHS_TARGET_Q31_TEST_FILE} ${RTHS_TARGET_RUN_DIR}-q31)
 set_tests_properties(target_q31_qemu_run PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image
                      FIXTURES_SETUP rths_target_run_q31 TIMEOUT 180)
-add_test(NAME target_q31_within_tolerance
-         COMMAND ${RTHS_TARGET_SCRIPTS}/check_within_tolerance.sh ${RTHS_TARGET_RUN_DIR}-q31 Q31 ${RTHS_TOLERANCES})
+add_test(NAME target_q31_agrees_with_host
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_host_agreement.sh ${RTHS_TARGET_RUN_DIR}-q31)
+add_test(NAME target_q31_within_tolerance_of_double
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_within_tolerance.sh ${RTHS_TARGET_RUN_DIR}-q31 Q31 ${RTHS_TOLERANCES}
+                 ${RTHS_TARGET_RUN_DIR}/host.txt)
+set_tests_properties(target_q31_agrees_with_host target_q31_within_tolerance_of_double PROPERTIES LABELS target
+                     FIXTURES_REQUIRED "rths_target_run_q31;rths_target_run")
 add_test(NAME target_q31_no_heap_and_size
          COMMAND ${RTHS_TARGET_SCRIPTS}/check_image_symbols.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-q31.elf)
 set_tests_properties(target_q31_no_heap_and_size PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image)
 add_test(NAME target_q31_timer_driven
          COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR}-q31 50)
-set_tests_properties(target_q31_within_tolerance target_q31_timer_driven PROPERTIES LABELS target
-                     FIXTURES_REQUIRED rths_target_run_q31)
+set_tests_properties(target_q31_timer_driven PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run_q31)
 
 # The image's portable pieces, on the host: the printf-free decimal formatting that the
 # summary comparison relies on, and the fractional tick period.

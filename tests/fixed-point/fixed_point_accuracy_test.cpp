@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include "firmware/signal/biquad_cascade.hpp"
 #include "firmware/signal/q31_biquad_cascade.hpp"
@@ -68,17 +69,17 @@ struct Comparison {
   double worst_phase_degrees = 0;
 };
 
-// One arithmetic against double for a controller image: step and every frequency.
-template <class Controller>
-Comparison compare_controller(const CoefficientImage& image) {
+using Response = std::function<std::vector<double>(const Inputs&)>;
+
+// One arithmetic against double: the step and every frequency.
+Comparison compare(const Response& reference_response, const Response& test_response) {
   Comparison result;
   const Inputs step = step_inputs();
-  result.worst_snr_db = snr_db(controller_response<DoubleController>(image, step.desired, step.measured),
-                               controller_response<Controller>(image, step.desired, step.measured));
+  result.worst_snr_db = snr_db(reference_response(step), test_response(step));
   for (double hz : kFrequenciesHz) {
     const Inputs sine = sine_inputs(hz);
-    const std::vector<double> reference = controller_response<DoubleController>(image, sine.desired, sine.measured);
-    const std::vector<double> test = controller_response<Controller>(image, sine.desired, sine.measured);
+    const std::vector<double> reference = reference_response(sine);
+    const std::vector<double> test = test_response(sine);
     result.worst_snr_db = std::fmin(result.worst_snr_db, snr_db(reference, test, kSettle));
     const double w = 2 * M_PI * hz / kRate;
     const std::complex<double> ratio = phasor(test, w, kSettle) / phasor(reference, w, kSettle);
@@ -88,23 +89,25 @@ Comparison compare_controller(const CoefficientImage& image) {
   return result;
 }
 
+template <class Controller>
+Response controller_of(const CoefficientImage& image) {
+  return [image](const Inputs& in) { return controller_response<Controller>(image, in.desired, in.measured); };
+}
+
+// The filter is driven by the desired-displacement sequence.
+template <class Filter>
+Response filter_of(const CoefficientImage& image) {
+  return [image](const Inputs& in) { return filter_response<Filter>(image, in.desired); };
+}
+
+template <class Controller>
+Comparison compare_controller(const CoefficientImage& image) {
+  return compare(controller_of<DoubleController>(image), controller_of<Controller>(image));
+}
+
 template <class Filter>
 Comparison compare_filter(const CoefficientImage& image) {
-  Comparison result;
-  const Inputs step = step_inputs();
-  result.worst_snr_db = snr_db(filter_response<FloatingPointBiquadCascade<double>>(image, step.desired),
-                               filter_response<Filter>(image, step.desired));
-  for (double hz : kFrequenciesHz) {
-    const Inputs sine = sine_inputs(hz);
-    const std::vector<double> reference = filter_response<FloatingPointBiquadCascade<double>>(image, sine.desired);
-    const std::vector<double> test = filter_response<Filter>(image, sine.desired);
-    result.worst_snr_db = std::fmin(result.worst_snr_db, snr_db(reference, test, kSettle));
-    const double w = 2 * M_PI * hz / kRate;
-    const std::complex<double> ratio = phasor(test, w, kSettle) / phasor(reference, w, kSettle);
-    result.worst_gain_db = std::fmax(result.worst_gain_db, std::fabs(decibels(std::abs(ratio))));
-    result.worst_phase_degrees = std::fmax(result.worst_phase_degrees, std::fabs(std::arg(ratio) * 180 / M_PI));
-  }
-  return result;
+  return compare(filter_of<FloatingPointBiquadCascade<double>>(image), filter_of<Filter>(image));
 }
 
 void print(const char* what, const std::string& name, const Comparison& c) {

@@ -18,30 +18,25 @@ rths::CoefficientImage h_infinity_image() {
   return rths::make_inner_loop_only_image(1024);
 }
 
+// A slow sine, as the tick sees during a test (the values do not change the work done).
+double desired_at(int k) { return 0.03 * std::sin(0.03 * k); }
+double measured_at(int k) { return 0.029 * std::sin(0.03 * k - 0.1); }
+
 template <class Controller>
 void controller_tick(benchmark::State& state) {
-  const rths::CoefficientImage image = h_infinity_image();
   Controller controller;
-  controller.configure(image);
-  int k = 0;
-  for (auto _ : state) {
-    const double desired = 0.03 * std::sin(0.03 * k), measured = 0.029 * std::sin(0.03 * k - 0.1);
-    benchmark::DoNotOptimize(controller.output(desired, measured));
-    controller.commit(desired, measured);
-    ++k;
+  controller.configure(h_infinity_image());
+  for (int k = 0; state.KeepRunning(); ++k) {
+    benchmark::DoNotOptimize(controller.output(desired_at(k), measured_at(k)));
+    controller.commit(desired_at(k), measured_at(k));
   }
 }
 
 template <class Filter>
 void filter_step(benchmark::State& state) {
-  const rths::CoefficientImage image = h_infinity_image();
   Filter filter;
-  filter.configure(image);
-  int k = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(filter.step(0.03 * std::sin(0.03 * k)));
-    ++k;
-  }
+  filter.configure(h_infinity_image());
+  for (int k = 0; state.KeepRunning(); ++k) benchmark::DoNotOptimize(filter.step(desired_at(k)));
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "host-tools/design/design_command.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -60,6 +61,11 @@ int design_command(const std::vector<std::string>& arguments) {
   print_margins("margins (continuous)", d.continuous_margins);
   print_margins("margins (discrete, ZOH plant)", d.discrete_margins);
   std::printf("second closed-loop mode: %.2f Hz, damping ratio %.3f\n", d.second_mode.frequency_hz, d.second_mode.damping_ratio);
+  const std::int8_t* states = d.image.state_exponent;
+  const int order = d.image.controller_order;
+  std::printf("Q31 scaling: inputs 2^%d 2^%d, output 2^%d, filter 2^%d, states 2^%d..2^%d (docs/target.md)\n",
+              d.image.input_exponent[0], d.image.input_exponent[1], d.image.output_exponent, d.image.filter_exponent,
+              order > 0 ? *std::min_element(states, states + order) : 0, order > 0 ? *std::max_element(states, states + order) : 0);
   std::printf("image: %s (%d states, %d filter sections)\nreport: %s\n", image_path.c_str(), d.image.controller_order,
               d.image.filter_sections, report_path.c_str());
   return 0;

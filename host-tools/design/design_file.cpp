@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "host-tools/design/fixed_point_scaling.hpp"
+
 namespace rths::host {
 namespace {
 
@@ -224,6 +226,20 @@ nlohmann::json design_report(const HInfinityDesign& d) {
                          {"complementary_magnitude_discrete", std::abs(ld / (1.0 + ld))}});
   }
   r["frequency_responses"] = responses;
+  // The Q31 scaling the image carries (docs/target.md, "Fixed-point build"): each exponent and
+  // the worst-case bound it holds, for inputs inside kFixedPointDisplacementRange.
+  const CoefficientImage& image = d.image;
+  const FixedPointBounds bounds = fixed_point_bounds(image);
+  r["fixed_point"] = {
+      {"displacement_range", kFixedPointDisplacementRange},
+      {"input_exponents", {image.input_exponent[0], image.input_exponent[1]}},
+      {"filter_exponent", image.filter_exponent},
+      {"filter_l1_gain", bounds.filter_l1_gain},
+      {"filter_signal_bound", bounds.filter_signal_bound},
+      {"state_exponents", std::vector<int>(image.state_exponent, image.state_exponent + image.controller_order)},
+      {"state_bounds", bounds.state_bounds},
+      {"output_exponent", image.output_exponent},
+      {"output_bound", bounds.output_bound}};
   return r;
 }
 

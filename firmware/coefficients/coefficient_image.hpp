@@ -38,6 +38,9 @@ inline constexpr std::uint32_t kFlagBumpless = 1u << 0;  // may be activated whi
 // make_inner_loop_only_image for its trivial system). The fixed-point build refuses a set
 // without it; every build refuses a set that has it but whose scaling is out of range.
 inline constexpr std::uint32_t kFlagFixedPointScaled = 1u << 1;
+// Flags this firmware understands (a new flag goes here too); a set that asks for anything else
+// was made for a newer firmware and is refused at activation rather than half-honoured.
+inline constexpr std::uint32_t kKnownCoefficientFlags = kFlagBumpless | kFlagFixedPointScaled;
 
 struct BiquadCoefficients {
   // y = b0 x + b1 x1 + b2 x2 - a1 y1 - a2 y2 (a0 normalised to 1)

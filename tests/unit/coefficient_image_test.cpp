@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "firmware/calibration/activation_check.hpp"
 #include "host-tools/design/linear_inverse_compensation.hpp"
 
 namespace {
@@ -84,4 +85,18 @@ TEST(CoefficientImage, RefusesUnstableAndMarginalControllers) {
   image.feedback_filter[0] = {1.0, 0.0, 0.0, 0.0, 1.01};
   rths::seal_coefficient_image(image);
   EXPECT_EQ(rths::check_coefficient_image(image, 1024), rths::Status::unstable_controller);
+}
+
+// Every set the host tool designs carries the Q31 flag and must still activate; a flag this
+// firmware does not know is refused (a set made for a newer firmware is not half-honoured).
+TEST(CoefficientImage, ActivationTakesTheKnownFlagsAndRefusesAnUnknownOne) {
+  rths::CoefficientImage image = rths::host::make_linear_inverse_image(15.0, 1024);
+  ASSERT_NE(image.flags & rths::kFlagFixedPointScaled, 0u);
+  EXPECT_EQ(rths::check_activation(image, 1024), rths::Status::ok);
+  image.flags |= rths::kFlagBumpless;
+  rths::seal_coefficient_image(image);
+  EXPECT_EQ(rths::check_activation(image, 1024), rths::Status::ok);
+  image.flags |= 1u << 7;
+  rths::seal_coefficient_image(image);
+  EXPECT_EQ(rths::check_activation(image, 1024), rths::Status::bad_dimension);
 }

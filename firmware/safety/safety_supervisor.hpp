@@ -20,7 +20,7 @@
 //   running --hold-->                           hold
 //   hold    --start-->                          running   (bumpless: rate-limited transfer)
 //   safe/armed/running/hold --a cause whose action is not "indicate"--> tripped (latched)
-//   tripped --reset, every latched cause no longer present--> safe
+//   tripped --reset, no latched cause and no tripping cause present--> safe
 // A cause whose action is "indicate" only latches a warning; reset clears it once it is gone.
 //
 // Invariants, whatever the inputs (tests/safety checks them with random fault sequences):
@@ -52,6 +52,7 @@ class SafetySupervisor {
       return Status::bad_limit;
     if (!non_negative(limits.safe_ramp_step) || limits.safe_ramp_step > limits.max_command_step ||
         !non_negative(limits.max_velocity) || !non_negative(limits.max_tracking_error) ||
+        !non_negative(limits.max_command_deviation) ||
         !non_negative(limits.max_desired_displacement) || !non_negative(limits.sensor_stuck_travel) ||
         !non_negative(limits.max_displacement_noise) || !non_negative(limits.max_force_noise) ||
         limits.tracking_error_ticks < 1 || limits.adc_rail_margin_counts < 0 ||
@@ -87,6 +88,7 @@ class SafetySupervisor {
     taken_sequence_ = pending_sequence_;  // a command queued before configure is dropped
     last_result_ = CommandResult::none;
     tracking_error_ticks_ = 0;
+    command_deviation_ticks_ = 0;
     previous_desired_ = real(0);
     have_previous_desired_ = false;
     velocity_samples_ = 0;
@@ -209,7 +211,22 @@ class SafetySupervisor {
     } else {
       tracking_error_ticks_ = 0;
     }
-    mark(tracking_error_ticks_ >= limits_.tracking_error_ticks, TripCause::tracking_error);
+    // The same hazard seen through the command: a working actuator follows its command up to
+    // its lag and DC gain, so while running x_c estimates where the actuator really goes. A
+    // feedback controller follows a drifting or frozen LVDT with the command, keeping the
+    // measured error small while the actuator walks away; the command's deviation from the
+    // x_d(k+1) it was computed for shows it. Only while running: in every other state the
+    // controller is not in charge (the measured error against the held command above is what
+    // tells whether the fault is still there).
+    if (running && limits_.max_command_deviation > 0.0 &&
+        magnitude(requested - in.desired_displacement) > real(limits_.max_command_deviation)) {
+      if (command_deviation_ticks_ < limits_.tracking_error_ticks) ++command_deviation_ticks_;
+    } else {
+      command_deviation_ticks_ = 0;
+    }
+    mark(tracking_error_ticks_ >= limits_.tracking_error_ticks ||
+             command_deviation_ticks_ >= limits_.tracking_error_ticks,
+         TripCause::tracking_error);
     previous_desired_ = in.desired_displacement;
     have_previous_desired_ = running && is_finite(in.desired_displacement);
 
@@ -252,6 +269,7 @@ class SafetySupervisor {
         if (state_ == SafetyState::armed || state_ == SafetyState::hold) {
           state_ = SafetyState::running;
           tracking_error_ticks_ = 0;
+          command_deviation_ticks_ = 0;
           result = CommandResult::accepted;
         }
         break;
@@ -263,7 +281,10 @@ class SafetySupervisor {
         break;
       case SafetyCommand::reset:
         if (state_ == SafetyState::boot) break;
-        if ((latched_ & active_) != 0) {
+        // Refused while a latched cause is present, and while a tripping cause is present that
+        // has not latched yet (it would latch in this very tick and trip again: the reset
+        // must not be reported as accepted, nor clear the record of the first cause).
+        if ((latched_ & active_) != 0 || trips(active_) != 0) {
           result = CommandResult::refused_cause_active;
         } else {
           latched_ = 0;
@@ -317,6 +338,7 @@ class SafetySupervisor {
   real last_command_ = 0;
 
   std::uint32_t tracking_error_ticks_ = 0;
+  std::uint32_t command_deviation_ticks_ = 0;
   real previous_desired_ = 0;
   bool have_previous_desired_ = false;
   real displacement_window_[kVelocityWindowTicks]{};

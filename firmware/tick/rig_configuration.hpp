@@ -24,6 +24,8 @@ struct CommandLimits {
   double max_velocity = 0.0;      // |v_m| from the LVDT over kVelocityWindowTicks; 0 = off
   double max_tracking_error = 0.0;        // |x_m(k) - x_d(k)|; 0 = off
   std::uint32_t tracking_error_ticks = 1; // ... for this many consecutive running ticks
+  double max_command_deviation = 0.0;     // |x_c(k) - x_d(k+1)| while running, for as many
+                                          // ticks (the same cause); 0 = off
   double max_desired_displacement = 0.0;  // |x_d| growth bound of the substructure; 0 = off
                                           // (non-finite values are always caught)
   std::uint32_t sensor_stuck_ticks = 0;   // identical ADC counts for this many ticks ...; 0 = off

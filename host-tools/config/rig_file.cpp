@@ -37,7 +37,7 @@ ChannelCalibration calibration(const JsonFields& fields, const std::string& key)
 void parse_limits(const JsonFields& limits, CommandLimits& out) {
   limits.only({"max_command", "max_command_step", "max_displacement", "max_force", "actuator_half_stroke",
                "actuator_force_capacity", "safe_position", "safe_ramp_step", "max_velocity", "max_tracking_error",
-               "tracking_error_ticks", "max_desired_displacement", "sensor_stuck_ticks", "sensor_stuck_travel",
+               "tracking_error_ticks", "max_command_deviation", "max_desired_displacement", "sensor_stuck_ticks", "sensor_stuck_travel",
                "max_displacement_noise", "max_force_noise", "adc_rail_margin_counts", "max_missed_ticks",
                "start_on_configure", "actions"});
   CommandLimits parsed{};
@@ -68,6 +68,7 @@ void parse_limits(const JsonFields& limits, CommandLimits& out) {
   parsed.max_velocity = optional_non_negative("max_velocity");
   parsed.max_tracking_error = optional_non_negative("max_tracking_error");
   parsed.tracking_error_ticks = static_cast<std::uint32_t>(optional_count("tracking_error_ticks", 1, 1));
+  parsed.max_command_deviation = optional_non_negative("max_command_deviation");
   parsed.max_desired_displacement = optional_non_negative("max_desired_displacement");
   parsed.sensor_stuck_ticks = static_cast<std::uint32_t>(optional_count("sensor_stuck_ticks", 0, 0));
   parsed.sensor_stuck_travel = optional_non_negative("sensor_stuck_travel");

@@ -1,5 +1,6 @@
 // Fault injection on the full tick driving the emulated thesis rig (w = 5 Hz, El Centro x 0.1,
-// linear inverse compensation, the limits of examples/rigs/thesis-rig.json): for every input
+// the limits of examples/rigs/thesis-rig.json), once with each controller of kThesisTestFiles
+// (the lab's H-infinity design and the linear inverse compensation): for every input
 // and every limit, the trip is detected within the stated ticks, the reaction is reached
 // within the stated ticks, the command never steps by more than the rate limit, the latch
 // holds, reset is refused while the cause persists and accepted once it has cleared.
@@ -8,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
+#include <tuple>
 
 #include "tests/safety/fault_scenarios.hpp"
 #include "tests/safety/scenario_verdict.hpp"
@@ -16,27 +19,32 @@
 namespace rths::safety_test {
 namespace {
 
-const HostSetup& shared_setup() {
-  static const std::unique_ptr<HostSetup> setup = thesis_setup();
-  return *setup;
+// One setup per test file, read once.
+const HostSetup& shared_setup(int file) {
+  static std::unique_ptr<HostSetup> setups[kThesisTestFileCount];
+  if (!setups[file]) setups[file] = thesis_setup(kThesisTestFiles[file]);
+  return *setups[file];
 }
 
-class EveryFault : public ::testing::TestWithParam<int> {};
+std::string controller_name(const ::testing::TestParamInfo<int>& info) { return kThesisControllerNames[info.param]; }
+
+// (test file, scenario)
+class EveryFault : public ::testing::TestWithParam<std::tuple<int, int>> {};
 
 TEST_P(EveryFault, IsDetectedReactedToAndLatched) {
-  const FaultScenario& scenario = kFaultScenarios[GetParam()];
-  HostSetup setup = shared_setup();  // own copy: the scenario may touch the ground motion
+  const FaultScenario& scenario = kFaultScenarios[std::get<1>(GetParam())];
+  HostSetup setup = shared_setup(std::get<0>(GetParam()));  // own copy: the scenario may touch the ground motion
   setup.scenario.ground_acceleration = setup.ground.data();
-  const CommandLimits& limits = setup.scenario.rig.limits;
+  const rths::CommandLimits& limits = setup.scenario.rig.limits;
   Bench bench(setup.scenario.rig);
   const ScenarioResult r =
       run_fault_scenario(setup.scenario, scenario, *bench.tick, bench.emulated_rig, bench.board);
   ASSERT_EQ(r.status, Status::ok);
   ASSERT_TRUE(r.detected) << scenario.name << ": not detected";
   const LimitAction action = limits.action[static_cast<int>(scenario.expected)];
-  std::printf("[safety] %-32s cause %-26s latency %3u ticks (bound %3u), reaction %-14s safe state after %3u ticks "
+  std::printf("[safety] %-13s %-32s cause %-26s latency %3u ticks (bound %3u), reaction %-14s safe state after %3u ticks "
               "(bound %3u), largest step %.4g, peak |x| %.4f, peak |f| %.1f\n",
-              scenario.name, cause_name(scenario.expected), r.latency, scenario.detect_within,
+              kThesisControllerNames[std::get<0>(GetParam())], scenario.name, cause_name(scenario.expected), r.latency, scenario.detect_within,
               action_name(r.reaction), r.safe_state_after, r.safe_state_bound, r.invariants.largest_step,
               r.peak_true_displacement, r.peak_true_force);
   EXPECT_TRUE(r.expected_latched) << scenario.name << ": first cause " << cause_name(r.first_cause);
@@ -90,18 +98,22 @@ TEST_P(EveryFault, IsDetectedReactedToAndLatched) {
   EXPECT_EQ(scenario_verdict(scenario, r, limits, 2.0, 2200.0), 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Safety, EveryFault, ::testing::Range(0, kFaultScenarioCount),
-                         [](const ::testing::TestParamInfo<int>& info) {
-                           std::string name = kFaultScenarios[info.param].name;
+INSTANTIATE_TEST_SUITE_P(Safety, EveryFault,
+                         ::testing::Combine(::testing::Range(0, kThesisTestFileCount),
+                                            ::testing::Range(0, kFaultScenarioCount)),
+                         [](const ::testing::TestParamInfo<std::tuple<int, int>>& info) {
+                           std::string name = kFaultScenarios[std::get<1>(info.param)].name;
                            for (char& c : name)
                              if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'))) c = '_';
-                           return name;
+                           return std::string(kThesisControllerNames[std::get<0>(info.param)]) + "_" + name;
                          });
 
 // The limits must not get in the way of a good test: the thesis's worst case (the whole record,
 // plus free vibration) runs to the end with no trip and no warning.
-TEST(NominalTest, RunsWithoutTripOrWarning) {
-  HostSetup setup = shared_setup();
+class NominalTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(NominalTest, RunsWithoutTripOrWarning) {
+  HostSetup setup = shared_setup(GetParam());
   setup.scenario.ground_acceleration = setup.ground.data();
   Bench bench(setup.scenario.rig);
   ControlTick<FaultBoard>& tick = *bench.tick;
@@ -119,9 +131,11 @@ TEST(NominalTest, RunsWithoutTripOrWarning) {
   EXPECT_EQ(tick.safety().state(), SafetyState::running) << cause_name(tick.safety().cause());
   EXPECT_EQ(tick.safety().latched_causes(), 0u);
   EXPECT_EQ(invariants.violations, 0u);
-  std::printf("[safety] nominal run: %u ticks, peak command %.4f in, largest step %.5f in\n", ticks,
-              invariants.largest_command, invariants.largest_step);
+  std::printf("[safety] %s nominal run: %u ticks, peak command %.4f in, largest step %.5f in\n",
+              kThesisControllerNames[GetParam()], ticks, invariants.largest_command, invariants.largest_step);
 }
+
+INSTANTIATE_TEST_SUITE_P(Safety, NominalTest, ::testing::Range(0, kThesisTestFileCount), controller_name);
 
 // The tick at which the nominal run's command magnitude peaks, within the first `ticks`.
 std::uint32_t tick_of_peak_command(const HostSetup& setup, std::uint32_t ticks) {
@@ -145,17 +159,18 @@ std::uint32_t tick_of_peak_command(const HostSetup& setup, std::uint32_t ticks) 
 }
 
 // Every configurable reaction, on one cause (the stroke soft limit, injected as an LVDT offset).
-class EveryReaction : public ::testing::TestWithParam<LimitAction> {};
+class EveryReaction : public ::testing::TestWithParam<std::tuple<int, LimitAction>> {};
 
 TEST_P(EveryReaction, DoesWhatItSays) {
-  const LimitAction action = GetParam();
-  HostSetup setup = shared_setup();
+  const LimitAction action = std::get<1>(GetParam());
+  HostSetup setup = shared_setup(std::get<0>(GetParam()));
   setup.scenario.ground_acceleration = setup.ground.data();
-  CommandLimits& limits = setup.scenario.rig.limits;
+  rths::CommandLimits& limits = setup.scenario.rig.limits;
   limits.action[static_cast<int>(TripCause::stroke_limit)] = action;
   // The offset also trips the tracking error after its 32 ticks; switch that off here so that
   // the reaction seen is the stroke limit's alone.
   limits.max_tracking_error = 0;
+  limits.max_command_deviation = 0;  // the same cause, seen through the command
   // The reading jumps by 1.9 in: the velocity and noise checks would trip on the jump itself.
   limits.max_velocity = 0;
   limits.max_displacement_noise = 0;
@@ -166,8 +181,8 @@ TEST_P(EveryReaction, DoesWhatItSays) {
   timing.warmup_ticks = tick_of_peak_command(setup, 10 * kTickRateHz);
   const ScenarioResult r =
       run_fault_scenario(setup.scenario, scenario, *bench.tick, bench.emulated_rig, bench.board, timing);
-  std::printf("[safety] reaction %-14s injected at tick %u: safe state after %u ticks (bound %u)\n",
-              action_name(action), timing.warmup_ticks, r.safe_state_after, r.safe_state_bound);
+  std::printf("[safety] %s reaction %-14s injected at tick %u: safe state after %u ticks (bound %u)\n",
+              kThesisControllerNames[std::get<0>(GetParam())], action_name(action), timing.warmup_ticks, r.safe_state_after, r.safe_state_bound);
   ASSERT_EQ(r.status, Status::ok);
   ASSERT_TRUE(r.detected);
   EXPECT_EQ(r.latency, 0u);
@@ -175,8 +190,21 @@ TEST_P(EveryReaction, DoesWhatItSays) {
   if (action == LimitAction::indicate) {
     EXPECT_EQ(r.state_at_detection, SafetyState::running);
     EXPECT_EQ(r.reset_while_active, CommandResult::refused_cause_active);
-    EXPECT_EQ(r.reset_after_clear, CommandResult::accepted);
-    EXPECT_EQ(r.state_after_reset, SafetyState::running);
+    if (has_displacement_feedback(setup.scenario.coefficients)) {
+      // Only a warning, and the controller closes its loop on the false reading: the actuator
+      // really moves by the 1.9 in offset. The force soft limit must then stop it (ramp to
+      // safe) before the actuator's capacity.
+      std::printf("[safety] reaction indicate with displacement feedback: force limit latched %d, peak true |f| %.0f lb\n",
+                  int((r.latched_at_reset & cause_bit(TripCause::force_limit)) != 0), r.peak_true_force);
+      EXPECT_EQ(r.first_cause, TripCause::none);  // not tripped at detection: only the warning
+      EXPECT_NE(r.latched_at_reset & cause_bit(TripCause::force_limit), 0u);
+      EXPECT_NE(r.state_after_reset, SafetyState::running);
+      EXPECT_LT(r.peak_true_force, 2200.0);
+      EXPECT_LT(r.peak_true_displacement, 2.0);
+    } else {
+      EXPECT_EQ(r.reset_after_clear, CommandResult::accepted);
+      EXPECT_EQ(r.state_after_reset, SafetyState::running);
+    }
     return;
   }
   EXPECT_EQ(r.state_at_detection, SafetyState::tripped);
@@ -202,22 +230,28 @@ TEST_P(EveryReaction, DoesWhatItSays) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Safety, EveryReaction,
-                         ::testing::Values(LimitAction::indicate, LimitAction::hold, LimitAction::ramp_to_safe,
-                                           LimitAction::interlock, LimitAction::hydraulics_off),
-                         [](const ::testing::TestParamInfo<LimitAction>& info) {
-                           return std::string(action_name(info.param));
+                         ::testing::Combine(::testing::Range(0, kThesisTestFileCount),
+                                            ::testing::Values(LimitAction::indicate, LimitAction::hold,
+                                                              LimitAction::ramp_to_safe, LimitAction::interlock,
+                                                              LimitAction::hydraulics_off)),
+                         [](const ::testing::TestParamInfo<std::tuple<int, LimitAction>>& info) {
+                           return std::string(kThesisControllerNames[std::get<0>(info.param)]) + "_" +
+                                  action_name(std::get<1>(info.param));
                          });
 
 // The command limits themselves ("indicate" by default: the command is clamped and rate
 // limited, a warning latches, the test goes on).
-TEST(CommandLimits, MagnitudeIsClampedAndIndicated) {
-  HostSetup setup = shared_setup();
+class CommandLimits : public ::testing::TestWithParam<int> {};
+
+TEST_P(CommandLimits, MagnitudeIsClampedAndIndicated) {
+  HostSetup setup = shared_setup(GetParam());
   setup.scenario.ground_acceleration = setup.ground.data();
   // The nominal run's command peaks at about 0.035 in (rths run). An RTHS whose actuator cannot
   // follow drives its numerical part away (the substructure is soft) and then trips on
   // tracking error and divergence; here only the clamp and its warning are looked at.
   setup.scenario.rig.limits.max_command = 0.017;
   setup.scenario.rig.limits.max_tracking_error = 0;
+  setup.scenario.rig.limits.max_command_deviation = 0;
   setup.scenario.rig.limits.max_desired_displacement = 0;
   Bench bench(setup.scenario.rig);
   ControlTick<FaultBoard>& tick = *bench.tick;
@@ -239,13 +273,19 @@ TEST(CommandLimits, MagnitudeIsClampedAndIndicated) {
   EXPECT_TRUE(tick.safety().latched(TripCause::command_magnitude));
 }
 
-TEST(CommandLimits, RateIsLimitedAndIndicated) {
-  HostSetup setup = shared_setup();
+TEST_P(CommandLimits, RateIsLimitedAndIndicated) {
+  HostSetup setup = shared_setup(GetParam());
   setup.scenario.ground_acceleration = setup.ground.data();
-  const double step = 0.0004;  // in per tick = 0.41 in/s, below the test's peak rate (~1 in/s)
+  // 0.0004 in per tick = 0.41 in/s, below the test's peak rate (~1 in/s). A feedback
+  // controller's command also carries the LVDT noise it amplifies (H-infinity: per-tick steps
+  // of 0.001 in RMS, up to 0.0043 in in the nominal run); a limit that far below clips the
+  // noise and destabilises the loop (the force limit trips), so for it the limit sits at 70% of
+  // its largest nominal step: still reached, not destabilising.
+  const double step = has_displacement_feedback(setup.scenario.coefficients) ? 0.003 : 0.0004;
   setup.scenario.rig.limits.max_command_step = step;
   setup.scenario.rig.limits.safe_ramp_step = 0;
   setup.scenario.rig.limits.max_tracking_error = 0;  // as above: only the limiter is looked at
+  setup.scenario.rig.limits.max_command_deviation = 0;
   setup.scenario.rig.limits.max_desired_displacement = 0;
   Bench bench(setup.scenario.rig);
   ControlTick<FaultBoard>& tick = *bench.tick;
@@ -267,13 +307,17 @@ TEST(CommandLimits, RateIsLimitedAndIndicated) {
 
 // running -> hold -> running on the full tick: no step beyond the rate limit, and the
 // transfer really needed the limiter (the controller's command had moved away meanwhile).
-TEST(BumplessTransfer, HoldThenResumeOnTheRig) {
-  HostSetup setup = shared_setup();
+class BumplessTransfer : public ::testing::TestWithParam<int> {};
+
+TEST_P(BumplessTransfer, HoldThenResumeOnTheRig) {
+  HostSetup setup = shared_setup(GetParam());
   setup.scenario.ground_acceleration = setup.ground.data();
   setup.scenario.rig.limits.max_tracking_error = 0;  // the hold itself makes a tracking error
+  setup.scenario.rig.limits.max_command_deviation = 0;  // and the resumed request a deviation
   // A tight rate limit (2 in/s), so that the controller's command after 0.3 s of hold is
   // certainly more than one step away from the held command.
-  const double rate = 0.002;
+  // (H-infinity: 0.004 in/tick, for the reason given in RateIsLimitedAndIndicated.)
+  const double rate = has_displacement_feedback(setup.scenario.coefficients) ? 0.004 : 0.002;
   setup.scenario.rig.limits.max_command_step = rate;
   setup.scenario.rig.limits.safe_ramp_step = 0;
   Bench bench(setup.scenario.rig);
@@ -302,9 +346,12 @@ TEST(BumplessTransfer, HoldThenResumeOnTheRig) {
   EXPECT_EQ(invariants.violations, 0u);
   EXPECT_LE(invariants.largest_step, rate * (1 + 1e-12));
   EXPECT_GT(std::abs(desired_at_resume - held), 2 * rate);  // a plain switch would have stepped
-  std::printf("[safety] hold -> running: held %.5f, desired at resume %.5f, largest step %.5f (limit %.3f)\n", held,
-              desired_at_resume, invariants.largest_step, rate);
+  std::printf("[safety] %s hold -> running: held %.5f, desired at resume %.5f, largest step %.5f (limit %.3f)\n",
+              kThesisControllerNames[GetParam()], held, desired_at_resume, invariants.largest_step, rate);
 }
+
+INSTANTIATE_TEST_SUITE_P(Safety, CommandLimits, ::testing::Range(0, kThesisTestFileCount), controller_name);
+INSTANTIATE_TEST_SUITE_P(Safety, BumplessTransfer, ::testing::Range(0, kThesisTestFileCount), controller_name);
 
 }  // namespace
 }  // namespace rths::safety_test
@@ -314,12 +361,12 @@ namespace {
 
 // The portable verdict flags each broken promise (so that a target run judged by it can fail).
 TEST(ScenarioVerdict, FlagsEachBrokenRule) {
-  HostSetup setup = shared_setup();
+  HostSetup setup = shared_setup(0);
   setup.scenario.ground_acceleration = setup.ground.data();
   Bench bench(setup.scenario.rig);
   const FaultScenario& scenario = kFaultScenarios[0];
   const ScenarioResult good = run_fault_scenario(setup.scenario, scenario, *bench.tick, bench.emulated_rig, bench.board);
-  const CommandLimits& limits = setup.scenario.rig.limits;
+  const rths::CommandLimits& limits = setup.scenario.rig.limits;
   ASSERT_EQ(scenario_verdict(scenario, good, limits, 2.0, 2200.0), 0u);
   ScenarioResult bad = good;
   bad.latency = scenario.detect_within + 1;

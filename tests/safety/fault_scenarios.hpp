@@ -174,8 +174,10 @@ inline bool condition_holds(const FaultScenario& scenario, const FaultBoard& boa
                             bool fault_active) {
   switch (scenario.injection) {
     case Injection::displacement_slow_drift:
-      return fault_active && absolute(double(board.last_record.measured_displacement) -
-                                      double(board.previous_record.desired_displacement)) > limits.max_tracking_error;
+      // The LVDT reads wrong by more than the tracking limit. Judged from the injected offset,
+      // not from the measured tracking error: a feedback controller follows the drift, so the
+      // measured error stays small while the actuator walks away by the offset.
+      return fault_active && absolute(board.displacement_fault.offset) > limits.max_tracking_error;
     default:
       return fault_active;
   }
@@ -331,10 +333,11 @@ inline constexpr FaultScenario kFaultScenarios[] = {
     {"tracking error", Injection::displacement_slow_drift, TripCause::tracking_error, 32 + 8, true},
     {"LVDT at the ADC rail", Injection::displacement_rail, TripCause::displacement_sensor_range, 0, true},
     {"load cell at the ADC rail", Injection::force_rail, TripCause::force_sensor_range, 0, true},
-    // 256 unchanged ticks, counted once the command has travelled 0.05 in meanwhile: the
-    // bound allows 64 ticks more for that at this test's motion.
-    {"LVDT stuck", Injection::displacement_frozen, TripCause::displacement_sensor_stuck, 256 + 64, true},
-    {"load cell stuck", Injection::force_frozen, TripCause::force_sensor_stuck, 256 + 64, true},
+    // 16 unchanged ticks (a converter with the rig's noise of 6.6 and 12 counts RMS repeats a
+    // code that long with a probability below 1e-19), counted once the command has travelled
+    // 0.002 in meanwhile: the bound allows 16 ticks more for that at this test's motion.
+    {"LVDT stuck", Injection::displacement_frozen, TripCause::displacement_sensor_stuck, 16 + 16, true},
+    {"load cell stuck", Injection::force_frozen, TripCause::force_sensor_stuck, 16 + 16, true},
     {"LVDT noise", Injection::displacement_noise, TripCause::displacement_sensor_noise, 64, true},
     {"load cell noise", Injection::force_noise, TripCause::force_sensor_noise, 64, true},
     {"substructure divergence", Injection::ground_motion_spike, TripCause::divergence, 0, false},

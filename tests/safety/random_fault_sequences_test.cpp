@@ -42,8 +42,11 @@ TEST(RandomFaultSequences, SupervisorAloneKeepsTheInvariants) {
   EXPECT_GT(running, 10000u);
 }
 
-TEST(RandomFaultSequences, FullTickOnTheRigKeepsTheInvariants) {
-  auto setup = thesis_setup();
+// Once with each controller of kThesisTestFiles.
+class RandomFaultSequencesOnTheRig : public ::testing::TestWithParam<int> {};
+
+TEST_P(RandomFaultSequencesOnTheRig, FullTickKeepsTheInvariants) {
+  auto setup = thesis_setup(kThesisTestFiles[GetParam()]);
   // Ten times the record's scale, so that short cases from the record's start still move.
   for (double& a : setup->ground) a *= 10.0;
   Bench bench(setup->scenario.rig);
@@ -68,15 +71,20 @@ TEST(RandomFaultSequences, FullTickOnTheRigKeepsTheInvariants) {
     refused += r.resets_refused;
     running += r.ticks_running;
   }
-  std::printf("[safety] full tick: 2000 cases, %llu ticks, %llu trips, %llu resets accepted, %llu refused, "
+  std::printf("[safety] %s full tick: 2000 cases, %llu ticks, %llu trips, %llu resets accepted, %llu refused, "
               "%llu ticks running\n",
-              (unsigned long long)ticks, (unsigned long long)trips, (unsigned long long)accepted,
-              (unsigned long long)refused, (unsigned long long)running);
+              kThesisControllerNames[GetParam()], (unsigned long long)ticks, (unsigned long long)trips,
+              (unsigned long long)accepted, (unsigned long long)refused, (unsigned long long)running);
   EXPECT_GT(trips, 2000u);
   EXPECT_GT(accepted, 200u);
   EXPECT_GT(refused, 200u);
   EXPECT_GT(running, 10000u);
 }
+
+INSTANTIATE_TEST_SUITE_P(Safety, RandomFaultSequencesOnTheRig, ::testing::Range(0, kThesisTestFileCount),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return std::string(kThesisControllerNames[info.param]);
+                         });
 
 }  // namespace
 }  // namespace rths::safety_test

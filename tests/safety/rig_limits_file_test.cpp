@@ -27,11 +27,14 @@ std::string error_of(const nlohmann::json& json) {
 TEST(RigLimitsFile, ThesisRigLimitsArrive) {
   const CommandLimits limits = parse(thesis_rig_json()).firmware.limits;
   EXPECT_DOUBLE_EQ(limits.max_command, 1.8);
-  EXPECT_DOUBLE_EQ(limits.max_force, 1800);
+  EXPECT_DOUBLE_EQ(limits.max_force, 1500);
+  EXPECT_DOUBLE_EQ(limits.max_command_step, 0.006);
+  EXPECT_DOUBLE_EQ(limits.max_command_deviation, 0.1);
   EXPECT_DOUBLE_EQ(limits.safe_ramp_step, 0.002);
   EXPECT_DOUBLE_EQ(limits.max_velocity, 20.0);
   EXPECT_EQ(limits.tracking_error_ticks, 32u);
-  EXPECT_EQ(limits.sensor_stuck_ticks, 256u);
+  EXPECT_EQ(limits.sensor_stuck_ticks, 16u);
+  EXPECT_DOUBLE_EQ(limits.sensor_stuck_travel, 0.002);
   EXPECT_EQ(limits.adc_rail_margin_counts, 16);
   EXPECT_TRUE(limits.start_on_configure);
   EXPECT_EQ(limits.action[int(TripCause::emergency_stop)], LimitAction::hydraulics_off);
@@ -45,6 +48,7 @@ TEST(RigLimitsFile, OptionalFieldsDefaultToOff) {
   const CommandLimits limits = parse(json).firmware.limits;
   EXPECT_EQ(limits.max_velocity, 0.0);
   EXPECT_EQ(limits.max_tracking_error, 0.0);
+  EXPECT_EQ(limits.max_command_deviation, 0.0);
   EXPECT_EQ(limits.sensor_stuck_ticks, 0u);
   EXPECT_EQ(limits.action[int(TripCause::stroke_limit)], CommandLimits{}.action[int(TripCause::stroke_limit)]);
 }

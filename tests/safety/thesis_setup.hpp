@@ -19,7 +19,15 @@ struct HostSetup {
   ScenarioSetup scenario{};
 };
 
-inline std::unique_ptr<HostSetup> thesis_setup(const std::string& test_file = "examples/tests/thesis-linear-inverse-5hz.json") {
+// The thesis's worst case with the two controllers the safety suite runs everything on: the
+// lab's H-infinity design (the default: what the lab runs, and the thesis's worst case) and
+// the linear inverse compensation (feed-forward only: x_c does not depend on x_m).
+inline constexpr const char* kThesisTestFiles[] = {"examples/tests/thesis-worst-case-5hz.json",
+                                                   "examples/tests/thesis-linear-inverse-5hz.json"};
+inline constexpr const char* kThesisControllerNames[] = {"HInfinity", "LinearInverse"};
+inline constexpr int kThesisTestFileCount = int(sizeof(kThesisTestFiles) / sizeof(kThesisTestFiles[0]));
+
+inline std::unique_ptr<HostSetup> thesis_setup(const std::string& test_file = kThesisTestFiles[0]) {
   auto setup = std::make_unique<HostSetup>();
   setup->test = host::read_test_file(source_path(test_file));
   setup->ground = setup->test.ground_acceleration;
@@ -30,6 +38,15 @@ inline std::unique_ptr<HostSetup> thesis_setup(const std::string& test_file = "e
   setup->scenario.ground_acceleration = setup->ground.data();
   setup->scenario.ground_samples = static_cast<std::uint32_t>(setup->ground.size());
   return setup;
+}
+
+// Whether the controller's command depends on the measured displacement (a feedback
+// controller follows a wrong LVDT reading with the actuator).
+inline bool has_displacement_feedback(const CoefficientImage& image) {
+  if (image.d[1] != 0.0) return true;
+  for (int i = 0; i < image.controller_order; ++i)
+    if (image.b[i][1] != 0.0) return true;
+  return false;
 }
 
 // The tick and its board. The tick holds a 512 KiB ground-motion buffer: on the heap here.

@@ -104,6 +104,7 @@ TEST(UnstableRths, IsStoppedByTheForceLimitAlone) {
   const auto setup = thesis_setup();
   RigConfiguration rig = setup->scenario.rig;
   rig.limits.max_tracking_error = 0;
+  rig.limits.max_command_deviation = 0;
   rig.limits.max_desired_displacement = 0;
   rig.limits.max_velocity = 0;
   const UnstableRun run = run_inner_loop_only(rig, *setup, 20 * kTickRateHz);

@@ -7,9 +7,12 @@
 // the scaled value:
 //  - range: the counts sit at (or within a margin of) the converter's end codes: the sensor
 //    is beyond its range or its wire is broken, and the value means nothing;
-//  - stuck: the counts have not changed for N ticks while the rig was commanded to move (a
-//    frozen converter or a disconnected sensor reads a constant; a rig at rest also reads a
-//    constant when its noise is below one count, which is why motion is required);
+//  - stuck: the counts have not changed for N ticks while the command moved away by at least
+//    a set distance from where it was when they last changed (a frozen converter or a
+//    disconnected sensor reads a constant; a rig at rest also reads a constant when its noise
+//    is below one count, which is why motion is required). The distance is the command's net
+//    excursion, not its path length: a feedback controller's command chatters around a
+//    quantised, noise-free reading, and that chatter moves no actuator.
 //  - noise: an estimate of the white-noise RMS from the second difference of the value,
 //    e(k) = v(k) - 2 v(k-1) + v(k-2). For white noise of RMS s, E[e^2] = 6 s^2, while a test
 //    signal contributes (w T)^2 times its amplitude, negligible in band (5 Hz: 1e-3). The mean
@@ -40,11 +43,11 @@ class SensorMonitor {
   void reset() {
     samples_seen_ = 0;
     unchanged_ticks_ = 0;
-    travel_while_unchanged_ = real(0);
+    excursion_while_unchanged_ = real(0);
+    motion_when_changed_ = real(0);
     previous_counts_ = 0;
     previous_value_ = real(0);
     older_value_ = real(0);
-    previous_motion_ = real(0);
     mean_square_difference_ = real(0);
   }
 
@@ -57,13 +60,16 @@ class SensorMonitor {
 
     if (samples_seen_ > 0 && counts == previous_counts_) {
       ++unchanged_ticks_;
-      const real step = motion - previous_motion_;
-      travel_while_unchanged_ += step < 0 ? -step : step;
+      const real away = motion - motion_when_changed_;
+      const real distance = away < 0 ? -away : away;
+      if (distance > excursion_while_unchanged_) excursion_while_unchanged_ = distance;
     } else {
       unchanged_ticks_ = 0;
-      travel_while_unchanged_ = real(0);
+      excursion_while_unchanged_ = real(0);
+      motion_when_changed_ = motion;
     }
-    findings.stuck = stuck_ticks_ > 0 && unchanged_ticks_ >= stuck_ticks_ && travel_while_unchanged_ >= stuck_travel_;
+    findings.stuck =
+        stuck_ticks_ > 0 && unchanged_ticks_ >= stuck_ticks_ && excursion_while_unchanged_ >= stuck_travel_;
 
     if (samples_seen_ >= 2) {
       const real difference = value - real(2) * previous_value_ + older_value_;
@@ -77,7 +83,6 @@ class SensorMonitor {
     older_value_ = previous_value_;
     previous_value_ = value;
     previous_counts_ = counts;
-    previous_motion_ = motion;
     if (samples_seen_ < 2) ++samples_seen_;
     return findings;
   }
@@ -94,11 +99,11 @@ class SensorMonitor {
 
   std::uint32_t samples_seen_ = 0;
   std::uint32_t unchanged_ticks_ = 0;
-  real travel_while_unchanged_ = 0;
+  real excursion_while_unchanged_ = 0;  // largest |motion - motion_when_changed_| since then
+  real motion_when_changed_ = 0;        // the motion signal on the tick the counts last changed
   std::int32_t previous_counts_ = 0;
   real previous_value_ = 0;
   real older_value_ = 0;
-  real previous_motion_ = 0;
   real mean_square_difference_ = 0;
 };
 

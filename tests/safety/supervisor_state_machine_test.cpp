@@ -312,5 +312,66 @@ TEST(SafetyStateMachine, ChecksRefuseBadLimits) {
   EXPECT_EQ(SafetySupervisor::check(bad), Status::bad_limit);
 }
 
+// Stuck: the command's net excursion counts, not its path length. A feedback controller's
+// command chatters around a noise-free, quantised reading; that moves no actuator.
+TEST(SensorMonitor, StuckNeedsTheCommandToMoveAwayNotToChatter) {
+  SensorMonitor chatter;
+  chatter.configure(16, 16, real(0.002), real(0));
+  bool stuck = false;
+  for (int k = 0; k < 200; ++k)  // +-0.0015 in every tick: path 0.6 in, excursion 0.0015 in
+    stuck = stuck || chatter.update(1000, real(0.015), real((k % 2) ? 0.0015 : 0.0)).stuck;
+  EXPECT_FALSE(stuck);
+  SensorMonitor moving;
+  moving.configure(16, 16, real(0.002), real(0));
+  int first = -1;
+  for (int k = 0; k < 200 && first < 0; ++k)  // 0.0001 in per tick away: 0.002 in after 20 ticks
+    if (moving.update(1000, real(0.015), real(0.0001 * k)).stuck) first = k;
+  EXPECT_EQ(first, 20);  // excursion 0.002 reached at k = 20, unchanged for 20 >= 16 ticks
+}
+
+// Tracking error seen through the command: |x_c,req - x_d(k+1)| over the limit for the set
+// ticks trips while running, and only while running.
+TEST(SafetyStateMachine, CommandDeviationTripsTrackingErrorWhileRunning) {
+  CommandLimits limits = test_limits();
+  limits.max_command_deviation = 0.1;
+  limits.tracking_error_ticks = 8;
+  SafetySupervisor s;
+  s.configure(limits);
+  tick(s, quiet_inputs(), SafetyCommand::arm);
+  tick(s, quiet_inputs(), SafetyCommand::start);
+  ASSERT_EQ(s.state(), SafetyState::running);
+  SafetyInputs in = quiet_inputs(0.0);
+  in.desired_displacement = real(0.15);  // the controller asks for 0 where the substructure wants 0.15
+  for (int k = 0; k < 7; ++k) tick(s, in);
+  EXPECT_EQ(s.state(), SafetyState::running);
+  tick(s, in);
+  EXPECT_EQ(s.state(), SafetyState::tripped);
+  EXPECT_EQ(s.cause(), TripCause::tracking_error);
+  // Tripped, the deviation no longer counts (the controller is not in charge); with the
+  // measured displacement at the held command the cause is gone and a reset is accepted.
+  tick(s, in, SafetyCommand::reset);
+  EXPECT_EQ(s.last_command_result(), CommandResult::accepted);
+  EXPECT_EQ(s.state(), SafetyState::safe);
+}
+
+// A reset is refused while a tripping cause is present that has not latched yet.
+TEST(SafetyStateMachine, ResetRefusedWhileAnUnlatchedTrippingCauseAppears) {
+  SafetySupervisor s;
+  s.configure(test_limits());
+  SafetyInputs in = quiet_inputs();
+  in.interlocks.sc6000_limit = true;
+  tick(s, in);
+  ASSERT_EQ(s.state(), SafetyState::tripped);
+  in.interlocks.sc6000_limit = false;
+  in.interlocks.tick_overrun = true;  // a new cause on the very tick of the reset
+  tick(s, in, SafetyCommand::reset);
+  EXPECT_EQ(s.last_command_result(), CommandResult::refused_cause_active);
+  EXPECT_EQ(s.state(), SafetyState::tripped);
+  EXPECT_EQ(s.cause(), TripCause::sc6000_limit);  // the first cause is kept
+  in.interlocks.tick_overrun = false;
+  tick(s, in, SafetyCommand::reset);
+  EXPECT_EQ(s.last_command_result(), CommandResult::accepted);
+}
+
 }  // namespace
 }  // namespace rths

@@ -5,15 +5,16 @@
 set(RTHS_SAFETY_IMAGE ${CMAKE_BINARY_DIR}/mps2-an386/bsp/mps2-an386/safety-scenarios/rths-safety-scenarios.elf)
 set(RTHS_SAFETY_RUN_DIR ${CMAKE_CURRENT_BINARY_DIR}/run)
 
-# The same test file as the image's default (bsp/mps2-an386/CMakeLists.txt), exported the same way.
-set(RTHS_SAFETY_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-linear-inverse-5hz.json)  # as bsp/mps2-an386/safety-scenarios
+# The same test file as the image's (bsp/mps2-an386/safety-scenarios/CMakeLists.txt), exported the same way.
+set(RTHS_SAFETY_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case-5hz.json)  # as bsp/mps2-an386/safety-scenarios
 set(RTHS_SAFETY_HOST_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated/target_test_data.cpp)
+file(GLOB RTHS_SAFETY_EXAMPLE_DESIGNS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/designs/*.json)
 file(GLOB RTHS_SAFETY_EXAMPLE_RIGS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/rigs/*.json)
 add_custom_command(
   OUTPUT ${RTHS_SAFETY_HOST_GENERATED}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
   COMMAND $<TARGET_FILE:rths> export-target ${RTHS_SAFETY_TEST_FILE} ${RTHS_SAFETY_HOST_GENERATED}
-  DEPENDS rths ${RTHS_SAFETY_TEST_FILE} ${RTHS_SAFETY_EXAMPLE_RIGS}
+  DEPENDS rths ${RTHS_SAFETY_TEST_FILE} ${RTHS_SAFETY_EXAMPLE_RIGS} ${RTHS_SAFETY_EXAMPLE_DESIGNS}
   COMMENT "Exporting ${RTHS_SAFETY_TEST_FILE} for the host's safety-scenario report"
   VERBATIM)
 add_executable(host_scenario_report

@@ -2,16 +2,18 @@
 # (issue 7: "the same interlock tests pass on the target image under QEMU"). Included from
 # ../CMakeLists.txt, whose startup, semihosting console, linker script and sealing
 # (rths_finish_image) it reuses; the RTHS test is baked in by `rths export-target` like the
-# main image's, from examples/tests/thesis-linear-inverse-5hz.json (the scenarios' bounds were set with
-# linear inverse compensation; with the H-infinity design three of them do not hold yet, see
+# main image's, from examples/tests/thesis-worst-case-5hz.json (the lab's H-infinity design; the
+# host suite tests/safety runs the scenarios with it and with the linear inverse compensation,
 # docs/target-safety.md). tests/target-safety/ runs it and uses the same file.
-set(RTHS_SAFETY_SCENARIO_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-linear-inverse-5hz.json)
+set(RTHS_SAFETY_SCENARIO_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case-5hz.json)
+# The test names its controller design file: a changed design is a changed image.
+file(GLOB RTHS_SAFETY_EXAMPLE_DESIGNS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/designs/*.json)
 set(RTHS_SAFETY_GENERATED_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/target_test_data.cpp)
 add_custom_command(
   OUTPUT ${RTHS_SAFETY_GENERATED_SOURCE}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
   COMMAND ${RTHS_HOST_RTHS} export-target ${RTHS_SAFETY_SCENARIO_TEST_FILE} ${RTHS_SAFETY_GENERATED_SOURCE}
-  DEPENDS ${RTHS_HOST_RTHS} ${RTHS_SAFETY_SCENARIO_TEST_FILE} ${RTHS_EXAMPLE_RIGS}
+  DEPENDS ${RTHS_HOST_RTHS} ${RTHS_SAFETY_SCENARIO_TEST_FILE} ${RTHS_EXAMPLE_RIGS} ${RTHS_SAFETY_EXAMPLE_DESIGNS}
   COMMENT "Exporting ${RTHS_SAFETY_SCENARIO_TEST_FILE} for the safety-scenario image"
   VERBATIM)
 

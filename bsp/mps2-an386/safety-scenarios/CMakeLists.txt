@@ -2,27 +2,35 @@
 # (issue 7: "the same interlock tests pass on the target image under QEMU"). Included from
 # ../CMakeLists.txt, whose startup, semihosting console, linker script and sealing
 # (rths_finish_image) it reuses; the RTHS test is baked in by `rths export-target` like the
-# main image's, from examples/tests/thesis-worst-case-5hz.json (the lab's H-infinity design; the
-# host suite tests/safety runs the scenarios with it and with the linear inverse compensation,
-# docs/target-safety.md). tests/target-safety/ runs it and uses the same file.
-set(RTHS_SAFETY_SCENARIO_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case-5hz.json)
+# main image's. Two images, one per controller the host suite tests/safety runs: the lab's
+# H-infinity design (examples/tests/thesis-worst-case-5hz.json, rths-safety-scenarios.elf) and
+# the linear inverse compensation (examples/tests/thesis-linear-inverse-5hz.json,
+# rths-safety-scenarios-linear-inverse.elf); docs/target-safety.md. tests/target-safety/ runs
+# both and uses the same files.
 # The test names its controller design file: a changed design is a changed image.
 file(GLOB RTHS_SAFETY_EXAMPLE_DESIGNS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/designs/*.json)
-set(RTHS_SAFETY_GENERATED_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/target_test_data.cpp)
-add_custom_command(
-  OUTPUT ${RTHS_SAFETY_GENERATED_SOURCE}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
-  COMMAND ${RTHS_HOST_RTHS} export-target ${RTHS_SAFETY_SCENARIO_TEST_FILE} ${RTHS_SAFETY_GENERATED_SOURCE}
-  DEPENDS ${RTHS_HOST_RTHS} ${RTHS_SAFETY_SCENARIO_TEST_FILE} ${RTHS_EXAMPLE_RIGS} ${RTHS_SAFETY_EXAMPLE_DESIGNS}
-  COMMENT "Exporting ${RTHS_SAFETY_SCENARIO_TEST_FILE} for the safety-scenario image"
-  VERBATIM)
 
-add_executable(rths_safety_scenarios
-  main.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/../startup.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/../semihosting.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/../decimal_format.cpp
-  ${RTHS_SAFETY_GENERATED_SOURCE})
-target_include_directories(rths_safety_scenarios PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(rths_safety_scenarios PRIVATE rths_specimen rths_firmware rths_drivers)
-rths_finish_image(rths_safety_scenarios rths-safety-scenarios)
+function(rths_safety_scenario_image target output_name test_file generated_dir)
+  set(generated ${CMAKE_CURRENT_BINARY_DIR}/${generated_dir}/target_test_data.cpp)
+  add_custom_command(
+    OUTPUT ${generated}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/${generated_dir}
+    COMMAND ${RTHS_HOST_RTHS} export-target ${test_file} ${generated}
+    DEPENDS ${RTHS_HOST_RTHS} ${test_file} ${RTHS_EXAMPLE_RIGS} ${RTHS_SAFETY_EXAMPLE_DESIGNS}
+    COMMENT "Exporting ${test_file} for ${output_name}"
+    VERBATIM)
+  add_executable(${target}
+    main.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/../startup.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/../semihosting.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/../decimal_format.cpp
+    ${generated})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${target} PRIVATE rths_specimen rths_firmware rths_drivers)
+  rths_finish_image(${target} ${output_name})
+endfunction()
+
+rths_safety_scenario_image(rths_safety_scenarios rths-safety-scenarios
+                           ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case-5hz.json generated)
+rths_safety_scenario_image(rths_safety_scenarios_linear_inverse rths-safety-scenarios-linear-inverse
+                           ${PROJECT_SOURCE_DIR}/examples/tests/thesis-linear-inverse-5hz.json generated-linear-inverse)

@@ -111,6 +111,20 @@ bool refuse(const char* what, rths::Status status) {
   return true;
 }
 
+// A test exported for another arithmetic than this image's is not run: its host comparison
+// would be of a different computation. Not inlined, so that main's frame (which the run's
+// stack depth includes) does not hold the message's line buffer.
+[[gnu::noinline]] bool refuse_other_arithmetic() {
+  if (rths::target::kControllerArithmetic == rths::BuildArithmetic::kind) return false;
+  rths::target::TextLine line;
+  print(line.text("target: the test was exported for ")
+            .text(rths::arithmetic_name(rths::target::kControllerArithmetic))
+            .text(" controller arithmetic, this image computes in ")
+            .text(rths::arithmetic_name(rths::BuildArithmetic::kind))
+            .text(": set controller_arithmetic in the test file"));
+  return true;
+}
+
 }  // namespace
 
 extern "C" void systick_handler() {
@@ -160,13 +174,7 @@ int main() {
   copy_configuration(structure, kStructureConfigurationBytes);
   copy_configuration(coefficients, kCoefficientImageBytes);
 
-  if (kControllerArithmetic != rths::BuildArithmetic::kind) {
-    TextLine line;
-    print(line.text("target: the test was exported for ").text(rths::arithmetic_name(kControllerArithmetic))
-              .text(" controller arithmetic, this image computes in ").text(rths::arithmetic_name(rths::BuildArithmetic::kind))
-              .text(": set controller_arithmetic in the test file"));
-    return 1;
-  }
+  if (refuse_other_arithmetic()) return 1;
   if (refuse("rig", rig.configure(emulated_rig_configuration))) return 1;
   if (refuse("configuration", tick.configure(rig_configuration, structure, coefficients))) return 1;
   if (refuse("ground motion", tick.ground_motion().load(kGroundAcceleration, kGroundAccelerationSamples))) return 1;

@@ -68,7 +68,7 @@ TEST(ClosedLoopQ31, TheWorstCaseInQ31StaysWithinTheTargetTolerancesOfDouble) {
   // all, some sample lands on the neighbouring ADC or DAC code, and the controller's
   // high-frequency gain passes that on. The yardstick is the double controller with its input
   // gains (B, D) changed by 1e-6 relative, far below any design's uncertainty: Q31 must disturb
-  // the loop no more than that does (measured: 3.71 and 3.63 codes, 41.4 and 41.7 dB).
+  // the loop no more than that does (measured: 3.74 and 3.80 codes, 41.4 and 41.7 dB).
   EmulationInputs perturbed_inputs = double_inputs;
   CoefficientImage& image = perturbed_inputs.coefficients;
   for (int i = 0; i < image.controller_order; ++i)

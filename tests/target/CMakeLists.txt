@@ -27,8 +27,8 @@ add_test(NAME target_agrees_with_host
 set_tests_properties(target_agrees_with_host PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run)
 
 # Worst-tick budgets, percent of the 976.6 us period at the AN386's 25 MHz (docs/target.md,
-# "Instructions per tick"): the M4F in software double must fit (measured 90 %); the lab's
-# choices, the M7 (7 %) and the M4F with the Q31 controller (38 %), and the float build (9 %)
+# "Instructions per tick"): the M4F in software double must fit (measured 91 %); the lab's
+# choices, the M7 (7 %) and the M4F with the Q31 controller (34 %), and the float build (9 %)
 # are held well inside it.
 add_test(NAME target_timer_driven
          COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR} 100)
@@ -55,8 +55,8 @@ set(RTHS_TARGET_IMAGE_DIR ${RTHS_TARGET_BUILD_DIR}/bsp/mps2-an386)
 # code (LSBs: ADC 1.5e-5 in, DAC 6.1e-5 in), and the controller's high-frequency gain passes a
 # code on: so the peaks, single samples, differ by about a DAC code whatever the precision.
 # Measured on the H-infinity worst case (docs/target.md): peaks within 3.3e-4 (float) and
-# 2.4e-3 (Q31: the peak command, 8.6e-5 in = 1.4 DAC codes); rms tracking error 2.2e-4 and
-# 8.3e-5; peak tracking error 1.21e-2 and 9.3e-3. Tolerances: peaks 5e-3 (3 DAC codes of the
+# 2.4e-3 (Q31: the peak command, 8.6e-5 in = 1.4 DAC codes); rms tracking error 3.1e-5 and
+# 1.8e-4; peak tracking error 1.21e-2 and 9.3e-3. Tolerances: peaks 5e-3 (3 DAC codes of the
 # 0.036 in peak command), rms 1e-3, peak tracking error 3e-2 (3.5e-5 in of a 0.0012 in error, a
 # third of the emulated LVDT's 1e-4 in rms noise).
 set(RTHS_TOLERANCES 5e-3 1e-3 3e-2)

@@ -8,7 +8,8 @@ add_executable(safety_tests
   unstable_rths_test.cpp
   random_fault_sequences_test.cpp
   rig_limits_file_test.cpp
-  anti_windup_test.cpp)
+  anti_windup_test.cpp
+  q31_fault_injection_test.cpp)
 target_link_libraries(safety_tests PRIVATE rths_host_tools GTest::gtest_main)
 target_compile_definitions(safety_tests PRIVATE RTHS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(GoogleTest)

@@ -50,16 +50,19 @@ inline bool has_displacement_feedback(const CoefficientImage& image) {
 }
 
 // The tick and its board. The tick holds a 512 KiB ground-motion buffer: on the heap here.
+// `Arithmetic`: the filter's and controller's (the build's floating point, or Q31 as the
+// fixed-point image runs them).
+template <class Arithmetic = BuildArithmetic>
 struct Bench {
   explicit Bench(const RigConfiguration& rig)
       : board(emulated_rig, units_per_count(rig.displacement_sensor), units_per_count(rig.force_sensor)),
-        tick(std::make_unique<ControlTick<FaultBoard>>(board)) {}
+        tick(std::make_unique<ControlTick<FaultBoard, Arithmetic>>(board)) {}
   static double units_per_count(const ChannelCalibration& calibration) {
     return calibration.units_per_volt * kAdcFullScaleVolts / double(1 << (kAdcBits - 1));
   }
   EmulatedRig emulated_rig;
   FaultBoard board;
-  std::unique_ptr<ControlTick<FaultBoard>> tick;
+  std::unique_ptr<ControlTick<FaultBoard, Arithmetic>> tick;
 };
 
 }  // namespace rths::safety_test

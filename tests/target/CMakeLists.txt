@@ -146,3 +146,13 @@ add_test(NAME target_q31_static_stack_depth
          COMMAND ${RTHS_TARGET_SCRIPTS}/static_stack_depth.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-q31.elf
                  ${RTHS_TARGET_RUN_DIR}-q31 ${RTHS_TARGET_IMAGE_DIR}/CMakeFiles/rths_mps2_an386_q31.dir)
 set_tests_properties(target_q31_static_stack_depth PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run_q31)
+
+# An image refuses at boot a test exported for the other controller arithmetic (both ways).
+add_test(NAME target_refuses_other_arithmetic
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_arithmetic_refusal.sh ${RTHS_TARGET_IMAGE} $<TARGET_FILE:rths>
+                 ${CMAKE_CURRENT_BINARY_DIR}/other-arithmetic)
+add_test(NAME target_q31_refuses_other_arithmetic
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_arithmetic_refusal.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-q31.elf
+                 $<TARGET_FILE:rths> ${CMAKE_CURRENT_BINARY_DIR}/other-arithmetic-q31)
+set_tests_properties(target_refuses_other_arithmetic target_q31_refuses_other_arithmetic PROPERTIES LABELS target
+                     FIXTURES_REQUIRED rths_target_image TIMEOUT 120)

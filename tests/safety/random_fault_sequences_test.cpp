@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <tuple>
 
 #include "tests/safety/random_fault_sequences.hpp"
 #include "tests/safety/thesis_setup.hpp"
@@ -42,14 +43,14 @@ TEST(RandomFaultSequences, SupervisorAloneKeepsTheInvariants) {
   EXPECT_GT(running, 10000u);
 }
 
-// Once with each controller of kThesisTestFiles.
-class RandomFaultSequencesOnTheRig : public ::testing::TestWithParam<int> {};
-
-TEST_P(RandomFaultSequencesOnTheRig, FullTickKeepsTheInvariants) {
-  auto setup = thesis_setup(kThesisTestFiles[GetParam()]);
+// Once with each controller of kThesisTestFiles, in each arithmetic of the filter and
+// controller (the build's floating point, and Q31 as the fixed-point image runs them).
+template <class Arithmetic>
+void full_tick_keeps_the_invariants(int file, const char* arithmetic) {
+  auto setup = thesis_setup(kThesisTestFiles[file]);
   // Ten times the record's scale, so that short cases from the record's start still move.
   for (double& a : setup->ground) a *= 10.0;
-  Bench bench(setup->scenario.rig);
+  Bench<Arithmetic> bench(setup->scenario.rig);
   ASSERT_EQ(bench.emulated_rig.configure(setup->scenario.emulated), Status::ok);
   ASSERT_EQ(bench.tick->configure(setup->scenario.rig, setup->scenario.structure, setup->scenario.coefficients),
             Status::ok);
@@ -71,9 +72,9 @@ TEST_P(RandomFaultSequencesOnTheRig, FullTickKeepsTheInvariants) {
     refused += r.resets_refused;
     running += r.ticks_running;
   }
-  std::printf("[safety] %s full tick: 2000 cases, %llu ticks, %llu trips, %llu resets accepted, %llu refused, "
+  std::printf("[safety] %s (%s) full tick: 2000 cases, %llu ticks, %llu trips, %llu resets accepted, %llu refused, "
               "%llu ticks running\n",
-              kThesisControllerNames[GetParam()], (unsigned long long)ticks, (unsigned long long)trips,
+              kThesisControllerNames[file], arithmetic, (unsigned long long)ticks, (unsigned long long)trips,
               (unsigned long long)accepted, (unsigned long long)refused, (unsigned long long)running);
   EXPECT_GT(trips, 2000u);
   EXPECT_GT(accepted, 200u);
@@ -81,9 +82,23 @@ TEST_P(RandomFaultSequencesOnTheRig, FullTickKeepsTheInvariants) {
   EXPECT_GT(running, 10000u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Safety, RandomFaultSequencesOnTheRig, ::testing::Range(0, kThesisTestFileCount),
-                         [](const ::testing::TestParamInfo<int>& info) {
-                           return std::string(kThesisControllerNames[info.param]);
+// (test file, Q31?)
+class RandomFaultSequencesOnTheRig : public ::testing::TestWithParam<std::tuple<int, bool>> {};
+
+TEST_P(RandomFaultSequencesOnTheRig, FullTickKeepsTheInvariants) {
+  const int file = std::get<0>(GetParam());
+  if (std::get<1>(GetParam())) {
+    full_tick_keeps_the_invariants<Q31Arithmetic>(file, "Q31");
+  } else {
+    full_tick_keeps_the_invariants<FloatingPointArithmetic>(file, "floating point");
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Safety, RandomFaultSequencesOnTheRig,
+                         ::testing::Combine(::testing::Range(0, kThesisTestFileCount), ::testing::Bool()),
+                         [](const ::testing::TestParamInfo<std::tuple<int, bool>>& info) {
+                           return std::string(kThesisControllerNames[std::get<0>(info.param)]) +
+                                  (std::get<1>(info.param) ? "_Q31" : "");
                          });
 
 }  // namespace

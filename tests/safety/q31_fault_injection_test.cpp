@@ -43,10 +43,7 @@ INSTANTIATE_TEST_SUITE_P(Safety, EveryFaultInQ31,
                          ::testing::Combine(::testing::Range(0, kThesisTestFileCount),
                                             ::testing::Range(0, kFaultScenarioCount)),
                          [](const ::testing::TestParamInfo<std::tuple<int, int>>& info) {
-                           std::string name = kFaultScenarios[std::get<1>(info.param)].name;
-                           for (char& c : name)
-                             if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'))) c = '_';
-                           return std::string(kThesisControllerNames[std::get<0>(info.param)]) + "_" + name;
+                           return scenario_case_name(std::get<0>(info.param), std::get<1>(info.param));
                          });
 
 }  // namespace

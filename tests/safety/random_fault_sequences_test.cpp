@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <string>
 #include <tuple>
 
 #include "tests/safety/random_fault_sequences.hpp"
@@ -13,34 +14,53 @@
 namespace rths::safety_test {
 namespace {
 
-TEST(RandomFaultSequences, SupervisorAloneKeepsTheInvariants) {
-  const auto setup = thesis_setup();
-  CommandLimits limits = setup->scenario.rig.limits;
+// A case's invariants: none violated, and no reset accepted while a latched cause was present.
+::testing::AssertionResult kept_the_invariants(const RandomCaseResult& r) {
+  if (r.invariants.violations != 0)
+    return ::testing::AssertionFailure() << "non-finite " << r.invariants.non_finite_commands << ", outside "
+                                         << r.invariants.commands_outside_limits << ", rate "
+                                         << r.invariants.steps_over_rate_limit << ", exits "
+                                         << r.invariants.exits_from_tripped_without_reset;
+  if (r.accepted_resets_with_latched_cause_present != 0)
+    return ::testing::AssertionFailure() << r.accepted_resets_with_latched_cause_present
+                                         << " resets accepted with a latched cause present";
+  return ::testing::AssertionSuccess();
+}
+
+// What a batch of cases exercised (so that a test can show it exercised what it claims).
+struct Totals {
   std::uint64_t ticks = 0, trips = 0, accepted = 0, refused = 0, running = 0;
-  for (std::uint64_t seed = 1; seed <= 5000; ++seed) {
-    CommandLimits case_limits = limits;
-    case_limits.start_on_configure = (seed % 2) == 0;
-    const RandomCaseResult r = run_random_supervisor_case(seed, case_limits, 300);
-    ASSERT_EQ(r.invariants.violations, 0u)
-        << "seed " << seed << ": non-finite " << r.invariants.non_finite_commands << ", outside "
-        << r.invariants.commands_outside_limits << ", rate " << r.invariants.steps_over_rate_limit << ", exits "
-        << r.invariants.exits_from_tripped_without_reset;
-    ASSERT_EQ(r.accepted_resets_with_latched_cause_present, 0u) << "seed " << seed;
+  void add(const RandomCaseResult& r) {
     ticks += r.invariants.ticks;
     trips += r.trips;
     accepted += r.resets_accepted;
     refused += r.resets_refused;
     running += r.ticks_running;
   }
-  std::printf("[safety] supervisor: 5000 cases, %llu ticks, %llu trips, %llu resets accepted, %llu refused, "
-              "%llu ticks running\n",
-              (unsigned long long)ticks, (unsigned long long)trips, (unsigned long long)accepted,
-              (unsigned long long)refused, (unsigned long long)running);
+  void print(const char* what, int cases) const {
+    std::printf("[safety] %s: %d cases, %llu ticks, %llu trips, %llu resets accepted, %llu refused, %llu ticks running\n",
+                what, cases, (unsigned long long)ticks, (unsigned long long)trips, (unsigned long long)accepted,
+                (unsigned long long)refused, (unsigned long long)running);
+  }
+};
+
+TEST(RandomFaultSequences, SupervisorAloneKeepsTheInvariants) {
+  const auto setup = thesis_setup();
+  CommandLimits limits = setup->scenario.rig.limits;
+  Totals totals;
+  for (std::uint64_t seed = 1; seed <= 5000; ++seed) {
+    CommandLimits case_limits = limits;
+    case_limits.start_on_configure = (seed % 2) == 0;
+    const RandomCaseResult r = run_random_supervisor_case(seed, case_limits, 300);
+    ASSERT_TRUE(kept_the_invariants(r)) << "seed " << seed;
+    totals.add(r);
+  }
+  totals.print("supervisor", 5000);
   // The sequences exercise what they claim to: trips, refused and accepted resets, running.
-  EXPECT_GT(trips, 5000u);
-  EXPECT_GT(accepted, 1000u);
-  EXPECT_GT(refused, 1000u);
-  EXPECT_GT(running, 10000u);
+  EXPECT_GT(totals.trips, 5000u);
+  EXPECT_GT(totals.accepted, 1000u);
+  EXPECT_GT(totals.refused, 1000u);
+  EXPECT_GT(totals.running, 10000u);
 }
 
 // Once with each controller of kThesisTestFiles, in each arithmetic of the filter and
@@ -56,30 +76,19 @@ void full_tick_keeps_the_invariants(int file, const char* arithmetic) {
             Status::ok);
   ASSERT_EQ(bench.tick->ground_motion().load(setup->ground.data(), static_cast<std::uint32_t>(setup->ground.size())),
             Status::ok);
-  std::uint64_t ticks = 0, trips = 0, accepted = 0, refused = 0, running = 0;
+  Totals totals;
   for (std::uint64_t seed = 1; seed <= 2000; ++seed) {
     const RandomCaseResult r =
         run_random_tick_case(seed, setup->scenario, *bench.tick, bench.emulated_rig, bench.board, 400);
     ASSERT_EQ(r.invariants.ticks, 400u) << "seed " << seed << ": configuration refused";
-    ASSERT_EQ(r.invariants.violations, 0u)
-        << "seed " << seed << ": non-finite " << r.invariants.non_finite_commands << ", outside "
-        << r.invariants.commands_outside_limits << ", rate " << r.invariants.steps_over_rate_limit << ", exits "
-        << r.invariants.exits_from_tripped_without_reset;
-    ASSERT_EQ(r.accepted_resets_with_latched_cause_present, 0u) << "seed " << seed;
-    ticks += r.invariants.ticks;
-    trips += r.trips;
-    accepted += r.resets_accepted;
-    refused += r.resets_refused;
-    running += r.ticks_running;
+    ASSERT_TRUE(kept_the_invariants(r)) << "seed " << seed;
+    totals.add(r);
   }
-  std::printf("[safety] %s (%s) full tick: 2000 cases, %llu ticks, %llu trips, %llu resets accepted, %llu refused, "
-              "%llu ticks running\n",
-              kThesisControllerNames[file], arithmetic, (unsigned long long)ticks, (unsigned long long)trips,
-              (unsigned long long)accepted, (unsigned long long)refused, (unsigned long long)running);
-  EXPECT_GT(trips, 2000u);
-  EXPECT_GT(accepted, 200u);
-  EXPECT_GT(refused, 200u);
-  EXPECT_GT(running, 10000u);
+  totals.print((std::string(kThesisControllerNames[file]) + " (" + arithmetic + ") full tick").c_str(), 2000);
+  EXPECT_GT(totals.trips, 2000u);
+  EXPECT_GT(totals.accepted, 200u);
+  EXPECT_GT(totals.refused, 200u);
+  EXPECT_GT(totals.running, 10000u);
 }
 
 // (test file, Q31?)

@@ -27,6 +27,14 @@ inline constexpr const char* kThesisTestFiles[] = {"examples/tests/thesis-worst-
 inline constexpr const char* kThesisControllerNames[] = {"HInfinity", "LinearInverse"};
 inline constexpr int kThesisTestFileCount = int(sizeof(kThesisTestFiles) / sizeof(kThesisTestFiles[0]));
 
+// A test name for (test file, fault scenario): "HInfinity_LVDT_stuck".
+inline std::string scenario_case_name(int file, int scenario) {
+  std::string name = kFaultScenarios[scenario].name;
+  for (char& c : name)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'))) c = '_';
+  return std::string(kThesisControllerNames[file]) + "_" + name;
+}
+
 inline std::unique_ptr<HostSetup> thesis_setup(const std::string& test_file = kThesisTestFiles[0]) {
   auto setup = std::make_unique<HostSetup>();
   setup->test = host::read_test_file(source_path(test_file));

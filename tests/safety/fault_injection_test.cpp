@@ -114,9 +114,7 @@ TEST_P(NominalTest, RunsWithoutTripOrWarning) {
   setup.scenario.ground_acceleration = setup.ground.data();
   Bench bench(setup.scenario.rig);
   ControlTick<FaultBoard>& tick = *bench.tick;
-  ASSERT_EQ(bench.emulated_rig.configure(setup.scenario.emulated), Status::ok);
-  ASSERT_EQ(tick.configure(setup.scenario.rig, setup.scenario.structure, setup.scenario.coefficients), Status::ok);
-  ASSERT_EQ(tick.ground_motion().load(setup.scenario.ground_acceleration, setup.scenario.ground_samples), Status::ok);
+  ASSERT_EQ(bench.start(setup.scenario), Status::ok);
   InvariantChecker invariants;
   invariants.configure(setup.scenario.rig.limits.max_command, setup.scenario.rig.limits.max_command_step, 0x7fffffff);
   const std::uint32_t ticks = setup.test.ticks + 2 * kTickRateHz;
@@ -252,9 +250,7 @@ TEST_P(CommandLimits, MagnitudeIsClampedAndIndicated) {
   setup.scenario.rig.limits.max_desired_displacement = 0;
   Bench bench(setup.scenario.rig);
   ControlTick<FaultBoard>& tick = *bench.tick;
-  ASSERT_EQ(bench.emulated_rig.configure(setup.scenario.emulated), Status::ok);
-  ASSERT_EQ(tick.configure(setup.scenario.rig, setup.scenario.structure, setup.scenario.coefficients), Status::ok);
-  ASSERT_EQ(tick.ground_motion().load(setup.scenario.ground_acceleration, setup.scenario.ground_samples), Status::ok);
+  ASSERT_EQ(bench.start(setup.scenario), Status::ok);
   InvariantChecker invariants;
   invariants.configure(setup.scenario.rig.limits.max_command, setup.scenario.rig.limits.max_command_step, 0x7fffffff);
   double peak = 0;
@@ -286,9 +282,7 @@ TEST_P(CommandLimits, RateIsLimitedAndIndicated) {
   setup.scenario.rig.limits.max_desired_displacement = 0;
   Bench bench(setup.scenario.rig);
   ControlTick<FaultBoard>& tick = *bench.tick;
-  ASSERT_EQ(bench.emulated_rig.configure(setup.scenario.emulated), Status::ok);
-  ASSERT_EQ(tick.configure(setup.scenario.rig, setup.scenario.structure, setup.scenario.coefficients), Status::ok);
-  ASSERT_EQ(tick.ground_motion().load(setup.scenario.ground_acceleration, setup.scenario.ground_samples), Status::ok);
+  ASSERT_EQ(bench.start(setup.scenario), Status::ok);
   InvariantChecker invariants;
   invariants.configure(setup.scenario.rig.limits.max_command, step, 0x7fffffff);
   for (int k = 0; k < 4096; ++k) {
@@ -319,9 +313,7 @@ TEST_P(BumplessTransfer, HoldThenResumeOnTheRig) {
   setup.scenario.rig.limits.safe_ramp_step = 0;
   Bench bench(setup.scenario.rig);
   ControlTick<FaultBoard>& tick = *bench.tick;
-  ASSERT_EQ(bench.emulated_rig.configure(setup.scenario.emulated), Status::ok);
-  ASSERT_EQ(tick.configure(setup.scenario.rig, setup.scenario.structure, setup.scenario.coefficients), Status::ok);
-  ASSERT_EQ(tick.ground_motion().load(setup.scenario.ground_acceleration, setup.scenario.ground_samples), Status::ok);
+  ASSERT_EQ(bench.start(setup.scenario), Status::ok);
   InvariantChecker invariants;
   invariants.configure(setup.scenario.rig.limits.max_command, rate, 0x7fffffff);
   const auto run = [&](int ticks, SafetyCommand first) {

@@ -71,11 +71,7 @@ void full_tick_keeps_the_invariants(int file, const char* arithmetic) {
   // Ten times the record's scale, so that short cases from the record's start still move.
   for (double& a : setup->ground) a *= 10.0;
   Bench<Arithmetic> bench(setup->scenario.rig);
-  ASSERT_EQ(bench.emulated_rig.configure(setup->scenario.emulated), Status::ok);
-  ASSERT_EQ(bench.tick->configure(setup->scenario.rig, setup->scenario.structure, setup->scenario.coefficients),
-            Status::ok);
-  ASSERT_EQ(bench.tick->ground_motion().load(setup->ground.data(), static_cast<std::uint32_t>(setup->ground.size())),
-            Status::ok);
+  ASSERT_EQ(bench.start(setup->scenario), Status::ok);
   Totals totals;
   for (std::uint64_t seed = 1; seed <= 2000; ++seed) {
     const RandomCaseResult r =

@@ -65,6 +65,14 @@ struct Bench {
   explicit Bench(const RigConfiguration& rig)
       : board(emulated_rig, units_per_count(rig.displacement_sensor), units_per_count(rig.force_sensor)),
         tick(std::make_unique<ControlTick<FaultBoard, Arithmetic>>(board)) {}
+  // Configures the rig and the tick for `setup` and loads its ground motion; stops at the
+  // first refusal.
+  Status start(const ScenarioSetup& setup) {
+    Status status = emulated_rig.configure(setup.emulated);
+    if (status == Status::ok) status = tick->configure(setup.rig, setup.structure, setup.coefficients);
+    if (status == Status::ok) status = tick->ground_motion().load(setup.ground_acceleration, setup.ground_samples);
+    return status;
+  }
   static double units_per_count(const ChannelCalibration& calibration) {
     return calibration.units_per_volt * kAdcFullScaleVolts / double(1 << (kAdcBits - 1));
   }

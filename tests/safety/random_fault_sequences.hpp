@@ -50,6 +50,21 @@ struct RandomCaseResult {
   std::uint32_t resets_refused = 0;
   std::uint32_t accepted_resets_with_latched_cause_present = 0;
   std::uint32_t ticks_running = 0;
+
+  // Counts one tick's outcome: the reset's answer (an accepted reset must not have cleared a
+  // cause that is present this tick), a new trip, a running tick.
+  void tally(SafetyCommand command, SafetyState before, std::uint32_t latched_before, const SafetySupervisor& safety) {
+    if (command == SafetyCommand::reset) {
+      if (safety.last_command_result() == CommandResult::accepted) {
+        ++resets_accepted;
+        if ((latched_before & safety.active_causes()) != 0) ++accepted_resets_with_latched_cause_present;
+      } else {
+        ++resets_refused;
+      }
+    }
+    if (before != SafetyState::tripped && safety.state() == SafetyState::tripped) ++trips;
+    if (safety.state() == SafetyState::running) ++ticks_running;
+  }
 };
 
 // The supervisor alone. `limits` must pass SafetySupervisor::check.
@@ -106,17 +121,7 @@ inline RandomCaseResult run_random_supervisor_case(std::uint64_t seed, const Com
     const std::uint32_t latched_before = supervisor.latched_causes();
     bool altered = false;
     const real written = supervisor.supervise(in, altered);
-    if (command == SafetyCommand::reset) {
-      if (supervisor.last_command_result() == CommandResult::accepted) {
-        ++result.resets_accepted;
-        // An accepted reset must not have cleared a cause that is present this tick.
-        if ((latched_before & supervisor.active_causes()) != 0) ++result.accepted_resets_with_latched_cause_present;
-      } else {
-        ++result.resets_refused;
-      }
-    }
-    if (before != SafetyState::tripped && supervisor.state() == SafetyState::tripped) ++result.trips;
-    if (supervisor.state() == SafetyState::running) ++result.ticks_running;
+    result.tally(command, before, latched_before, supervisor);
     TickRecord record{};
     record.tick = k;
     record.command = written;
@@ -177,16 +182,7 @@ RandomCaseResult run_random_tick_case(std::uint64_t seed, const ScenarioSetup& s
     tick.run_once();
     rig.advance();
     const SafetySupervisor& safety = tick.safety();
-    if (command == SafetyCommand::reset) {
-      if (safety.last_command_result() == CommandResult::accepted) {
-        ++result.resets_accepted;
-        if ((latched_before & safety.active_causes()) != 0) ++result.accepted_resets_with_latched_cause_present;
-      } else {
-        ++result.resets_refused;
-      }
-    }
-    if (before != SafetyState::tripped && safety.state() == SafetyState::tripped) ++result.trips;
-    if (safety.state() == SafetyState::running) ++result.ticks_running;
+    result.tally(command, before, latched_before, safety);
     result.invariants.observe(board.last_record, command == SafetyCommand::reset, safety.last_command_result());
   }
   return result;

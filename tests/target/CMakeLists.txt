@@ -156,3 +156,10 @@ add_test(NAME target_q31_refuses_other_arithmetic
                  $<TARGET_FILE:rths> ${CMAKE_CURRENT_BINARY_DIR}/other-arithmetic-q31)
 set_tests_properties(target_refuses_other_arithmetic target_q31_refuses_other_arithmetic PROPERTIES LABELS target
                      FIXTURES_REQUIRED rths_target_image TIMEOUT 120)
+
+# One tick of the Q31 image single-stepped through the GDB stub: instructions per function
+# (printed), and its total inside the timer's measured range (about 30 s).
+add_test(NAME target_q31_tick_profile
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_tick_profile.sh ${PROJECT_SOURCE_DIR}/bsp/mps2-an386/profile_tick.sh
+                 ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-q31.elf ${RTHS_TARGET_RUN_DIR}-q31 ${CMAKE_CURRENT_BINARY_DIR}/profile-q31)
+set_tests_properties(target_q31_tick_profile PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run_q31 TIMEOUT 300)

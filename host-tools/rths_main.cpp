@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "host-tools/arithmetic/arithmetic_command.hpp"
 #include "host-tools/export_target/export_target_command.hpp"
 #include "host-tools/export_target/target_summary_command.hpp"
 #include "host-tools/seal_image/seal_image_command.hpp"
@@ -39,6 +40,7 @@ const Subcommand kSubcommands[] = {
     {"analyze", "analyze ANALYSIS.json: RTHS stability and accuracy of each strategy over a sweep", rths::host::analysis_command},
     {"identify", "identify LOG.csv: fit a transfer function to a command/displacement log", rths::host::identify_command},
     {"sweep", "sweep SWEEP.json: a matrix of RTHS tests with a report", rths::host::sweep_command},
+    {"arithmetic", "arithmetic DESIGN.json|IMAGE [--report P]: the set's controller and filter in Q31 and float vs double (SNR)", rths::host::arithmetic_command},
 };
 
 void usage() {

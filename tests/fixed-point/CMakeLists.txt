@@ -4,6 +4,7 @@ add_executable(fixed_point_tests
   fixed_point_scaling_test.cpp
   fixed_point_accuracy_test.cpp
   closed_loop_q31_test.cpp
+  arithmetic_command_test.cpp
   q31_format_test.cpp)
 target_link_libraries(fixed_point_tests PRIVATE rths_host_tools GTest::gtest_main)
 target_compile_definitions(fixed_point_tests PRIVATE RTHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

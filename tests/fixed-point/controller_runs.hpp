@@ -4,8 +4,8 @@
 
 #include "firmware/coefficients/coefficient_image.hpp"
 #include "host-tools/analysis/analysis_file.hpp"
-// The thesis's coefficient sets and a run of any controller or filter class over an input
-// sequence (output, then commit: as the tick calls them).
+// The thesis's coefficient sets and a run of any controller class over an input sequence
+// (output, then commit: as the tick calls them).
 namespace rths::fixed_point_test {
 
 // Every strategy of the thesis analysis file (inner loop, linear inverse, both feed-forward
@@ -35,16 +35,6 @@ std::vector<double> controller_response(const CoefficientImage& image, const std
                                         const std::vector<double>& measured) {
   Controller controller;
   return controller_response(controller, image, desired, measured);
-}
-
-// The filter's output for the input sequence.
-template <class Filter>
-std::vector<double> filter_response(const CoefficientImage& image, const std::vector<double>& input) {
-  Filter filter;
-  filter.configure(image);
-  std::vector<double> output(input.size());
-  for (std::size_t k = 0; k < input.size(); ++k) output[k] = double(filter.step(input[k]));
-  return output;
 }
 
 }  // namespace rths::fixed_point_test

@@ -5,6 +5,7 @@
 
 #include "firmware/core/crc32.hpp"
 #include "firmware/signal/q31_format.hpp"
+#include "firmware/signal/q31_state_space_controller.hpp"
 #include "firmware/signal/tracking_arithmetic.hpp"
 
 namespace rths {
@@ -58,14 +59,9 @@ bool fixed_point_scaling_usable(const CoefficientImage& image) {
     if (!signal_exponent_in_range(image.input_exponent[j])) return false;
   for (int i = 0; i < n; ++i)
     if (!signal_exponent_in_range(image.state_exponent[i])) return false;
-  double row[kMaxControllerOrder + kControllerInputs];
+  double row[Q31StateSpaceController::kRowLength];
   for (int i = 0; i <= n; ++i) {  // the n state rows, then the output row
-    const bool output_row = i == n;
-    const int e = output_row ? image.output_exponent : image.state_exponent[i];
-    for (int j = 0; j < n; ++j)
-      row[j] = (output_row ? image.c[j] : image.a[i][j]) * q31::power_of_two(image.state_exponent[j] - e);
-    for (int j = 0; j < kControllerInputs; ++j)
-      row[n + j] = (output_row ? image.d[j] : image.b[i][j]) * q31::power_of_two(image.input_exponent[j] - e);
+    Q31StateSpaceController::scaled_row(image, i, row);
     if (q31::row_exponent(row, n + kControllerInputs) > q31::kMaxCoefficientExponent) return false;
   }
   for (int s = 0; s < image.filter_sections; ++s) {

@@ -28,28 +28,36 @@ class Q31StateSpaceController {
     last_inputs_ = {0, 0, 0, 0};  // 0 converts to 0 at any scale
     for (int j = 0; j < kControllerInputs; ++j)
       input_scale_[j] = real(q31::power_of_two(q31::kFractionBits - image.input_exponent[j]));
+    double row[kRowLength];
     for (int i = 0; i < order_; ++i) {
-      const int e = image.state_exponent[i];
-      double row[kMaxControllerOrder + kControllerInputs];
-      for (int j = 0; j < order_; ++j) row[j] = image.a[i][j] * q31::power_of_two(image.state_exponent[j] - e);
-      for (int j = 0; j < kControllerInputs; ++j)
-        row[order_ + j] = image.b[i][j] * q31::power_of_two(image.input_exponent[j] - e);
+      scaled_row(image, i, row);
       const int k = q31::row_exponent(row, order_ + kControllerInputs);
       state_shift_[i] = q31::kFractionBits - k;
       for (int j = 0; j < order_; ++j) a_[i][j] = q31::coefficient(row[j], k);
       for (int j = 0; j < kControllerInputs; ++j) b_[i][j] = q31::coefficient(row[order_ + j], k);
-      state_scale_[i] = real(q31::power_of_two(q31::kFractionBits - e));
-      state_unit_[i] = real(q31::power_of_two(e - q31::kFractionBits));
+      state_scale_[i] = real(q31::power_of_two(q31::kFractionBits - image.state_exponent[i]));
+      state_unit_[i] = real(q31::power_of_two(image.state_exponent[i] - q31::kFractionBits));
       state_[i] = 0;
     }
-    double row[kMaxControllerOrder + kControllerInputs];
-    for (int j = 0; j < order_; ++j) row[j] = image.c[j] * q31::power_of_two(image.state_exponent[j] - image.output_exponent);
-    for (int j = 0; j < kControllerInputs; ++j)
-      row[order_ + j] = image.d[j] * q31::power_of_two(image.input_exponent[j] - image.output_exponent);
+    scaled_row(image, order_, row);
     const int k = q31::row_exponent(row, order_ + kControllerInputs);
     for (int j = 0; j < order_; ++j) c_[j] = q31::coefficient(row[j], k);
     for (int j = 0; j < kControllerInputs; ++j) d_[j] = q31::coefficient(row[order_ + j], k);
     output_unit_ = real(q31::power_of_two(image.output_exponent + k - 2 * q31::kFractionBits));
+  }
+
+  // Row i of the system in scaled coordinates (i < order: state i's update [a'_i. b'_i.];
+  // i = order: the output [c' d']), order + 2 values. check_coefficient_image() tests that
+  // every such row is representable; configure() stores them.
+  static constexpr int kRowLength = kMaxControllerOrder + kControllerInputs;
+  static void scaled_row(const CoefficientImage& image, int i, double* row) {
+    const int n = image.controller_order;
+    const bool output_row = i == n;
+    const int e = output_row ? image.output_exponent : image.state_exponent[i];
+    for (int j = 0; j < n; ++j)
+      row[j] = (output_row ? image.c[j] : image.a[i][j]) * q31::power_of_two(image.state_exponent[j] - e);
+    for (int j = 0; j < kControllerInputs; ++j)
+      row[n + j] = (output_row ? image.d[j] : image.b[i][j]) * q31::power_of_two(image.input_exponent[j] - e);
   }
 
   void reset() {

@@ -38,29 +38,17 @@ PartitionedStructure parse_structure(const JsonFields& fields) {
 }
 
 StructureConfiguration to_structure_configuration(const PartitionedStructure& s, const JsonFields& fields) {
-  StructureConfiguration c{};
-  c.dofs = 1;
-  c.time_step = 1.0 / kTickRateHz;
   const std::string integrator = fields.text_or("integrator", "chen_ricles");
-  if (integrator == "chen_ricles") {
-    c.integrator = Integrator::chen_ricles;
-  } else if (integrator == "newmark_average") {
-    c.integrator = Integrator::newmark_average;
-  } else {
+  Integrator chosen = Integrator::chen_ricles;
+  if (integrator == "newmark_average") {
+    chosen = Integrator::newmark_average;
+  } else if (integrator != "chen_ricles") {
     fields.fail(fields.field_path("integrator"), "unknown integrator '" + integrator + "' (known: chen_ricles, newmark_average)");
   }
   if (!(s.numerical_mass > 0))
     fields.fail(fields.field_path("numerical_mass"), "numerical mass must be positive (the explicit integrator needs it), found " +
                                         std::to_string(s.numerical_mass));
-  c.mass[0][0] = s.numerical_mass;
-  c.damping[0][0] = s.numerical_damping;
-  c.stiffness[0][0] = s.numerical_stiffness;
-  c.earthquake_mass[0] = s.mass();
-  c.physical_damping_estimate[0] = s.physical_damping;
-  c.physical_stiffness_estimate[0] = s.physical_stiffness;
-  c.actuators = 1;
-  c.actuator_dof[0] = 0;
-  return c;
+  return one_dof_structure(s, chosen);
 }
 
 CoefficientImage parse_controller(const JsonFields& fields, const std::string& test_file, std::string& description) {
@@ -119,6 +107,22 @@ CoefficientImage parse_controller(const JsonFields& fields, const std::string& t
 }  // namespace
 
 TestSetup read_test_file(const std::string& path) { return parse_test(read_json_file(path), path); }
+
+StructureConfiguration one_dof_structure(const PartitionedStructure& s, Integrator integrator) {
+  StructureConfiguration c{};
+  c.dofs = 1;
+  c.time_step = 1.0 / kTickRateHz;
+  c.integrator = integrator;
+  c.mass[0][0] = s.numerical_mass;
+  c.damping[0][0] = s.numerical_damping;
+  c.stiffness[0][0] = s.numerical_stiffness;
+  c.earthquake_mass[0] = s.mass();
+  c.physical_damping_estimate[0] = s.physical_damping;
+  c.physical_stiffness_estimate[0] = s.physical_stiffness;
+  c.actuators = 1;
+  c.actuator_dof[0] = 0;
+  return c;
+}
 
 TestSetup parse_test(const nlohmann::json& json, const std::string& path) {
   const JsonFields fields(json, path, "");

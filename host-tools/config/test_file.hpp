@@ -29,6 +29,11 @@ struct TestSetup {
 
 TestSetup read_test_file(const std::string& path);
 
+// The firmware's structure for a 1-DOF partition: the numerical part integrated by the tick,
+// the physical part's damping and stiffness as the integrator's estimates, one actuator.
+// The numerical mass must be positive (parse_test says so for a file).
+StructureConfiguration one_dof_structure(const PartitionedStructure& structure, Integrator integrator);
+
 // The same from JSON already in memory (sweeps build their cases this way); `path` names the
 // source in errors and anchors relative paths.
 TestSetup parse_test(const nlohmann::json& json, const std::string& path);

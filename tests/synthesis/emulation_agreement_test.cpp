@@ -6,6 +6,7 @@
 #include "bsp/host-emu/lockstep_emulation.hpp"
 #include "host-tools/analysis/analysis_command.hpp"
 #include "host-tools/config/rig_file.hpp"
+#include "host-tools/config/test_file.hpp"
 #include "host-tools/design/design_file.hpp"
 #include "host-tools/design/linear_inverse_compensation.hpp"
 
@@ -16,22 +17,6 @@ const std::string kRig = std::string(RTHS_SOURCE_DIR) + "/examples/rigs/thesis-r
 const StateSpace& thesis_plant() {
   static const StateSpace plant = realise({4.529e9}, {1, 577, 2.68e5, 6.28e7, 4.93e9});
   return plant;
-}
-
-StructureConfiguration structure_of(const PartitionedStructure& s) {
-  StructureConfiguration c{};
-  c.dofs = 1;
-  c.time_step = 1.0 / kTickRateHz;
-  c.integrator = Integrator::chen_ricles;
-  c.mass[0][0] = s.numerical_mass;
-  c.damping[0][0] = s.numerical_damping;
-  c.stiffness[0][0] = s.numerical_stiffness;
-  c.earthquake_mass[0] = s.mass();
-  c.physical_damping_estimate[0] = s.physical_damping;
-  c.physical_stiffness_estimate[0] = s.physical_stiffness;
-  c.actuators = 1;
-  c.actuator_dof[0] = 0;
-  return c;
 }
 
 // A ground-acceleration pulse (half sine, 20 ms) then free vibration.
@@ -51,7 +36,7 @@ EmulationResult emulate(const PartitionedStructure& s, const CoefficientImage& i
   inputs.emulated_rig.specimen.mass = s.physical_mass;
   inputs.emulated_rig.specimen.damping = s.physical_damping;
   inputs.emulated_rig.specimen.stiffness = s.physical_stiffness;
-  inputs.structure = structure_of(s);
+  inputs.structure = one_dof_structure(s, Integrator::chen_ricles);
   inputs.coefficients = image;
   inputs.ground_acceleration = ground.data();
   inputs.ground_samples = static_cast<std::uint32_t>(ground.size());

@@ -301,11 +301,13 @@ int XcpSlave::download(const std::uint8_t* packet, std::size_t length) {
 
 int XcpSlave::download_next(const std::uint8_t* packet, std::size_t length) {
   // The rest of a block that was already answered with an error: one error a block is enough
-  // (answering each of up to MAX_BS frames would only flood the bus and the master's queue).
+  // (answering each of up to MAX_BS frames would only flood the bus and the master's queue,
+  // where late errors are taken for the answers to the master's next commands).
   if (block_broken_) return 0;
+  block_broken_ = true;  // until this frame proves good
+  // No block under way (its DOWNLOAD was lost): the same, one error for the whole run.
   if (block_remaining_ == 0) return answer_error(ERR_SEQUENCE);
   const std::uint32_t expected = block_remaining_;
-  block_broken_ = true;  // until this frame proves good
   block_remaining_ = 0;
   if (length < 2) return answer_error(ERR_CMD_SYNTAX);
   if (packet[1] != expected) {

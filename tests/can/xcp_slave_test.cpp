@@ -173,6 +173,9 @@ TEST_F(XcpSlaveTest, BlockSequenceErrorsVoidTheBlock) {
   connect_and_unlock();
   one({SET_CAL_PAGE, kPageModeXcp, 0, kStagedPage});
   EXPECT_EQ(one({DOWNLOAD_NEXT, 6, 1, 2, 3, 4, 5, 6}), (Bytes{kPidError, ERR_SEQUENCE})) << "no block under way";
+  // The rest of a block whose DOWNLOAD was lost: one error for the run, not one a frame (a
+  // flood of late errors would answer the master's next commands for it).
+  EXPECT_TRUE(all({DOWNLOAD_NEXT, 6, 1, 2, 3, 4, 5, 6}).empty()) << "one error a run of orphan frames";
   set_mta(kCalibrationSegmentAddress);
   EXPECT_TRUE(all({DOWNLOAD, 18, 1, 2, 3, 4, 5, 6}).empty());
   // A lost frame: the master says 6 remain, the slave expects 12; byte 2 is the expected count.

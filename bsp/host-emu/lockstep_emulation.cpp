@@ -5,61 +5,163 @@
 #include "bsp/host-emu/realtime_pacer.hpp"
 
 namespace rths {
+
+// One virtual call per piece of a run, never per tick: the loop inside is the template's.
+class LockstepEmulation::Engine {
+ public:
+  virtual ~Engine() = default;
+  virtual Status configure(const EmulationInputs& inputs) = 0;
+  virtual std::uint32_t run(std::uint32_t ticks) = 0;
+  virtual bool finished() const = 0;
+  virtual std::uint32_t ticks_run() const = 0;
+  virtual void request_safety(SafetyCommand command) = 0;
+  virtual InterlockInputs& interlock_inputs() = 0;
+  virtual const InterlockInputs& interlock_inputs() const = 0;
+  virtual const InterlockOutputs& interlock_outputs() const = 0;
+  virtual const SafetySupervisor& safety() const = 0;
+  virtual const std::vector<TickRecord>& history() const = 0;
+  virtual const std::vector<double>& true_displacement() const = 0;
+  virtual EmulationResult take_result() = 0;
+};
+
 namespace {
 
 template <class Arithmetic>
-EmulationResult run_with(const EmulationInputs& inputs) {
-  EmulationResult result;
-  EmulatedRig rig;
-  result.status = rig.configure(inputs.emulated_rig);
-  if (result.status != Status::ok) return result;
-  HostBoard board(rig);
-  // The tick holds its ground-motion buffer (fixed storage, 512 KiB): heap-allocated once here
-  // on the host so that runs can be made side by side; on the target it is a static object.
-  auto tick = std::make_unique<ControlTick<HostBoard, Arithmetic>>(board);
-  result.status = tick->configure(inputs.rig, inputs.structure, inputs.coefficients);
-  if (result.status != Status::ok) return result;
-  result.status = tick->ground_motion().load(inputs.ground_acceleration, inputs.ground_samples);
-  if (result.status != Status::ok) return result;
-  if (inputs.keep_history) {
-    board.history.reserve(inputs.ticks);
-    board.true_displacement.reserve(inputs.ticks);
+class EngineFor final : public LockstepEmulation::Engine {
+ public:
+  EngineFor() : board_(rig_) {}
+
+  Status configure(const EmulationInputs& inputs) override {
+    inputs_ = inputs;
+    Status status = rig_.configure(inputs.emulated_rig);
+    if (status != Status::ok) return status;
+    // The tick holds its ground-motion buffer (fixed storage, 512 KiB): heap-allocated once
+    // here on the host so that runs can be made side by side; on the target it is static.
+    tick_ = std::make_unique<ControlTick<HostBoard, Arithmetic>>(board_);
+    status = tick_->configure(inputs.rig, inputs.structure, inputs.coefficients);
+    if (status != Status::ok) return status;
+    status = tick_->ground_motion().load(inputs.ground_acceleration, inputs.ground_samples);
+    if (status != Status::ok) return status;
+    if (inputs.keep_history) {
+      board_.history.reserve(inputs.ticks);
+      board_.true_displacement.reserve(inputs.ticks);
+    }
+    finished_ = inputs.ticks == 0;
+    return Status::ok;
   }
-  std::uint32_t trip_tick = 0;
-  bool tripped = false;
-  std::uint32_t k = 0;
-  if (inputs.pacer != nullptr) inputs.pacer->begin_schedule();
-  for (; k < inputs.ticks; ++k) {
-    if (inputs.pacer != nullptr) inputs.pacer->wait_for_tick(k);
-    tick->run_once();
-    rig.advance();
-    if (inputs.abort_displacement > 0 && board.summary.peak_desired_displacement > inputs.abort_displacement) {
-      result.aborted = true;
-      ++k;
-      break;
+
+  std::uint32_t run(std::uint32_t ticks) override {
+    if (inputs_.pacer != nullptr && !scheduled_) {
+      inputs_.pacer->begin_schedule();
+      scheduled_ = true;
     }
-    if (!tripped && tick->safety().state() == SafetyState::tripped) {
-      tripped = true;
-      trip_tick = k;
+    std::uint32_t done = 0;
+    while (!finished_ && done < ticks) {
+      const std::uint32_t k = next_tick_;
+      if (inputs_.pacer != nullptr) inputs_.pacer->wait_for_tick(k);
+      tick_->run_once();
+      rig_.advance();
+      ++next_tick_;
+      ++done;
+      if (next_tick_ >= inputs_.ticks) finished_ = true;
+      if (inputs_.abort_displacement > 0 && board_.summary.peak_desired_displacement > inputs_.abort_displacement) {
+        aborted_ = true;
+        finished_ = true;
+        break;
+      }
+      // The time after a trip counts from the trip; an accepted reset (an operator's, on a
+      // dashboard) ends that trip.
+      const bool tripped = tick_->safety().state() == SafetyState::tripped;
+      if (tripped && !tripped_) trip_tick_ = k;
+      tripped_ = tripped;
+      if (tripped_ && inputs_.stop_ticks_after_trip > 0 && k - trip_tick_ >= inputs_.stop_ticks_after_trip) {
+        finished_ = true;
+        break;
+      }
+      if (inputs_.progress != nullptr && (k & 1023u) == 0) inputs_.progress(k, inputs_.ticks, inputs_.progress_context);
     }
-    if (tripped && inputs.stop_ticks_after_trip > 0 && k - trip_tick >= inputs.stop_ticks_after_trip) {
-      ++k;
-      break;
-    }
-    if (inputs.progress != nullptr && (k & 1023u) == 0) inputs.progress(k, inputs.ticks, inputs.progress_context);
+    return done;
   }
-  result.ticks_run = k;
-  result.summary = board.summary;
-  result.history = std::move(board.history);
-  result.true_displacement = std::move(board.true_displacement);
-  return result;
-}
+
+  bool finished() const override { return finished_; }
+  std::uint32_t ticks_run() const override { return next_tick_; }
+  void request_safety(SafetyCommand command) override { tick_->request_safety(command); }
+  InterlockInputs& interlock_inputs() override { return rig_.interlock_inputs; }
+  const InterlockInputs& interlock_inputs() const override { return rig_.interlock_inputs; }
+  const InterlockOutputs& interlock_outputs() const override { return rig_.interlock_outputs; }
+  const SafetySupervisor& safety() const override { return tick_->safety(); }
+  const std::vector<TickRecord>& history() const override { return board_.history; }
+  const std::vector<double>& true_displacement() const override { return board_.true_displacement; }
+
+  EmulationResult take_result() override {
+    EmulationResult result;
+    result.ticks_run = next_tick_;
+    result.aborted = aborted_;
+    result.summary = board_.summary;
+    result.history = std::move(board_.history);
+    result.true_displacement = std::move(board_.true_displacement);
+    return result;
+  }
+
+ private:
+  EmulationInputs inputs_{};
+  EmulatedRig rig_;
+  HostBoard board_;
+  std::unique_ptr<ControlTick<HostBoard, Arithmetic>> tick_;
+  std::uint32_t next_tick_ = 0;
+  std::uint32_t trip_tick_ = 0;
+  bool tripped_ = false;
+  bool aborted_ = false;
+  bool finished_ = true;
+  bool scheduled_ = false;
+};
 
 }  // namespace
 
+LockstepEmulation::LockstepEmulation() = default;
+LockstepEmulation::~LockstepEmulation() = default;
+
+Status LockstepEmulation::configure(const EmulationInputs& inputs) {
+  if (inputs.controller_arithmetic == ControllerArithmetic::q31) {
+    engine_ = std::make_unique<EngineFor<Q31Arithmetic>>();
+  } else {
+    engine_ = std::make_unique<EngineFor<FloatingPointArithmetic>>();
+  }
+  status_ = engine_->configure(inputs);
+  configured_ = status_ == Status::ok;
+  return status_;
+}
+
+// Before a successful configure there is no tick: nothing runs and the run counts as finished.
+std::uint32_t LockstepEmulation::run(std::uint32_t ticks) { return configured_ ? engine_->run(ticks) : 0; }
+bool LockstepEmulation::finished() const { return !configured_ || engine_->finished(); }
+std::uint32_t LockstepEmulation::ticks_run() const { return configured_ ? engine_->ticks_run() : 0; }
+void LockstepEmulation::request_safety(SafetyCommand command) {
+  if (configured_) engine_->request_safety(command);
+}
+InterlockInputs& LockstepEmulation::interlock_inputs() { return engine_->interlock_inputs(); }
+const InterlockInputs& LockstepEmulation::interlock_inputs() const {
+  return static_cast<const Engine&>(*engine_).interlock_inputs();
+}
+const InterlockOutputs& LockstepEmulation::interlock_outputs() const { return engine_->interlock_outputs(); }
+const SafetySupervisor& LockstepEmulation::safety() const { return engine_->safety(); }
+const std::vector<TickRecord>& LockstepEmulation::history() const { return engine_->history(); }
+const std::vector<double>& LockstepEmulation::true_displacement() const { return engine_->true_displacement(); }
+
+EmulationResult LockstepEmulation::take_result() {
+  if (!configured_) {
+    EmulationResult refused;
+    refused.status = status_;
+    return refused;
+  }
+  return engine_->take_result();
+}
+
 EmulationResult run_lockstep_emulation(const EmulationInputs& inputs) {
-  if (inputs.controller_arithmetic == ControllerArithmetic::q31) return run_with<Q31Arithmetic>(inputs);
-  return run_with<FloatingPointArithmetic>(inputs);
+  LockstepEmulation emulation;
+  if (emulation.configure(inputs) != Status::ok) return emulation.take_result();
+  emulation.run(inputs.ticks);
+  return emulation.take_result();
 }
 
 }  // namespace rths

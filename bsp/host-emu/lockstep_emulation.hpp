@@ -1,5 +1,6 @@
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "bsp/host-emu/host_board.hpp"
@@ -45,6 +46,48 @@ struct EmulationResult {
   std::vector<double> true_displacement;
   std::uint32_t ticks_run = 0;
   bool aborted = false;  // stopped by abort_displacement
+};
+
+// The same run, steppable: configure once, then run() ticks in as many pieces as the caller
+// likes (a dashboard paces them against the wall clock), with the operator's safety commands
+// and the rig's interlock lines applied between pieces, at a tick boundary. Running it in one
+// piece is exactly run_lockstep_emulation(), which is written that way.
+class LockstepEmulation {
+ public:
+  LockstepEmulation();
+  ~LockstepEmulation();
+  LockstepEmulation(const LockstepEmulation&) = delete;
+  LockstepEmulation& operator=(const LockstepEmulation&) = delete;
+
+  // Checks and takes the configuration (rig, tick, ground motion). Not ok: nothing can run.
+  // `inputs` (its ground-motion record) must outlive the run.
+  Status configure(const EmulationInputs& inputs);
+  // Runs up to `ticks` more ticks; fewer when the run ends (all ticks run, aborted, or the
+  // configured time after a trip has passed). Returns the number run.
+  std::uint32_t run(std::uint32_t ticks);
+  bool finished() const;
+  std::uint32_t ticks_run() const;
+
+  // Operator / host commands to the safety supervisor: they act at the next tick.
+  void request_safety(SafetyCommand command);
+  // The emulated rig's interlock lines (E-stop chain, pressure, ...), sampled at the next tick.
+  InterlockInputs& interlock_inputs();
+  const InterlockInputs& interlock_inputs() const;
+  const InterlockOutputs& interlock_outputs() const;
+  const SafetySupervisor& safety() const;
+  // The records kept so far (keep_history), one per tick run.
+  const std::vector<TickRecord>& history() const;
+  const std::vector<double>& true_displacement() const;
+
+  // The result so far; moves the history out, so call it once, at the end.
+  EmulationResult take_result();
+
+  class Engine;  // the tick in the configured arithmetic (lockstep_emulation.cpp)
+
+ private:
+  std::unique_ptr<Engine> engine_;
+  Status status_ = Status::ok;
+  bool configured_ = false;
 };
 
 EmulationResult run_lockstep_emulation(const EmulationInputs& inputs);

@@ -44,26 +44,34 @@ EmulationInputs emulation_inputs(const TestSetup& setup) {
   return inputs;
 }
 
-TestOutcome run_test(const TestSetup& setup, const TestRunOptions& options) {
-  TestOutcome outcome;
+SteppableTestRun::SteppableTestRun(const TestSetup& setup, const TestRunOptions& options)
+    : setup_(setup), options_(options), inputs_(emulation_inputs(setup)) {
   const double period = 1.0 / kTickRateHz;
-  outcome.reference = reference_displacement(setup.partition, setup.ground_acceleration, period, setup.ticks);
+  reference_ = reference_displacement(setup.partition, setup.ground_acceleration, period, setup.ticks);
   double reference_peak = 0;
-  for (double value : outcome.reference) reference_peak = std::max(reference_peak, std::fabs(value));
+  for (double value : reference_) reference_peak = std::max(reference_peak, std::fabs(value));
 
-  EmulationInputs inputs = emulation_inputs(setup);
-  inputs.keep_history = true;
-  inputs.abort_displacement = options.abort_ratio > 0 ? options.abort_ratio * reference_peak : 0.0;
-  inputs.stop_ticks_after_trip = 2 * kTickRateHz;  // keep 2 s after a trip: the hold is visible
-  inputs.pacer = options.pacer;
-  const bool progress = options.show_progress && isatty(STDERR_FILENO);
-  if (progress) inputs.progress = print_progress;
-  outcome.emulation = run_lockstep_emulation(inputs);
-  if (progress) std::fprintf(stderr, "\r%*s\r", 50, "");
-  if (outcome.emulation.status != Status::ok)
-    throw std::runtime_error(setup.file + ": the firmware refused the configuration: " +
-                             describe(outcome.emulation.status));
+  inputs_.keep_history = true;
+  inputs_.abort_displacement = options.abort_ratio > 0 ? options.abort_ratio * reference_peak : 0.0;
+  inputs_.stop_ticks_after_trip = 2 * kTickRateHz;  // keep 2 s after a trip: the hold is visible
+  inputs_.pacer = options.pacer;
+  progress_ = options.show_progress && isatty(STDERR_FILENO);
+  if (progress_) inputs_.progress = print_progress;
+  const Status status = emulation_.configure(inputs_);
+  if (status != Status::ok)
+    throw std::runtime_error(setup.file + ": the firmware refused the configuration: " + describe(status));
+}
 
+SteppableTestRun::~SteppableTestRun() = default;
+
+std::uint32_t SteppableTestRun::step(std::uint32_t ticks) { return emulation_.run(ticks); }
+
+TestOutcome SteppableTestRun::finish() {
+  if (progress_) std::fprintf(stderr, "\r%*s\r", 50, "");
+  const double period = 1.0 / kTickRateHz;
+  TestOutcome outcome;
+  outcome.emulation = emulation_.take_result();
+  outcome.reference = std::move(reference_);
   const std::vector<TickRecord>& history = outcome.emulation.history;
   const std::size_t count = history.size();
   outcome.rths.assign(count, 0.0);
@@ -78,10 +86,16 @@ TestOutcome run_test(const TestSetup& setup, const TestRunOptions& options) {
   outcome.reference.resize(count);
   outcome.metrics = compute_rths_metrics(outcome.rths, outcome.reference, outcome.desired, outcome.measured, period);
   const bool tripped = outcome.emulation.summary.final_safety_state != SafetyState::running;
-  outcome.verdict = judge_stability(outcome.rths, outcome.reference, setup.ground_acceleration.size(), period, tripped,
+  outcome.verdict = judge_stability(outcome.rths, outcome.reference, setup_.ground_acceleration.size(), period, tripped,
                                     outcome.emulation.aborted);
-  if (!options.keep_history) outcome.emulation.history.clear();
+  if (!options_.keep_history) outcome.emulation.history.clear();
   return outcome;
+}
+
+TestOutcome run_test(const TestSetup& setup, const TestRunOptions& options) {
+  SteppableTestRun run(setup, options);
+  run.step(setup.ticks);
+  return run.finish();
 }
 
 std::vector<std::string> write_test_outputs(const TestSetup& setup, const TestOutcome& outcome,

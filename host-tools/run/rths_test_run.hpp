@@ -36,6 +36,51 @@ struct TestOutcome {
 // setup must outlive the inputs (they point into its record).
 EmulationInputs emulation_inputs(const TestSetup& setup);
 
+// A test run that can be stepped: the reference solution first, then the lockstep emulation
+// in as many pieces as the caller likes, with operator commands between them (the dashboard),
+// then the metrics and the verdict. run_test() is this run in one piece.
+class SteppableTestRun {
+ public:
+  // Throws std::runtime_error when the firmware refuses the configuration: nothing runs.
+  // `setup` must outlive the run.
+  SteppableTestRun(const TestSetup& setup, const TestRunOptions& options = {});
+  ~SteppableTestRun();
+
+  // Runs up to `ticks` more ticks; returns how many ran (0 once finished).
+  std::uint32_t step(std::uint32_t ticks);
+  bool finished() const { return emulation_.finished(); }
+  std::uint32_t ticks_run() const { return emulation_.ticks_run(); }
+  const TestSetup& setup() const { return setup_; }
+
+  // The operator's controls, through the safety supervisor (they act at the next tick) and
+  // the rig's E-stop chain (sampled at the next tick).
+  void request_safety(SafetyCommand command) { emulation_.request_safety(command); }
+  void set_emergency_stop(bool open) { emulation_.interlock_inputs().emergency_stop = open; }
+  bool emergency_stop() const { return emulation_.interlock_inputs().emergency_stop; }
+  const SafetySupervisor& safety() const { return emulation_.safety(); }
+  const InterlockOutputs& interlock_outputs() const { return emulation_.interlock_outputs(); }
+
+  // What ran so far: the tick records and the reference solution x_ref(k) for every tick.
+  const std::vector<TickRecord>& history() const { return emulation_.history(); }
+  const std::vector<double>& reference() const { return reference_; }
+  // The partitioned test's structural displacement at step k, x(k) (= x_d(k)): the tick at k-1
+  // computed it.
+  double rths_displacement(std::size_t k) const {
+    return k ? double(emulation_.history()[k - 1].desired_displacement) : 0.0;
+  }
+
+  // The outcome of what ran (metrics, verdict); call once, when finished (or to cut it short).
+  TestOutcome finish();
+
+ private:
+  const TestSetup& setup_;
+  TestRunOptions options_;
+  EmulationInputs inputs_;
+  LockstepEmulation emulation_;
+  std::vector<double> reference_;
+  bool progress_ = false;
+};
+
 // Runs a test whose configuration has been read (and so checked). Throws std::runtime_error
 // when the firmware refuses the configuration: nothing ran.
 TestOutcome run_test(const TestSetup& setup, const TestRunOptions& options = {});

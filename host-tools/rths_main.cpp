@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "host-tools/arithmetic/arithmetic_command.hpp"
+#include "host-tools/dashboard/dashboard_command.hpp"
 #include "host-tools/export_target/export_target_command.hpp"
 #include "host-tools/export_target/target_summary_command.hpp"
 #include "host-tools/seal_image/seal_image_command.hpp"
@@ -41,6 +42,7 @@ const Subcommand kSubcommands[] = {
     {"identify", "identify LOG.csv: fit a transfer function to a command/displacement log", rths::host::identify_command},
     {"sweep", "sweep SWEEP.json: a matrix of RTHS tests with a report", rths::host::sweep_command},
     {"arithmetic", "arithmetic DESIGN.json|IMAGE [--report P]: the set's controller and filter in Q31 and float vs double (SNR)", rths::host::arithmetic_command},
+    {"dashboard", "dashboard [--port N] [--bind ADDR] [--allow DIR]: the live dashboard in a browser (127.0.0.1 by default)", rths::host::dashboard_command},
 };
 
 void usage() {

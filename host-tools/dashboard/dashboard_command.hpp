@@ -1,0 +1,8 @@
+#pragma once
+#include <string>
+#include <vector>
+// `rths dashboard [--port N] [--bind ADDR] [--allow DIR]... [--out DIR]`: the live dashboard
+// (docs/dashboard.md), served on 127.0.0.1 unless another address is asked for.
+namespace rths::host {
+int dashboard_command(const std::vector<std::string>& arguments);
+}

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "host-tools/dashboard/test_choice.hpp"
 
@@ -140,10 +141,20 @@ int DashboardServer::bind() {
   return port_;
 }
 
-void DashboardServer::serve() { server_->listen_after_bind(); }
+void DashboardServer::serve() {
+  serving_ = true;
+  if (!stopping_) server_->listen_after_bind();
+  serving_ = false;
+}
 
 void DashboardServer::stop() {
   stopping_ = true;
+  // The library's stop() acts only once the listening loop runs: a stop() that comes while
+  // serve() is on its way there is repeated until serve() returns.
+  while (serving_) {
+    server_->stop();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   server_->stop();
 }
 

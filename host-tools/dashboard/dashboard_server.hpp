@@ -69,6 +69,7 @@ class DashboardServer {
   std::uint64_t next_run_id_ = 1;
   std::atomic<int> streams_{0};
   std::atomic<bool> stopping_{false};
+  std::atomic<bool> serving_{false};
 };
 
 }  // namespace rths::host

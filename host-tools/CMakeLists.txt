@@ -3,10 +3,14 @@
 # folder a subcommand or shared idea.
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 2 REQUIRED)
+include(${CMAKE_CURRENT_SOURCE_DIR}/command_line/build_identity.cmake)
+configure_file(command_line/build_identity.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/build_identity.cpp @ONLY)
 file(GLOB_RECURSE RTHS_HOST_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM RTHS_HOST_TOOL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/rths_main.cpp)
-add_library(rths_host_tools STATIC ${RTHS_HOST_TOOL_SOURCES})
-target_link_libraries(rths_host_tools PUBLIC rths_host_emu rths_firmware rths_drivers nlohmann_json::nlohmann_json Eigen3::Eigen)
+add_library(rths_host_tools STATIC ${RTHS_HOST_TOOL_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/build_identity.cpp)
+target_link_libraries(rths_host_tools PUBLIC rths_host_emu rths_firmware rths_drivers nlohmann_json::nlohmann_json Eigen3::Eigen
+                      CLI11::CLI11)
 if(TARGET rths_socketcan)
   target_link_libraries(rths_host_tools PUBLIC rths_socketcan)
 endif()

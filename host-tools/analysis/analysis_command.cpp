@@ -1,10 +1,12 @@
 #include "host-tools/analysis/analysis_command.hpp"
 
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "host-tools/analysis/gnuplot_figure.hpp"
@@ -182,22 +184,31 @@ std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup) {
   return result;
 }
 
-int analysis_command(const std::vector<std::string>& arguments) {
+namespace {
+
+struct AnalyzeArguments {
   std::string path, out;
-  for (std::size_t i = 0; i < arguments.size(); ++i) {
-    if (arguments[i] == "--out" && i + 1 < arguments.size()) {
-      out = arguments[++i];
-    } else if (path.empty() && arguments[i].rfind("--", 0) != 0) {
-      path = arguments[i];
-    } else {
-      std::cerr << "usage: rths analyze ANALYSIS.json [--out DIR]\n";
-      return 2;
-    }
-  }
-  if (path.empty()) {
-    std::cerr << "usage: rths analyze ANALYSIS.json [--out DIR]\n";
-    return 2;
-  }
+};
+
+int analyze(const AnalyzeArguments& arguments);
+
+}  // namespace
+
+SubcommandAction add_analyze_subcommand(CLI::App& rths) {
+  auto arguments = std::make_shared<AnalyzeArguments>();
+  CLI::App* analyze_app = rths.add_subcommand("analyze", "RTHS stability and accuracy of each strategy over a sweep (frequency domain)");
+  analyze_app->add_option("ANALYSIS.json", arguments->path, "the analysis file")->required();
+  analyze_app->add_option("--out", arguments->out, "where the tables, summary and figures go")->default_str("analysis-<ANALYSIS's stem>");
+  return [arguments] { return analyze(*arguments); };
+}
+
+int analysis_command(const std::vector<std::string>& arguments) { return run_single_subcommand(add_analyze_subcommand, arguments); }
+
+namespace {
+
+int analyze(const AnalyzeArguments& arguments) {
+  const std::string& path = arguments.path;
+  std::string out = arguments.out;
   const AnalysisSetup setup = read_analysis_file(path);
   if (out.empty()) out = "analysis-" + std::filesystem::path(path).stem().string();
   std::filesystem::create_directories(out);
@@ -257,4 +268,5 @@ int analysis_command(const std::vector<std::string>& arguments) {
   return 0;
 }
 
+}  // namespace
 }  // namespace rths::host

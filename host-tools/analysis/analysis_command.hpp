@@ -1,4 +1,5 @@
 #pragma once
+#include "host-tools/command_line/subcommand.hpp"
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@ struct StrategySweep {
 
 std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup);
 
-int analysis_command(const std::vector<std::string>& arguments);
+SubcommandAction add_analyze_subcommand(CLI::App& rths);
+int analysis_command(const std::vector<std::string>& arguments);  // the same, in-process (usage errors return 2)
 
 }  // namespace rths::host

@@ -1,12 +1,15 @@
 #include "host-tools/arithmetic/arithmetic_command.hpp"
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
+#include <memory>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "host-tools/arithmetic/arithmetic_comparison.hpp"
+#include "host-tools/command_line/exit_status.hpp"
 #include "host-tools/design/coefficient_image_file.hpp"
 #include "host-tools/design/design_file.hpp"
 
@@ -43,25 +46,33 @@ nlohmann::json print_and_report(const char* part, const char* arithmetic, const 
           {"frequencies", frequencies}};
 }
 
+struct ArithmeticArguments {
+  std::string source, report_path;
+};
+
+int compare_arithmetic(const ArithmeticArguments& arguments);
+
 }  // namespace
 
+SubcommandAction add_arithmetic_subcommand(CLI::App& rths) {
+  auto arguments = std::make_shared<ArithmeticArguments>();
+  CLI::App* arithmetic_app =
+      rths.add_subcommand("arithmetic", "the set's controller and filter in Q31 and float vs double (SNR); exit 3 when Q31 is below the threshold");
+  arithmetic_app->add_option("SET", arguments->source, "a design file (DESIGN.json, designed on the spot) or a coefficient image")
+      ->required();
+  arithmetic_app->add_option("--report", arguments->report_path, "write the comparison as JSON here")->default_str("none");
+  return [arguments] { return compare_arithmetic(*arguments); };
+}
+
 int arithmetic_command(const std::vector<std::string>& arguments) {
-  const char* usage = "usage: rths arithmetic DESIGN.json|IMAGE [--report PATH]\n";
-  std::string source, report_path;
-  for (std::size_t i = 0; i < arguments.size(); ++i) {
-    if (arguments[i] == "--report" && i + 1 < arguments.size()) {
-      report_path = arguments[++i];
-    } else if (source.empty() && arguments[i].rfind("--", 0) != 0) {
-      source = arguments[i];
-    } else {
-      std::cerr << usage;
-      return 2;
-    }
-  }
-  if (source.empty()) {
-    std::cerr << usage;
-    return 2;
-  }
+  return run_single_subcommand(add_arithmetic_subcommand, arguments);
+}
+
+namespace {
+
+int compare_arithmetic(const ArithmeticArguments& arguments) {
+  const std::string& source = arguments.source;
+  const std::string& report_path = arguments.report_path;
   // A design file is designed on the spot; anything else is read as an image file.
   const CoefficientImage image = ends_with(source, ".json") ? design_from_file(source) : read_coefficient_image(source);
   if (!(image.flags & kFlagFixedPointScaled))
@@ -89,7 +100,8 @@ int arithmetic_command(const std::vector<std::string>& arguments) {
     std::printf("report: %s\n", report_path.c_str());
   }
   std::printf("Q31 image: %s\n", q31_meets ? "the set meets the thresholds" : "the set is BELOW the threshold: not for the Q31 image as it is");
-  return q31_meets ? 0 : 3;
+  return q31_meets ? kExitOk : kExitBelowThreshold;
 }
 
+}  // namespace
 }  // namespace rths::host

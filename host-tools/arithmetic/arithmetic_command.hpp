@@ -1,4 +1,5 @@
 #pragma once
+#include "host-tools/command_line/subcommand.hpp"
 #include <string>
 #include <vector>
 // `rths arithmetic DESIGN.json|IMAGE [--report PATH]`: how far a coefficient set's controller
@@ -8,6 +9,7 @@
 // go into the Q31 image as it is).
 namespace rths::host {
 
-int arithmetic_command(const std::vector<std::string>& arguments);
+SubcommandAction add_arithmetic_subcommand(CLI::App& rths);
+int arithmetic_command(const std::vector<std::string>& arguments);  // the same, in-process (usage errors return 2)
 
 }  // namespace rths::host

@@ -1,33 +1,45 @@
 #include "host-tools/design/design_command.hpp"
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 
 #include "host-tools/design/coefficient_image_file.hpp"
 #include "host-tools/design/design_file.hpp"
 
 namespace rths::host {
 
-int design_command(const std::vector<std::string>& arguments) {
+namespace {
+
+struct DesignArguments {
   std::string design_path, image_path, report_path;
-  for (std::size_t i = 0; i < arguments.size(); ++i) {
-    if ((arguments[i] == "--image" || arguments[i] == "--report") && i + 1 < arguments.size()) {
-      (arguments[i] == "--image" ? image_path : report_path) = arguments[i + 1];
-      ++i;
-    } else if (design_path.empty() && arguments[i].rfind("--", 0) != 0) {
-      design_path = arguments[i];
-    } else {
-      std::cerr << "usage: rths design DESIGN.json [--image PATH] [--report PATH]\n";
-      return 2;
-    }
-  }
-  if (design_path.empty()) {
-    std::cerr << "usage: rths design DESIGN.json [--image PATH] [--report PATH]\n";
-    return 2;
-  }
+};
+
+int design(const DesignArguments& arguments);
+
+}  // namespace
+
+SubcommandAction add_design_subcommand(CLI::App& rths) {
+  auto arguments = std::make_shared<DesignArguments>();
+  CLI::App* design_app = rths.add_subcommand("design", "H-infinity loop-shaping controller -> coefficient image (examples/designs/)");
+  design_app->add_option("DESIGN.json", arguments->design_path, "the design file")->required();
+  design_app->add_option("--image", arguments->image_path, "the coefficient image to write")->default_str("<DESIGN's stem>.rthsc");
+  design_app->add_option("--report", arguments->report_path, "the JSON design report to write")
+      ->default_str("<DESIGN's stem>-report.json");
+  return [arguments] { return design(*arguments); };
+}
+
+int design_command(const std::vector<std::string>& arguments) { return run_single_subcommand(add_design_subcommand, arguments); }
+
+namespace {
+
+int design(const DesignArguments& arguments) {
+  const std::string& design_path = arguments.design_path;
+  std::string image_path = arguments.image_path, report_path = arguments.report_path;
   const std::string stem = std::filesystem::path(design_path).stem().string();
   if (image_path.empty()) image_path = stem + ".rthsc";
   if (report_path.empty()) report_path = stem + "-report.json";
@@ -71,4 +83,5 @@ int design_command(const std::vector<std::string>& arguments) {
   return 0;
 }
 
+}  // namespace
 }  // namespace rths::host

@@ -1,12 +1,16 @@
 #include "host-tools/identify/identify_command.hpp"
 
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+
+#include "host-tools/command_line/usage_error.hpp"
 
 namespace rths::host {
 namespace {
@@ -75,38 +79,59 @@ CommandLog read_command_log(const std::string& path, const std::string& command_
   return log;
 }
 
-int identify_command(const std::vector<std::string>& arguments) {
-  const char* usage =
-      "usage: rths identify LOG.csv [--poles N] [--zeros M] [--band LOW HIGH] [--rate HZ] [--command COL] "
-      "[--displacement COL] [--out FIT.json]\n";
+namespace {
+
+struct IdentifyArguments {
   std::string path, out, command_column = "command", displacement_column = "displacement";
   FitOptions options;
+  std::vector<double> band;
   double rate = 1024;
-  try {
-    for (std::size_t i = 0; i < arguments.size(); ++i) {
-      const std::string& a = arguments[i];
-      const auto next = [&]() -> const std::string& {
-        if (i + 1 >= arguments.size()) throw std::invalid_argument(a + " needs a value");
-        return arguments[++i];
-      };
-      if (a == "--poles") options.poles = std::stoi(next());
-      else if (a == "--zeros") options.zeros = std::stoi(next());
-      else if (a == "--band") { options.band_low_hz = std::stod(next()); options.band_high_hz = std::stod(next()); }
-      else if (a == "--rate") rate = std::stod(next());
-      else if (a == "--command") command_column = next();
-      else if (a == "--displacement") displacement_column = next();
-      else if (a == "--out") out = next();
-      else if (path.empty() && a.rfind("--", 0) != 0) path = a;
-      else throw std::invalid_argument("unknown argument '" + a + "'");
-    }
-  } catch (const std::exception& e) {
-    std::cerr << "rths identify: " << e.what() << "\n" << usage;
-    return 2;
+};
+
+int identify(IdentifyArguments arguments);
+
+}  // namespace
+
+SubcommandAction add_identify_subcommand(CLI::App& rths) {
+  auto arguments = std::make_shared<IdentifyArguments>();
+  CLI::App* identify_app = rths.add_subcommand("identify", "fit a transfer function to a command/displacement log (CSV)");
+  identify_app->add_option("LOG.csv", arguments->path, "the log: a header row naming the columns, then one row per tick")->required();
+  identify_app->add_option("--poles", arguments->options.poles, "poles of the fitted G(s)")->check(CLI::PositiveNumber);
+  identify_app->add_option("--zeros", arguments->options.zeros, "zeros of the fitted G(s)")->check(CLI::NonNegativeNumber);
+  identify_app->add_option("--band", arguments->band, "the fitted band, LOW HIGH in Hz")
+      ->expected(2)
+      ->default_str(CLI::detail::to_string(arguments->options.band_low_hz) + " " +
+                    CLI::detail::to_string(arguments->options.band_high_hz));
+  identify_app->add_option("--rate", arguments->rate, "sample rate (Hz) when the log has no time column")
+      ->check(CLI::PositiveNumber);
+  identify_app->add_option("--command", arguments->command_column, "the column the DAC sent");
+  identify_app->add_option("--displacement", arguments->displacement_column,
+                           "the column the LVDT read (\"measured_displacement\" is taken too)");
+  identify_app->add_option("--out", arguments->out, "write the fit as JSON (the plant format of design files)")->default_str("none");
+  return [arguments] { return identify(*arguments); };
+}
+
+int identify_command(const std::vector<std::string>& arguments) { return run_single_subcommand(add_identify_subcommand, arguments); }
+
+namespace {
+
+int identify(IdentifyArguments arguments) {
+  if (arguments.band.size() == 2) {
+    if (!(arguments.band[0] > 0 && arguments.band[1] > arguments.band[0]))
+      throw UsageError("--band: LOW must be positive and below HIGH, found " + CLI::detail::to_string(arguments.band[0]) + " " +
+                       CLI::detail::to_string(arguments.band[1]));
+    arguments.options.band_low_hz = arguments.band[0];
+    arguments.options.band_high_hz = arguments.band[1];
   }
-  if (path.empty()) {
-    std::cerr << usage;
-    return 2;
-  }
+  if (arguments.options.zeros > arguments.options.poles)
+    throw UsageError("--zeros: at most as many as --poles (" + std::to_string(arguments.options.poles) + "), found " +
+                     std::to_string(arguments.options.zeros));
+  const std::string& path = arguments.path;
+  const std::string& out = arguments.out;
+  const std::string& command_column = arguments.command_column;
+  const std::string& displacement_column = arguments.displacement_column;
+  const double rate = arguments.rate;
+  FitOptions& options = arguments.options;
   const CommandLog log = read_command_log(path, command_column, displacement_column, rate);
   const FitResult fit = fit_transfer_function(log.command, log.displacement, log.sample_rate_hz, options);
   std::printf("identified from %s (%zu samples at %.4g Hz, band %.3g-%.3g Hz): %d poles, %d zeros\n", path.c_str(),
@@ -125,4 +150,5 @@ int identify_command(const std::vector<std::string>& arguments) {
   return 0;
 }
 
+}  // namespace
 }  // namespace rths::host

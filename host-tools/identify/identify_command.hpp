@@ -1,4 +1,5 @@
 #pragma once
+#include "host-tools/command_line/subcommand.hpp"
 #include <string>
 #include <vector>
 
@@ -21,6 +22,7 @@ struct CommandLog {
 CommandLog read_command_log(const std::string& path, const std::string& command_column,
                             const std::string& displacement_column, double fallback_rate_hz);
 
-int identify_command(const std::vector<std::string>& arguments);
+SubcommandAction add_identify_subcommand(CLI::App& rths);
+int identify_command(const std::vector<std::string>& arguments);  // the same, in-process (usage errors return 2)
 
 }  // namespace rths::host

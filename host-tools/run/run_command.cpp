@@ -1,8 +1,9 @@
 #include "host-tools/run/run_command.hpp"
 
-#include <cstdlib>
+#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "bsp/host-emu/realtime_pacer.hpp"
 #include "host-tools/config/test_file.hpp"
@@ -10,47 +11,47 @@
 
 namespace rths::host {
 
-int run_command(const std::vector<std::string>& arguments) {
+namespace {
+
+struct RunArguments {
   std::string test_file, out_directory;
   bool plots = true;
-  bool realtime = false;  // --realtime: pace the ticks at 1024 Hz of wall-clock time
+  bool realtime = false;  // --realtime: pace the ticks at the tick rate of wall-clock time
   RealtimePacingSettings pacing;
-  for (std::size_t i = 0; i < arguments.size(); ++i) {
-    const std::string& argument = arguments[i];
-    if (argument == "--out" && i + 1 < arguments.size()) {
-      out_directory = arguments[++i];
-    } else if (argument == "--no-plots") {
-      plots = false;
-    } else if (argument == "--realtime") {
-      realtime = true;
-    } else if (argument == "--realtime-priority" && i + 1 < arguments.size()) {
-      realtime = true;
-      const std::string& value = arguments[++i];
-      char* end = nullptr;
-      const long priority = std::strtol(value.c_str(), &end, 10);
-      if (value.empty() || *end != '\0' || priority < 1 || priority > 99) {
-        std::cerr << "rths run: --realtime-priority must be 1 to 99, found '" << value << "'\n";
-        return 2;
-      }
-      pacing.fifo_priority = static_cast<int>(priority);
-    } else if (argument == "--allow-degraded-pacing") {
-      realtime = true;
-      pacing.allow_degraded = true;
-    } else if (!argument.empty() && argument[0] == '-') {
-      std::cerr << "rths run: unknown option '" << argument << "'\n";
-      return 2;
-    } else if (test_file.empty()) {
-      test_file = argument;
-    } else {
-      std::cerr << "rths run: one test file only\n";
-      return 2;
-    }
-  }
-  if (test_file.empty()) {
-    std::cerr << "usage: rths run TEST.json [--out DIR] [--no-plots] [--realtime [--realtime-priority N]"
-                 " [--allow-degraded-pacing]]\n";
-    return 2;
-  }
+};
+
+int run(const RunArguments& arguments);
+
+}  // namespace
+
+SubcommandAction add_run_subcommand(CLI::App& rths) {
+  auto arguments = std::make_shared<RunArguments>();
+  CLI::App* run_app = rths.add_subcommand("run", "one RTHS test on the host-emulation board (examples/tests/)");
+  run_app->add_option("TEST.json", arguments->test_file, "the test file")->required();
+  run_app->add_option("--out", arguments->out_directory, "where the history, summary, plots and report go")
+      ->default_str("out/<TEST's stem>");
+  run_app->add_flag("--no-plots", "no PNG plots and no report.md (the CSV and JSON only)");
+  run_app->add_flag("--realtime", arguments->realtime, "pace the ticks in wall-clock time (SCHED_FIFO, locked memory)");
+  run_app->add_option("--realtime-priority", arguments->pacing.fifo_priority, "SCHED_FIFO priority (implies --realtime)")
+      ->check(CLI::Range(1, 99));
+  run_app->add_flag("--allow-degraded-pacing", arguments->pacing.allow_degraded,
+                    "run paced even without the real-time privileges (implies --realtime)");
+  return [arguments, run_app] {
+    arguments->plots = run_app->count("--no-plots") == 0;
+    if (run_app->count("--realtime-priority") || run_app->count("--allow-degraded-pacing")) arguments->realtime = true;
+    return run(*arguments);
+  };
+}
+
+int run_command(const std::vector<std::string>& arguments) { return run_single_subcommand(add_run_subcommand, arguments); }
+
+namespace {
+
+int run(const RunArguments& arguments) {
+  const std::string& test_file = arguments.test_file;
+  const bool plots = arguments.plots, realtime = arguments.realtime;
+  const RealtimePacingSettings& pacing = arguments.pacing;
+  std::string out_directory = arguments.out_directory;
   if (out_directory.empty()) out_directory = "out/" + std::filesystem::path(test_file).stem().string();
 
   // Everything is read and checked before anything runs.
@@ -82,4 +83,5 @@ int run_command(const std::vector<std::string>& arguments) {
   return 0;
 }
 
+}  // namespace
 }  // namespace rths::host

@@ -1,23 +1,43 @@
 #include "host-tools/seal_image/seal_image_command.hpp"
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <memory>
 #include <stdexcept>
 
 #include "bsp/mps2-an386/image_header.hpp"
 
 namespace rths::host {
 
-int seal_image_command(const std::vector<std::string>& arguments) {
+namespace {
+
+struct SealImageArguments {
+  std::string image_path, header_path;
+};
+
+int seal_image(const SealImageArguments& arguments);
+
+}  // namespace
+
+SubcommandAction add_seal_image_subcommand(CLI::App& rths) {
+  auto arguments = std::make_shared<SealImageArguments>();
+  CLI::App* seal_app = rths.add_subcommand("seal-image", "length and CRC-32 header of a flashable target image");
+  seal_app->add_option("IMAGE.bin", arguments->image_path, "the linked flat binary")->required();
+  seal_app->add_option("HEADER.bin", arguments->header_path, "the 16 header bytes to write")->required();
+  return [arguments] { return seal_image(*arguments); };
+}
+
+int seal_image_command(const std::vector<std::string>& arguments) { return run_single_subcommand(add_seal_image_subcommand, arguments); }
+
+namespace {
+
+int seal_image(const SealImageArguments& arguments) {
   using namespace rths::target;
-  if (arguments.size() != 2) {
-    std::cerr << "usage: rths seal-image IMAGE.bin HEADER.bin\n";
-    return 2;
-  }
-  const std::string& image_path = arguments[0];
+  const std::string& image_path = arguments.image_path;
   std::ifstream input(image_path, std::ios::binary);
   if (!input) throw std::runtime_error(image_path + ": cannot open");
   std::vector<unsigned char> image((std::istreambuf_iterator<char>(input)), std::istreambuf_iterator<char>());
@@ -40,7 +60,7 @@ int seal_image_command(const std::vector<std::string>& arguments) {
   std::memcpy(image.data() + kImageHeaderOffset, &header, sizeof header);  // the length is covered too
   header.crc32 = image_crc(image.data(), header.length);
 
-  const std::string& header_path = arguments[1];
+  const std::string& header_path = arguments.header_path;
   std::ofstream output(header_path, std::ios::binary | std::ios::trunc);
   output.write(reinterpret_cast<const char*>(&header), sizeof header);
   output.close();
@@ -49,4 +69,5 @@ int seal_image_command(const std::vector<std::string>& arguments) {
   return 0;
 }
 
+}  // namespace
 }  // namespace rths::host

@@ -1,4 +1,5 @@
 #pragma once
+#include "host-tools/command_line/subcommand.hpp"
 #include <string>
 #include <vector>
 // `rths seal-image IMAGE.bin HEADER.bin`: computes the flashable image's header (length and
@@ -6,6 +7,7 @@
 // header bytes, which the build puts back into the ELF.
 namespace rths::host {
 
-int seal_image_command(const std::vector<std::string>& arguments);
+SubcommandAction add_seal_image_subcommand(CLI::App& rths);
+int seal_image_command(const std::vector<std::string>& arguments);  // the same, in-process (usage errors return 2)
 
 }  // namespace rths::host

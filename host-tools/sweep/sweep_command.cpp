@@ -1,11 +1,13 @@
 #include "host-tools/sweep/sweep_command.hpp"
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <thread>
 
@@ -60,25 +62,37 @@ double metric_of(const CaseResult& result, const std::string& metric) {
 
 }  // namespace
 
-int sweep_command(const std::vector<std::string>& arguments) {
+namespace {
+
+struct SweepArguments {
   std::string sweep_file, out_directory;
   bool plots = true;
-  for (std::size_t i = 0; i < arguments.size(); ++i) {
-    if (arguments[i] == "--out" && i + 1 < arguments.size()) {
-      out_directory = arguments[++i];
-    } else if (arguments[i] == "--no-plots") {
-      plots = false;
-    } else if (sweep_file.empty() && !arguments[i].empty() && arguments[i][0] != '-') {
-      sweep_file = arguments[i];
-    } else {
-      std::cerr << "usage: rths sweep SWEEP.json [--out DIR] [--no-plots]\n";
-      return 2;
-    }
-  }
-  if (sweep_file.empty()) {
-    std::cerr << "usage: rths sweep SWEEP.json [--out DIR] [--no-plots]\n";
-    return 2;
-  }
+};
+
+int sweep(const SweepArguments& arguments);
+
+}  // namespace
+
+SubcommandAction add_sweep_subcommand(CLI::App& rths) {
+  auto arguments = std::make_shared<SweepArguments>();
+  CLI::App* sweep_app = rths.add_subcommand("sweep", "a matrix of RTHS tests in host emulation with a Markdown report (examples/sweeps/)");
+  sweep_app->add_option("SWEEP.json", arguments->sweep_file, "the sweep file")->required();
+  sweep_app->add_option("--out", arguments->out_directory, "where the results, plots and report go")->default_str("out/<SWEEP's stem>");
+  sweep_app->add_flag("--no-plots", "no PNG plots");
+  return [arguments, sweep_app] {
+    arguments->plots = sweep_app->count("--no-plots") == 0;
+    return sweep(*arguments);
+  };
+}
+
+int sweep_command(const std::vector<std::string>& arguments) { return run_single_subcommand(add_sweep_subcommand, arguments); }
+
+namespace {
+
+int sweep(const SweepArguments& arguments) {
+  const std::string& sweep_file = arguments.sweep_file;
+  std::string out_directory = arguments.out_directory;
+  const bool plots = arguments.plots;
   if (out_directory.empty()) out_directory = "out/" + std::filesystem::path(sweep_file).stem().string();
   const SweepPlan plan = read_sweep_file(sweep_file);
 
@@ -220,4 +234,5 @@ int sweep_command(const std::vector<std::string>& arguments) {
   return 0;
 }
 
+}  // namespace
 }  // namespace rths::host

@@ -1,14 +1,17 @@
 #include "host-tools/upload/can_bus_time.hpp"
 
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
 #include "firmware/xcp/xcp_protocol.hpp"
+#include "host-tools/upload/can_options.hpp"
 
 namespace rths::host {
 namespace {
@@ -114,29 +117,39 @@ BusTimeReport bus_time(const std::vector<LoggedCanFrame>& frames) {
   return report;
 }
 
-int bus_time_command(const std::vector<std::string>& arguments) {
+namespace {
+
+struct BusTimeArguments {
   std::string path;
   double bitrate = 1e6;
   long payload = 0;
-  std::uint32_t command_id = 0x7F0;
-  for (std::size_t i = 0; i < arguments.size(); ++i) {
-    if (arguments[i] == "--bitrate" && i + 1 < arguments.size()) {
-      bitrate = std::stod(arguments[++i]);
-    } else if (arguments[i] == "--command-id" && i + 1 < arguments.size()) {
-      command_id = std::uint32_t(std::stoul(arguments[++i], nullptr, 0));
-    } else if (arguments[i] == "--payload" && i + 1 < arguments.size()) {
-      payload = std::stol(arguments[++i]);
-    } else if (path.empty() && arguments[i][0] != '-') {
-      path = arguments[i];
-    } else {
-      std::cerr << "usage: rths bus-time CANDUMP_LOG [--bitrate BPS] [--payload BYTES] [--command-id ID]\n";
-      return 2;
-    }
-  }
-  if (path.empty() || !(bitrate > 0)) {
-    std::cerr << "usage: rths bus-time CANDUMP_LOG [--bitrate BPS] [--payload BYTES] [--command-id ID]\n";
-    return 2;
-  }
+  std::string command_id = "0x7F0";
+};
+
+int report_bus_time(const BusTimeArguments& arguments);
+
+}  // namespace
+
+SubcommandAction add_bus_time_subcommand(CLI::App& rths) {
+  auto arguments = std::make_shared<BusTimeArguments>();
+  CLI::App* bus_time_app = rths.add_subcommand("bus-time", "frames and bus time of a logged CAN session (candump -L log)");
+  bus_time_app->add_option("CANDUMP_LOG", arguments->path, "the log (candump -L format)")->required();
+  bus_time_app->add_option("--bitrate", arguments->bitrate, "the bus bit rate (bit/s)")->check(CLI::PositiveNumber);
+  bus_time_app->add_option("--payload", arguments->payload, "bytes the session moved: efficiency against the physical limit (0: none)")
+      ->check(CLI::NonNegativeNumber);
+  bus_time_app->add_option("--command-id", arguments->command_id, "the XCP command identifier (master -> node)");
+  return [arguments] { return report_bus_time(*arguments); };
+}
+
+int bus_time_command(const std::vector<std::string>& arguments) { return run_single_subcommand(add_bus_time_subcommand, arguments); }
+
+namespace {
+
+int report_bus_time(const BusTimeArguments& arguments) {
+  const std::string& path = arguments.path;
+  const double bitrate = arguments.bitrate;
+  const long payload = arguments.payload;
+  const std::uint32_t command_id = parse_can_identifier("--command-id", arguments.command_id, true);
   std::ifstream log(path);
   if (!log) throw std::runtime_error(path + ": cannot open the log");
   const std::vector<LoggedCanFrame> frames = read_candump_log(log, path);
@@ -212,4 +225,5 @@ int bus_time_command(const std::vector<std::string>& arguments) {
   return 0;
 }
 
+}  // namespace
 }  // namespace rths::host

@@ -1,4 +1,5 @@
 #pragma once
+#include "host-tools/command_line/subcommand.hpp"
 #include <cstdint>
 #include <istream>
 #include <string>
@@ -35,6 +36,7 @@ struct BusTimeReport {
 BusTimeReport bus_time(const std::vector<LoggedCanFrame>& frames);
 
 // `rths bus-time LOG [--bitrate BPS] [--payload BYTES]`: the report for a log.
-int bus_time_command(const std::vector<std::string>& arguments);
+SubcommandAction add_bus_time_subcommand(CLI::App& rths);
+int bus_time_command(const std::vector<std::string>& arguments);  // the same, in-process (usage errors return 2)
 
 }  // namespace rths::host

@@ -1,14 +1,29 @@
 #pragma once
 #include <cstdint>
 #include <string>
-#include <vector>
 
 #include "firmware/xcp/xcp_on_can.hpp"
 #include "firmware/xcp/xcp_seed_key.hpp"
 // The command-line options that `rths upload`, `rths status` and `rths node` share: which bus,
 // which identifiers, timing, and the seed & key secret.
+namespace CLI {
+class App;
+}
+
 namespace rths::host {
 
+// What the command line said, as CLI11 reads it (identifiers and secret still text).
+struct CanArguments {
+  std::string interface;
+  std::string command_id = "0x7F0", response_id = "0x7F1";
+  bool extended = false;
+  int timeout_ms = 100;
+  int retries = 3;
+  int total_timeout_s = 60;
+  std::string secret;  // empty: the lab default
+};
+
+// What the commands use, every value checked.
 struct CanOptions {
   std::string interface;
   xcp::XcpCanIdentifiers identifiers;
@@ -16,18 +31,20 @@ struct CanOptions {
   int retries = 3;
   int total_timeout_s = 60;
   std::uint8_t secret[xcp::kSeedKeySecretLength];
-  std::vector<std::string> positional;  // what is left (e.g. the image path)
 
   CanOptions();
 };
 
-// Parses the shared options out of `arguments`; `extra_flags` are further options without a
-// value that the caller handles (returned in `flags`), `extra_values` options with one value
-// (returned in `values` as "name=value"). Throws std::invalid_argument naming the bad option.
-CanOptions parse_can_options(const std::vector<std::string>& arguments, const std::vector<std::string>& extra_flags,
-                             const std::vector<std::string>& extra_values, std::vector<std::string>& flags,
-                             std::vector<std::string>& values);
+// Adds --iface (required), --command-id, --response-id, --extended, --timeout-ms, --retries,
+// --total-timeout-s and --secret to `command`, read into `arguments`.
+void add_can_options(CLI::App& command, CanArguments& arguments);
 
-extern const char* const kCanOptionsUsage;
+// The checks CLI11 cannot make alone (an identifier's width depends on --extended; the two
+// identifiers must differ; the secret's length). Throws UsageError naming the option.
+CanOptions resolve_can_options(const CanArguments& arguments);
+
+// A CAN identifier in C notation (0x7F0, 2032): 11 bits, or 29 with `extended`. Throws
+// UsageError naming `option`.
+std::uint32_t parse_can_identifier(const std::string& option, const std::string& text, bool extended);
 
 }  // namespace rths::host

@@ -3,11 +3,13 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <iostream>
+#include <memory>
 #include <stdexcept>
 
 #include "drivers/can/socketcan.hpp"
@@ -51,26 +53,33 @@ void print_set(const char* what, const CoefficientImage& image) {
   std::fflush(stdout);
 }
 
+struct NodeArguments {
+  CanArguments can;
+  std::string store_directory;
+  bool test_running = false;
+};
+
+int serve(const NodeArguments& arguments);
+
 }  // namespace
 
-int node_command(const std::vector<std::string>& arguments) {
-  std::vector<std::string> flags, values;
-  CanOptions options;
-  std::string store_directory;
-  try {
-    options = parse_can_options(arguments, {"--test-running"}, {"--store"}, flags, values);
-    for (const std::string& v : values)
-      if (v.rfind("--store=", 0) == 0) store_directory = v.substr(8);
-    if (store_directory.empty()) throw std::invalid_argument("--store DIR is required");
-    if (!options.positional.empty()) throw std::invalid_argument("unexpected argument '" + options.positional[0] + "'");
-  } catch (const std::invalid_argument& error) {
-    std::cerr << "rths node: " << error.what() << "\nusage: rths node --iface IFACE --store DIR [--test-running] [options]\n"
-              << kCanOptionsUsage
-              << "  --store DIR           where the active set persists (DIR/active.img)\n"
-                 "  --test-running        act as if a test runs: only bumpless sets may be activated\n";
-    return 2;
-  }
-  const bool test_running = std::find(flags.begin(), flags.end(), "--test-running") != flags.end();
+SubcommandAction add_node_subcommand(CLI::App& rths) {
+  auto arguments = std::make_shared<NodeArguments>();
+  CLI::App* node_app = rths.add_subcommand("node", "the host-emulation board's XCP calibration node on SocketCAN (until SIGINT/SIGTERM)");
+  add_can_options(*node_app, arguments->can);
+  node_app->add_option("--store", arguments->store_directory, "where the active set persists (DIR/active.img)")->required();
+  node_app->add_flag("--test-running", arguments->test_running, "act as if a test runs: only bumpless sets may be activated");
+  return [arguments] { return serve(*arguments); };
+}
+
+int node_command(const std::vector<std::string>& arguments) { return run_single_subcommand(add_node_subcommand, arguments); }
+
+namespace {
+
+int serve(const NodeArguments& arguments) {
+  const CanOptions options = resolve_can_options(arguments.can);
+  const std::string& store_directory = arguments.store_directory;
+  const bool test_running = arguments.test_running;
 
   static CalibrationPages pages;  // 8 KiB: static like on the target
   FileCoefficientStore store(store_directory);
@@ -126,4 +135,5 @@ int node_command(const std::vector<std::string>& arguments) {
   return 0;
 }
 
+}  // namespace
 }  // namespace rths::host

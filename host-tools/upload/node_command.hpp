@@ -1,4 +1,5 @@
 #pragma once
+#include "host-tools/command_line/subcommand.hpp"
 #include <string>
 #include <vector>
 // `rths node --iface IFACE --store DIR`: the host-emulation board's calibration node. Runs the
@@ -7,6 +8,7 @@
 // Prints one line per event (boot, activation) and runs until SIGINT/SIGTERM.
 namespace rths::host {
 
-int node_command(const std::vector<std::string>& arguments);
+SubcommandAction add_node_subcommand(CLI::App& rths);
+int node_command(const std::vector<std::string>& arguments);  // the same, in-process (usage errors return 2)
 
 }  // namespace rths::host

@@ -1,10 +1,12 @@
 #include "host-tools/upload/upload_command.hpp"
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <stdexcept>
 
 #include "firmware/core/crc32.hpp"
@@ -42,38 +44,57 @@ int exit_code_for(const XcpFailure& failure) {
   return failure.kind == XcpFailure::Kind::refused ? kExitRefused : kExitNoResponse;
 }
 
-void usage_upload() {
-  std::cerr << "usage: rths upload --iface IFACE [options] IMAGE\n"
-            << kCanOptionsUsage
-            << "  --no-local-check      send the image without validating it here (the node still checks)\n"
-               "  --quiet               no progress lines\n";
-}
-
-}  // namespace
-
-int upload_command(const std::vector<std::string>& arguments) {
-  std::vector<std::string> flags, values;
-  CanOptions options;
-  try {
-    options = parse_can_options(arguments, {"--no-local-check", "--quiet"}, {}, flags, values);
-    if (options.positional.size() != 1) throw std::invalid_argument("expected one IMAGE file");
-  } catch (const std::invalid_argument& error) {
-    std::cerr << "rths upload: " << error.what() << "\n";
-    usage_upload();
-    return 2;
-  }
-  const bool local_check = std::find(flags.begin(), flags.end(), "--no-local-check") == flags.end();
-  const bool quiet = std::find(flags.begin(), flags.end(), "--quiet") != flags.end();
-  const std::string& path = options.positional[0];
-  const CoefficientImage image = local_check ? read_coefficient_image(path) : read_image_bytes(path);
-  auto port = open_socketcan_port(options.interface, options.identifiers.response_id, options.identifiers.extended);
+XcpMasterOptions master_options_for(const CanOptions& options) {
   XcpMasterOptions master_options;
   master_options.identifiers = options.identifiers;
   master_options.timeout_ms = options.timeout_ms;
   master_options.retries = options.retries;
   master_options.total_timeout_s = options.total_timeout_s;
-  return upload_image(*port, master_options, image, options.secret, quiet ? nullptr : &std::cerr, std::cout, std::cerr);
+  return master_options;
 }
+
+struct UploadArguments {
+  CanArguments can;
+  std::string path;
+  bool no_local_check = false, quiet = false;
+};
+
+int upload(const UploadArguments& arguments) {
+  const CanOptions options = resolve_can_options(arguments.can);
+  const std::string& path = arguments.path;
+  const CoefficientImage image = arguments.no_local_check ? read_image_bytes(path) : read_coefficient_image(path);
+  auto port = open_socketcan_port(options.interface, options.identifiers.response_id, options.identifiers.extended);
+  return upload_image(*port, master_options_for(options), image, options.secret, arguments.quiet ? nullptr : &std::cerr, std::cout,
+                      std::cerr);
+}
+
+int status(const CanArguments& arguments);
+
+}  // namespace
+
+SubcommandAction add_upload_subcommand(CLI::App& rths) {
+  auto arguments = std::make_shared<UploadArguments>();
+  CLI::App* upload_app = rths.add_subcommand(
+      "upload", "coefficient image -> node over XCP on CAN (verify, activate, read back); exit 3 refused, 4 no answer, 5 verify failed");
+  upload_app->add_option("IMAGE", arguments->path, "the coefficient image (from rths design)")->required();
+  add_can_options(*upload_app, arguments->can);
+  upload_app->add_flag("--no-local-check", arguments->no_local_check,
+                       "send the image without validating it here (the node still checks)");
+  upload_app->add_flag("--quiet", arguments->quiet, "no progress lines");
+  return [arguments] { return upload(*arguments); };
+}
+
+int upload_command(const std::vector<std::string>& arguments) { return run_single_subcommand(add_upload_subcommand, arguments); }
+
+SubcommandAction add_status_subcommand(CLI::App& rths) {
+  auto arguments = std::make_shared<CanArguments>();
+  CLI::App* status_app =
+      rths.add_subcommand("status", "the CAN calibration node's state and active coefficient set; exit 4 no answer");
+  add_can_options(*status_app, *arguments);
+  return [arguments] { return status(*arguments); };
+}
+
+int status_command(const std::vector<std::string>& arguments) { return run_single_subcommand(add_status_subcommand, arguments); }
 
 int upload_image(CanPort& port, const XcpMasterOptions& master_options, const CoefficientImage& image,
                  const std::uint8_t* secret, std::ostream* progress, std::ostream& out, std::ostream& errors) {
@@ -208,22 +229,12 @@ int upload_image(CanPort& port, const XcpMasterOptions& master_options, const Co
   }
 }
 
-int status_command(const std::vector<std::string>& arguments) {
-  std::vector<std::string> flags, values;
-  CanOptions options;
-  try {
-    options = parse_can_options(arguments, {}, {}, flags, values);
-    if (!options.positional.empty()) throw std::invalid_argument("unexpected argument '" + options.positional[0] + "'");
-  } catch (const std::invalid_argument& error) {
-    std::cerr << "rths status: " << error.what() << "\nusage: rths status --iface IFACE [options]\n" << kCanOptionsUsage;
-    return 2;
-  }
+namespace {
+
+int status(const CanArguments& arguments) {
+  const CanOptions options = resolve_can_options(arguments);
   auto port = open_socketcan_port(options.interface, options.identifiers.response_id, options.identifiers.extended);
-  XcpMasterOptions master_options;
-  master_options.identifiers = options.identifiers;
-  master_options.timeout_ms = options.timeout_ms;
-  master_options.retries = options.retries;
-  master_options.total_timeout_s = options.total_timeout_s;
+  const XcpMasterOptions master_options = master_options_for(options);
   XcpMaster master(*port, master_options);
   try {
     const XcpConnection connection = master.connect();
@@ -241,4 +252,5 @@ int status_command(const std::vector<std::string>& arguments) {
   }
 }
 
+}  // namespace
 }  // namespace rths::host

@@ -1,4 +1,6 @@
 #pragma once
+#include "host-tools/command_line/exit_status.hpp"
+#include "host-tools/command_line/subcommand.hpp"
 #include <cstdint>
 #include <ostream>
 #include <string>
@@ -15,17 +17,15 @@
 // read-back differ); 1 anything else (e.g. the image file).
 namespace rths::host {
 
-inline constexpr int kExitRefused = 3;
-inline constexpr int kExitNoResponse = 4;
-inline constexpr int kExitVerifyFailed = 5;
-
 // The whole upload on any CAN port (the command opens SocketCAN; tests use an in-memory bus).
 // Progress lines go to `progress` (nullptr: none), the result to `out`, failures to `errors`.
 // Returns the exit status above.
 int upload_image(CanPort& port, const XcpMasterOptions& master_options, const CoefficientImage& image,
                  const std::uint8_t* secret, std::ostream* progress, std::ostream& out, std::ostream& errors);
 
-int upload_command(const std::vector<std::string>& arguments);
-int status_command(const std::vector<std::string>& arguments);
+SubcommandAction add_upload_subcommand(CLI::App& rths);
+int upload_command(const std::vector<std::string>& arguments);  // the same, in-process (usage errors return 2)
+SubcommandAction add_status_subcommand(CLI::App& rths);
+int status_command(const std::vector<std::string>& arguments);  // the same, in-process (usage errors return 2)
 
 }  // namespace rths::host

@@ -80,6 +80,13 @@ struct ParsedCommandLine {
 ParsedCommandLine parse(CLI::App& rths, const std::vector<std::pair<CLI::App*, SubcommandAction>>& subcommands,
                         const std::vector<std::string>& arguments) {
   ParsedCommandLine parsed;
+  // CLI11 would only say "A subcommand is required": name the word that is not one.
+  if (!arguments.empty() && !arguments[0].empty() && arguments[0][0] != '-' &&
+      std::none_of(subcommands.begin(), subcommands.end(), [&](const auto& s) { return s.first->get_name() == arguments[0]; })) {
+    parsed.finished = true;
+    parsed.status = report_usage_error(rths, "unknown subcommand '" + arguments[0] + "'");
+    return parsed;
+  }
   std::vector<std::string> reversed(arguments.rbegin(), arguments.rend());  // CLI11 takes them last first
   try {
     rths.parse(reversed);

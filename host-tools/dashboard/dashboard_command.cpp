@@ -7,6 +7,9 @@
 #include <pthread.h>
 #include <thread>
 
+#include <CLI/CLI.hpp>
+#include <memory>
+
 #include "host-tools/dashboard/dashboard_server.hpp"
 
 namespace rths::host {
@@ -24,35 +27,34 @@ std::string default_examples_folder() {
 
 }  // namespace
 
-int dashboard_command(const std::vector<std::string>& arguments) {
+struct DashboardArguments {
   DashboardSettings settings;
+  std::vector<std::string> allowed;
+};
+
+int serve_dashboard(DashboardArguments& arguments);
+
+SubcommandAction add_dashboard_subcommand(CLI::App& rths) {
+  auto arguments = std::make_shared<DashboardArguments>();
+  DashboardSettings& settings = arguments->settings;
+  CLI::App* app = rths.add_subcommand("dashboard", "the live dashboard in a browser (docs/dashboard.md; 127.0.0.1 by default)");
+  app->add_option("--port", settings.port, "the TCP port (0: any free port)")->check(CLI::Range(0, 65535));
+  app->add_option("--bind", settings.bind, "the address to listen on (anything but loopback is reachable by others)");
+  app->add_option("--allow", arguments->allowed, "a further folder the page may read test, rig and design files from (repeatable)")
+      ->default_str("examples/ only");
+  app->add_option("--out", settings.out_directory, "where each run's results go");
+  return [arguments] { return serve_dashboard(*arguments); };
+}
+
+int dashboard_command(const std::vector<std::string>& arguments) {
+  return run_single_subcommand(add_dashboard_subcommand, arguments);
+}
+
+int serve_dashboard(DashboardArguments& arguments) {
+  DashboardSettings& settings = arguments.settings;
   settings.page_directory = RTHS_DASHBOARD_PAGE_DIR;
   settings.vendor_directory = RTHS_DASHBOARD_VENDOR_DIR;
-  std::vector<std::string> allowed;
-  for (std::size_t i = 0; i < arguments.size(); ++i) {
-    const std::string& argument = arguments[i];
-    const bool has_value = i + 1 < arguments.size();
-    if (argument == "--port" && has_value) {
-      const std::string& value = arguments[++i];
-      char* end = nullptr;
-      const long port = std::strtol(value.c_str(), &end, 10);
-      if (value.empty() || *end != '\0' || port < 0 || port > 65535) {
-        std::cerr << "rths dashboard: --port must be 0 to 65535 (0: any free port), found '" << value << "'\n";
-        return 2;
-      }
-      settings.port = static_cast<int>(port);
-    } else if (argument == "--bind" && has_value) {
-      settings.bind = arguments[++i];
-    } else if (argument == "--allow" && has_value) {
-      allowed.push_back(arguments[++i]);
-    } else if (argument == "--out" && has_value) {
-      settings.out_directory = arguments[++i];
-    } else {
-      std::cerr << "rths dashboard: unknown option or missing value '" << argument << "'\n"
-                << "usage: rths dashboard [--port N] [--bind ADDR] [--allow DIR]... [--out DIR]\n";
-      return 2;
-    }
-  }
+  std::vector<std::string>& allowed = arguments.allowed;
   allowed.insert(allowed.begin(), default_examples_folder());
   settings.allowed_folders = allowed;
 

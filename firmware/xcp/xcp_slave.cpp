@@ -73,8 +73,14 @@ int XcpSlave::handle(const std::uint8_t* packet, std::size_t length) {
     case DOWNLOAD: return download(packet, length);
     case DOWNLOAD_NEXT: return download_next(packet, length);
     case BUILD_CHECKSUM: return build_checksum(packet, length);
-    case GET_CAL_PAGE: return get_cal_page(packet, length);
-    case SET_CAL_PAGE: return set_cal_page(packet, length);
+    // The page commands belong to the CAL/PAG resource: refused while it is locked, like the
+    // writes (the XCP page, too, is calibration state).
+    case GET_CAL_PAGE:
+      if (calibration_locked()) return answer_error(ERR_ACCESS_LOCKED);
+      return get_cal_page(packet, length);
+    case SET_CAL_PAGE:
+      if (calibration_locked()) return answer_error(ERR_ACCESS_LOCKED);
+      return set_cal_page(packet, length);
     default: return answer_error(ERR_CMD_UNKNOWN);
   }
 }
@@ -284,15 +290,16 @@ int XcpSlave::short_upload(const std::uint8_t* packet, std::size_t length) {
 }
 
 int XcpSlave::download(const std::uint8_t* packet, std::size_t length) {
+  if (calibration_locked()) return answer_error(ERR_ACCESS_LOCKED);
   if (length < 2 || packet[1] == 0) return answer_error(ERR_CMD_SYNTAX);
   const std::uint8_t count = packet[1];
-  if (count > kMaxDataInCommand * (1u + configuration_.max_block_size)) return answer_error(ERR_OUT_OF_RANGE);
+  // A block is at most MAX_BS command packets (the DOWNLOAD and its DOWNLOAD_NEXT frames).
+  if (count > kMaxDataInCommand * std::uint32_t(configuration_.max_block_size)) return answer_error(ERR_OUT_OF_RANGE);
   const std::uint8_t in_this_packet = count < kMaxDataInCommand ? count : kMaxDataInCommand;
   if (length < 2u + in_this_packet) return answer_error(ERR_CMD_SYNTAX);
   const Region region = mta_valid_ ? region_at(mta_) : Region{nullptr, nullptr, 0};
   if (region.read == nullptr || count > region.size) return answer_error(ERR_OUT_OF_RANGE);
   if (region.write == nullptr) return answer_error(ERR_WRITE_PROTECTED);
-  if (calibration_locked()) return answer_error(ERR_ACCESS_LOCKED);
   std::memcpy(region.write, &packet[2], in_this_packet);
   mta_ += in_this_packet;
   block_remaining_ = count - in_this_packet;
@@ -380,7 +387,6 @@ int XcpSlave::set_cal_page(const std::uint8_t* packet, std::size_t length) {
   if ((mode & kPageModeAllSegments) == 0 && segment != 0) return answer_error(ERR_SEGMENT_NOT_VALID);
   if (page != kActivePage && page != kStagedPage) return answer_error(ERR_PAGE_NOT_VALID);
   if ((mode & kPageModeEcu) && page == kStagedPage) {
-    if (calibration_locked()) return answer_error(ERR_ACCESS_LOCKED);
     ActivationRequest request;
     request.test_running = test_running_;
     request.tick_rate_hz = configuration_.tick_rate_hz;

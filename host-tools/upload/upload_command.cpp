@@ -1,6 +1,7 @@
 #include "host-tools/upload/upload_command.hpp"
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -36,6 +37,38 @@ CoefficientImage read_image_bytes(const std::string& path) {
     throw std::runtime_error(path + ": coefficient image is " + std::to_string(stream.gcount()) + " bytes, expected " +
                              std::to_string(sizeof(image)));
   return image;
+}
+
+// The checksum step. CRC-32 over a sealed image's data, its own CRC field and the zero tail is
+// one constant for every sealed image (the CRC residue), so a whole-page checksum cannot tell
+// the image sent from another valid one. Instead: XCP_CRC_32 over the bytes the image's CRC
+// covers must equal the same CRC computed here over the bytes sent (for a sealed image: its CRC
+// field, which identifies the set), and XCP_CRC_32 over the last 8 bytes (CRC field and tail)
+// must equal theirs. An image sent unsealed on purpose (--no-local-check) passes when the staged
+// page holds exactly its bytes, so that the node's own refusal can be seen.
+constexpr std::uint32_t kCoveredBytes = offsetof(CoefficientImage, crc32);
+
+struct StagedCheck {
+  std::uint32_t covered_crc = 0;  // node's XCP_CRC_32 over the covered bytes
+  std::uint32_t tail_crc = 0;     // node's XCP_CRC_32 over the CRC field and the tail
+
+  static const std::uint8_t* bytes(const CoefficientImage& image) { return reinterpret_cast<const std::uint8_t*>(&image); }
+  static std::uint32_t covered(const CoefficientImage& image) { return crc32(bytes(image), kCoveredBytes); }
+  static std::uint32_t tail(const CoefficientImage& image) {
+    return crc32(bytes(image) + kCoveredBytes, sizeof(image) - kCoveredBytes);
+  }
+  bool matches(const CoefficientImage& image) const { return covered_crc == covered(image) && tail_crc == tail(image); }
+  std::string describe(const CoefficientImage& image) const {
+    return "XCP_CRC_32 of bytes 0.." + std::to_string(kCoveredBytes - 1) + " is " + hex32(covered_crc) + ", the image's " +
+           hex32(covered(image)) + (tail_crc == tail(image) ? "" : "; CRC field or tail differ");
+  }
+};
+
+StagedCheck check_staged_page(XcpMaster& master, const CoefficientImage& image) {
+  StagedCheck check;
+  check.covered_crc = master.build_checksum_crc32(kCalibrationSegmentAddress, kCoveredBytes);
+  check.tail_crc = master.build_checksum_crc32(kCalibrationSegmentAddress + kCoveredBytes, sizeof(image) - kCoveredBytes);
+  return check;
 }
 
 int exit_code_for(const XcpFailure& failure) {
@@ -80,7 +113,6 @@ int upload_image(CanPort& port, const XcpMasterOptions& master_options, const Co
   XcpMaster master(port, master_options);
   const auto* image_bytes = reinterpret_cast<const std::uint8_t*>(&image);
   const std::vector<std::uint8_t> bytes(image_bytes, image_bytes + sizeof(image));
-  const std::uint32_t image_checksum = crc32(bytes.data(), bytes.size());
   const int retries = master_options.retries;
 
   const char* step = "connect";
@@ -106,14 +138,14 @@ int upload_image(CanPort& port, const XcpMasterOptions& master_options, const Co
       if (progress) *progress << "download: " << done << "/" << total << " bytes\n";
     });
     step = "checksum";
-    std::uint32_t staged_checksum = master.build_checksum_crc32(kCalibrationSegmentAddress, kCalibrationSegmentSize);
-    for (int pass = 0; staged_checksum != image_checksum; ++pass) {
+    StagedCheck staged = check_staged_page(master, image);
+    for (int pass = 0; !staged.matches(image); ++pass) {
       if (pass >= retries) {
-        errors << "rths upload: checksum: the staged page's CRC-32 " << hex32(staged_checksum) << " differs from the image's "
-               << hex32(image_checksum) << " after " << pass + 1 << " passes; nothing was activated\n";
+        errors << "rths upload: checksum: the staged page differs from the image after " << pass + 1 << " passes ("
+               << staged.describe(image) << "); nothing was activated\n";
         return kExitVerifyFailed;
       }
-      if (progress) *progress << "checksum: staged page differs (" << hex32(staged_checksum) << "), repairing\n";
+      if (progress) *progress << "checksum: staged page differs (" << staged.describe(image) << "), repairing\n";
       constexpr std::size_t kPiece = 252;
       for (std::size_t offset = 0; offset < bytes.size(); offset += kPiece) {
         const std::size_t count = std::min(kPiece, bytes.size() - offset);
@@ -126,9 +158,12 @@ int upload_image(CanPort& port, const XcpMasterOptions& master_options, const Co
           step = "checksum";
         }
       }
-      staged_checksum = master.build_checksum_crc32(kCalibrationSegmentAddress, kCalibrationSegmentSize);
+      staged = check_staged_page(master, image);
     }
-    if (progress) *progress << "checksum: ok (XCP_CRC_32 " << hex32(staged_checksum) << ")\n";
+    if (progress)
+      *progress << "checksum: ok (XCP_CRC_32 of bytes 0.." << kCoveredBytes - 1 << " is " << hex32(staged.covered_crc)
+                << (staged.covered_crc == image.crc32 ? ", the image's CRC field" : ", as sent (the image's CRC field differs)")
+                << "; CRC field and tail match)\n";
 
     step = "activate";
     // The answer to SET_CAL_PAGE alone is not proof (XCP on CAN has no sequence numbers, so a

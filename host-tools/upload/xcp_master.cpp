@@ -329,10 +329,11 @@ void XcpMaster::set_mta(std::uint32_t address) {
 void XcpMaster::download(std::uint32_t address, const std::vector<std::uint8_t>& bytes,
                          const std::function<void(std::size_t, std::size_t)>& progress) {
   constexpr std::size_t kPayload = kMaxCto - 2;
-  // A block is DOWNLOAD plus up to MAX_BS DOWNLOAD_NEXT frames, at most 255 bytes (n is a byte).
+  // A block is at most MAX_BS command packets (the DOWNLOAD and its DOWNLOAD_NEXT frames) and
+  // at most 255 bytes (n is a byte).
   const std::size_t largest_block = connection_.max_block_size == 0
                                         ? kPayload
-                                        : std::min<std::size_t>(255 / kPayload * kPayload, kPayload * (1 + connection_.max_block_size));
+                                        : std::min<std::size_t>(255 / kPayload * kPayload, kPayload * connection_.max_block_size);
   // One lost, repeated or damaged frame voids a whole block, so on a bad bus long blocks rarely
   // get through: the block halves after each failure (down to one DOWNLOAD) and doubles again
   // after four clean blocks.
@@ -403,11 +404,16 @@ std::vector<std::uint8_t> XcpMaster::upload(std::uint32_t address, std::size_t s
         set_mta(address + std::uint32_t(offset));
         const int expected = int((count + kPayload - 1) / kPayload);
         const std::vector<XcpPacket> answer = exchange({UPLOAD, std::uint8_t(count)}, expected);
+        // The length comes from the request: XCP on CAN lets a slave pad every frame (to 8
+        // bytes, or to the next CAN FD length), so a frame's DLC may exceed its packet.
         std::vector<std::uint8_t> chunk;
-        for (const XcpPacket& packet : answer) chunk.insert(chunk.end(), packet.data + 1, packet.data + packet.length);
-        if (chunk.size() != count)
-          throw XcpFailure(XcpFailure::Kind::protocol,
-                           "UPLOAD returned " + std::to_string(chunk.size()) + " bytes, asked for " + std::to_string(count));
+        for (const XcpPacket& packet : answer) {
+          const std::size_t wanted = std::min(kPayload, count - chunk.size());
+          if (std::size_t(packet.length) < 1 + wanted)
+            throw XcpFailure(XcpFailure::Kind::protocol, "UPLOAD response packet of " + std::to_string(packet.length) +
+                                                             " bytes, expected " + std::to_string(1 + wanted) + " or more");
+          chunk.insert(chunk.end(), packet.data + 1, packet.data + 1 + wanted);
+        }
         bytes.insert(bytes.end(), chunk.begin(), chunk.end());
         offset += count;
         break;

@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <deque>
+#include <functional>
 #include <random>
 #include <sstream>
 
+#include "firmware/core/crc32.hpp"
 #include "firmware/xcp/xcp_slave.hpp"
 #include "host-tools/upload/upload_command.hpp"
 #include "tests/can/test_images.hpp"
@@ -18,6 +20,7 @@ namespace {
 struct Faults {
   double drop = 0, duplicate = 0, reorder = 0, corrupt = 0;
   long die_after_frames = -1;  // the node stops answering after this many command frames
+  bool pad_responses = false;  // the node pads every response frame to 8 bytes (XCP on CAN allows it)
 };
 
 // The master's CAN port, wired straight to a slave. Receive never waits: an empty queue is a
@@ -38,6 +41,10 @@ class SimulatedBus final : public host::CanPort {
     return true;
   }
 
+  // Called with every command frame before the node sees it (another master acting between two
+  // frames of this one, for instance).
+  std::function<void(const CanFrame&)> before_delivery;
+
   bool receive(CanFrame& frame, int) override {
     if (queue_.empty()) return false;
     frame = queue_.front();
@@ -53,6 +60,7 @@ class SimulatedBus final : public host::CanPort {
     frame.data[byte] ^= std::uint8_t(1u << std::uniform_int_distribution<int>(0, 7)(random_));
   }
   void deliver(const CanFrame& command) {
+    if (before_delivery) before_delivery(command);
     const int n = slave_.handle(command.data, command.length);
     pages_.take_pending();  // the node's loop stands in for the tick, as `rths node` does
     for (int i = 0; i < n; ++i) {
@@ -61,6 +69,10 @@ class SimulatedBus final : public host::CanPort {
       response.id = 0x7F1;
       response.length = slave_.response(i).length;
       std::memcpy(response.data, slave_.response(i).data, response.length);
+      if (faults_.pad_responses) {
+        for (int b = response.length; b < 8; ++b) response.data[b] = 0xAA;
+        response.length = 8;
+      }
       if (chance(faults_.corrupt)) corrupt(response);
       queue_.push_back(response);
       if (chance(faults_.reorder) && queue_.size() >= 2) std::swap(queue_[queue_.size() - 1], queue_[queue_.size() - 2]);
@@ -78,7 +90,7 @@ class SimulatedBus final : public host::CanPort {
 
 struct Outcome {
   int exit_status;
-  std::string out, errors;
+  std::string out, errors, progress;
 };
 
 class UploadFlow : public ::testing::Test {
@@ -89,7 +101,8 @@ class UploadFlow : public ::testing::Test {
   }
 
   Outcome upload(const CoefficientImage& image, const Faults& faults = {}, unsigned seed = 1, bool running = false,
-                 const std::uint8_t* secret = xcp::kDefaultSeedKeySecret) {
+                 const std::uint8_t* secret = xcp::kDefaultSeedKeySecret,
+                 const std::function<void(const CanFrame&)>& before_delivery = {}) {
     xcp::XcpSlaveConfiguration configuration;
     configuration.tick_rate_hz = kTickRateHz;
     configuration.store = &store;
@@ -97,12 +110,13 @@ class UploadFlow : public ::testing::Test {
     xcp::XcpSlave slave(pages, configuration);
     slave.set_test_running(running);
     SimulatedBus bus(slave, pages, faults, seed);
+    bus.before_delivery = before_delivery;
     host::XcpMasterOptions options;
     options.timeout_ms = 1;
     options.retries = 5;
-    std::ostringstream out, errors;
-    const int status = host::upload_image(bus, options, image, secret, nullptr, out, errors);
-    return {status, out.str(), errors.str()};
+    std::ostringstream out, errors, progress;
+    const int status = host::upload_image(bus, options, image, secret, &progress, out, errors);
+    return {status, out.str(), errors.str(), progress.str()};
   }
 
   bool active_is(const CoefficientImage& image) const { return test::same_bytes(pages.active(), image); }
@@ -145,6 +159,40 @@ TEST_F(UploadFlow, FaultyBusNeverActivatesAnythingButTheWholeImage) {
   }
   EXPECT_GE(succeeded, 30) << "retries should carry most uploads through a few percent of faults; last failure: "
                            << last_failure;
+}
+
+// Issue 17, defect 1: CRC-32 over a sealed image's data, its CRC field and the zero tail is the
+// same constant for every sealed image, so a whole-page checksum cannot tell the image that was
+// sent from another valid one. Here another master's valid set lands in the staged page just
+// before the checksum; the checksum step must see it, and that set must never become active.
+TEST_F(UploadFlow, ChecksumStepTellsAnotherValidSetFromTheImage) {
+  const CoefficientImage image = test::linear_inverse(15.0, 0xA11CE);
+  const CoefficientImage other = test::linear_inverse(11.0, 0x0B0B);
+  ASSERT_EQ(crc32(&image, sizeof(image)), crc32(&other, sizeof(other))) << "the CRC residue this defect is about";
+  bool swapped = false;
+  const Outcome outcome = upload(image, {}, 1, false, xcp::kDefaultSeedKeySecret, [&](const CanFrame& command) {
+    if (!swapped && command.length > 0 && command.data[0] == xcp::BUILD_CHECKSUM) {
+      pages.staged() = other;  // another master's download, between this one's and its checksum
+      swapped = true;
+    }
+  });
+  ASSERT_TRUE(swapped);
+  EXPECT_FALSE(active_is(other)) << "a set this upload did not send became active: " << outcome.errors;
+  EXPECT_NE(outcome.progress.find("checksum: staged page differs"), std::string::npos) << outcome.progress;
+  EXPECT_EQ(outcome.exit_status, 0) << outcome.errors;
+  EXPECT_TRUE(active_is(image));
+}
+
+// Issue 17, defect 2: a node that pads every response to 8 bytes (XCP on CAN allows it): the
+// tool takes an UPLOAD's length from its own request, not from the frames' DLC.
+TEST_F(UploadFlow, ResponsesPaddedToEightBytesAreRead) {
+  Faults padded;
+  padded.pad_responses = true;
+  const CoefficientImage image = test::linear_inverse(15.0, 0x9AD);
+  const Outcome outcome = upload(image, padded);
+  EXPECT_EQ(outcome.exit_status, 0) << outcome.errors;
+  EXPECT_TRUE(active_is(image));
+  EXPECT_NE(outcome.progress.find("read back: ok"), std::string::npos) << outcome.progress;
 }
 
 TEST_F(UploadFlow, NodeDyingMidDownloadLeavesThePreviousSet) {

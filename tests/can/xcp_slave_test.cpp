@@ -147,6 +147,40 @@ TEST_F(XcpSlaveTest, WrongKeyLocksAndDisconnects) {
   EXPECT_EQ(one({GET_SEED, 0, kResourceDaq}), (Bytes{kPidError, ERR_OUT_OF_RANGE})) << "only CAL/PAG is a resource here";
 }
 
+// Issue 17, defect 3: the page commands belong to the CAL/PAG resource, so they are refused
+// while it is locked (the XCP page stays where it was), not only the writes.
+TEST_F(XcpSlaveTest, PageCommandsAreRefusedWhileCalibrationIsLocked) {
+  one({CONNECT, 0});
+  ASSERT_TRUE(slave->calibration_locked());
+  EXPECT_EQ(one({GET_CAL_PAGE, kPageModeXcp, 0}), (Bytes{kPidError, ERR_ACCESS_LOCKED}));
+  EXPECT_EQ(one({GET_CAL_PAGE, kPageModeEcu, 0}), (Bytes{kPidError, ERR_ACCESS_LOCKED}));
+  EXPECT_EQ(one({SET_CAL_PAGE, kPageModeXcp, 0, kStagedPage}), (Bytes{kPidError, ERR_ACCESS_LOCKED}));
+  EXPECT_EQ(slave->xcp_page(), kActivePage) << "a refused SET_CAL_PAGE changes nothing";
+  EXPECT_EQ(one({SET_CAL_PAGE, kPageModeEcu | kPageModeXcp, 0, kActivePage}), (Bytes{kPidError, ERR_ACCESS_LOCKED}));
+  // After UNLOCK the same commands are answered.
+  const Bytes seed = one({GET_SEED, 0, kResourceCalibrationPaging});
+  Bytes unlock{UNLOCK, 4};
+  put_le32(unlock, key_from_seed(le32(&seed[2]), kDefaultSeedKeySecret));
+  ASSERT_EQ(one(unlock), (Bytes{kPidResponse, 0}));
+  EXPECT_EQ(one({SET_CAL_PAGE, kPageModeXcp, 0, kStagedPage}), Bytes{kPidResponse});
+  EXPECT_EQ(one({GET_CAL_PAGE, kPageModeXcp, 0}), (Bytes{kPidResponse, 0, 0, kStagedPage}));
+}
+
+// Issue 17, defect 4: MAX_BS 42 frames of 6 data bytes cap a block at 252 bytes; a DOWNLOAD
+// announcing more is out of range (before, 253..255 were taken).
+TEST_F(XcpSlaveTest, DownloadAnnouncingMoreThanOneBlockIsRefused) {
+  connect_and_unlock();
+  one({SET_CAL_PAGE, kPageModeXcp, 0, kStagedPage});
+  const std::uint32_t largest = 6u * configuration.max_block_size;
+  ASSERT_EQ(largest, 252u);
+  for (const std::uint32_t n : {253u, 254u, 255u}) {
+    set_mta(kCalibrationSegmentAddress);
+    EXPECT_EQ(one({DOWNLOAD, std::uint8_t(n), 1, 2, 3, 4, 5, 6}), (Bytes{kPidError, ERR_OUT_OF_RANGE})) << "n = " << n;
+  }
+  set_mta(kCalibrationSegmentAddress);
+  EXPECT_TRUE(all({DOWNLOAD, std::uint8_t(largest), 1, 2, 3, 4, 5, 6}).empty()) << "a full block is taken";
+}
+
 TEST_F(XcpSlaveTest, SeedsDifferBetweenRequests) {
   one({CONNECT, 0});
   const Bytes first = one({GET_SEED, 0, kResourceCalibrationPaging});

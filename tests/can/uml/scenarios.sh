@@ -86,7 +86,8 @@ check "candump: CONNECT response" grep -q " 7F1#FF01C0080800" "$S/upload.candump
 check "candump: GET_SEED / UNLOCK" grep -q " 7F0#F70" "$S/upload.candump"
 check "candump: DOWNLOAD" grep -q " 7F0#F0FC" "$S/upload.candump"
 check "candump: DOWNLOAD_NEXT" grep -q " 7F0#EFF6" "$S/upload.candump"
-check "candump: BUILD_CHECKSUM" grep -q " 7F0#F3000000680A0000$" "$S/upload.candump"
+check "candump: BUILD_CHECKSUM over the CRC-covered bytes (2656)" grep -q " 7F0#F3000000600A0000$" "$S/upload.candump"
+check "candump: BUILD_CHECKSUM over the CRC field and tail (8)" grep -q " 7F0#F300000008000000$" "$S/upload.candump"
 check "candump: activation (SET_CAL_PAGE ECU page 1)" grep -q " 7F0#EB010001$" "$S/upload.candump"
 # 2664 bytes at 6 a frame need at least 444 DOWNLOAD/DOWNLOAD_NEXT frames: fewer means the
 # log lost frames, and the bus-time numbers from it would be wrong.

@@ -24,7 +24,7 @@
 namespace rths {
 
 struct RealtimePacingSettings {
-  std::uint32_t tick_rate_hz = 1024;
+  std::uint32_t tick_rate_hz = 0;    // the rig's (TestSetup::rate_hz()); start() refuses 0
   int fifo_priority = 80;            // 1..99 for SCHED_FIFO; 0 leaves the scheduling policy alone
   bool lock_memory = true;           // mlockall(MCL_CURRENT | MCL_FUTURE)
   bool allow_degraded = false;       // run on even if SCHED_FIFO or mlockall was refused

@@ -18,6 +18,9 @@ set(RTHS_TARGET_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case
 set(RTHS_TARGET_Q31_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case-5hz-q31.json
     CACHE FILEPATH "The RTHS test compiled into the Q31 image (controller_arithmetic q31)")
 
+set(RTHS_TARGET_4096_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case-5hz-4096.json
+    CACHE FILEPATH "The RTHS test compiled into the 4096 Hz image (the tick rate comes from its rig file)")
+
 # `rths export-target TEST.json OUT.cpp`: a test as C++ data for an image.
 set(RTHS_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 file(GLOB RTHS_EXAMPLE_RIGS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/rigs/*.json)
@@ -35,6 +38,8 @@ set(RTHS_TARGET_TEST_SOURCE ${RTHS_GENERATED_DIR}/target_test_data.cpp)
 rths_export_test(${RTHS_TARGET_TEST_FILE} ${RTHS_TARGET_TEST_SOURCE})
 set(RTHS_TARGET_Q31_TEST_SOURCE ${RTHS_GENERATED_DIR}/target_test_data_q31.cpp)
 rths_export_test(${RTHS_TARGET_Q31_TEST_FILE} ${RTHS_TARGET_Q31_TEST_SOURCE})
+set(RTHS_TARGET_4096_TEST_SOURCE ${RTHS_GENERATED_DIR}/target_test_data_4096.cpp)
+rths_export_test(${RTHS_TARGET_4096_TEST_FILE} ${RTHS_TARGET_4096_TEST_SOURCE})
 
 set(RTHS_IMAGE_CODE
   ${CMAKE_CURRENT_SOURCE_DIR}/startup.cpp
@@ -71,6 +76,13 @@ target_link_libraries(rths_mps2_an386 PRIVATE rths_specimen rths_firmware rths_d
 target_compile_options(rths_specimen PRIVATE -fstack-usage -fcallgraph-info=su)
 target_compile_options(rths_firmware PRIVATE -fcallgraph-info=su)
 rths_finish_image(rths_mps2_an386 rths-mps2-an386)
+
+# The same image code and libraries with another test: the thesis's worst case on a 4096 Hz
+# rig. Nothing is compiled for the rate; the tick timer takes it from the exported rig
+# configuration.
+add_executable(rths_mps2_an386_4096 ${RTHS_IMAGE_CODE} ${RTHS_TARGET_4096_TEST_SOURCE})
+target_link_libraries(rths_mps2_an386_4096 PRIVATE rths_specimen rths_firmware rths_drivers)
+rths_finish_image(rths_mps2_an386_4096 rths-mps2-an386-4096)
 
 # Variants (issue 8), each compiled from the same sources with its own flags (so the firmware
 # and specimen are rebuilt for it, not taken from the libraries above):

@@ -34,7 +34,7 @@ struct RunCounters {
   std::uint32_t wakeups = 0;
   std::uint32_t first_stamp = 0;
   std::uint32_t last_stamp = 0;
-  // Start of tick k against the ideal grid k * 25e6 / 1024 counts (from tick 0), in 1/1024 count.
+  // Start of tick k against the ideal grid k * 25e6 / rate counts (from tick 0), in 1/1024 count.
   std::int64_t earliest_start = 0;
   std::int64_t latest_start = 0;
   std::uint32_t tick_counts_min = 0xFFFFFFFFu, tick_counts_max = 0;
@@ -45,6 +45,7 @@ struct RunCounters {
 
 RunCounters counters;
 std::uint32_t ticks_to_run = 0;
+std::uint32_t tick_rate_hz = 0;  // the exported rig configuration's
 volatile bool run_finished = false;
 std::uint32_t fpgaio_centiseconds = 0;
 // A loop of a known instruction count timed on the 25 MHz clock: checks, in every run, that
@@ -70,7 +71,7 @@ void print_summary() {
   const rths::RunSummary& s = board.summary;
   // The same fields and formats as host-tools/export_target/target_summary_lines.cpp (the
   // target tests diff the two).
-  { TextLine l; print(l.text("ticks: ").unsigned_decimal(s.ticks).text(" (").fixed(s.ticks / double(rths::kTickRateHz), 3).text(" s at ").unsigned_decimal(rths::kTickRateHz).text(" Hz)")); }
+  { TextLine l; print(l.text("ticks: ").unsigned_decimal(s.ticks).text(" (").fixed(s.ticks / double(tick_rate_hz), 3).text(" s at ").unsigned_decimal(tick_rate_hz).text(" Hz)")); }
   { TextLine l; print(l.text("peak desired displacement: ").fixed(s.peak_desired_displacement, 6)); }
   { TextLine l; print(l.text("peak measured displacement: ").fixed(s.peak_measured_displacement, 6)); }
   { TextLine l; print(l.text("peak measured force: ").fixed(s.peak_measured_force, 3)); }
@@ -133,8 +134,10 @@ extern "C" void systick_handler() {
   const std::uint32_t index = c.isr_entries++;
   if (index == 0) c.first_stamp = start;
   c.last_stamp = start;
-  const std::int64_t error = std::int64_t(start - c.first_stamp) * rths::kTickRateHz -
-                             std::int64_t(index) * rths::target::kBoardClockHz;
+  // In 1/rate of a count, then 1/1024 of a count (exact at 1024 Hz; the bound, one count, is
+  // the same at every rate).
+  const std::int64_t error = (std::int64_t(start - c.first_stamp) * tick_rate_hz -
+                              std::int64_t(index) * rths::target::kBoardClockHz) * 1024 / std::int64_t(tick_rate_hz);
   if (error < c.earliest_start) c.earliest_start = error;
   if (error > c.latest_start) c.latest_start = error;
 
@@ -179,6 +182,7 @@ int main() {
   if (refuse("configuration", tick.configure(rig_configuration, structure, coefficients))) return 1;
   if (refuse("ground motion", tick.ground_motion().load(kGroundAcceleration, kGroundAccelerationSamples))) return 1;
   ticks_to_run = kTestTicks;
+  tick_rate_hz = rig_configuration.tick_rate_hz;
   if (ticks_to_run == 0) {
     print_summary();
     return 0;
@@ -197,7 +201,7 @@ int main() {
     calibration_counts = clock.elapsed() - before;
   }
   const std::uint32_t centiseconds_at_start = register_at(kFpgaioCentiseconds);
-  tick_timer.start();
+  tick_timer.start(tick_rate_hz);
   // Sleep until the run is over. Interrupts are masked around the check so that the last
   // tick cannot slip in between the test and the WFI (which would then sleep forever); WFI
   // still wakes on the pending interrupt, which is taken when they are unmasked again.

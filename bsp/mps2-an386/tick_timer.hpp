@@ -5,8 +5,8 @@
 #include "bsp/mps2-an386/mps2_registers.hpp"
 #include "firmware/tick/rig_configuration.hpp"
 // The tick's interrupt: SysTick on the 25 MHz core clock, one interrupt per tick, with the
-// period alternating between 24414 and 24415 counts so that the average rate is exactly
-// kTickRateHz (see fractional_period.hpp). SysTick takes a new reload value at its next wrap,
+// period alternating between two whole counts (24414 and 24415 at 1024 Hz) so that the average
+// rate is exactly the rig's tick rate (see fractional_period.hpp). SysTick takes a new reload value at its next wrap,
 // so each interrupt programs the period after the one that has just begun.
 //
 // QEMU work-around (7.2, `-icount shift=0,sleep=off`, the deterministic mode the tests use):
@@ -21,7 +21,9 @@ namespace rths::target {
 
 class TickTimer {
  public:
-  void start() {
+  // rate_hz: the exported rig configuration's tick rate (checked by ControlTick::configure).
+  void start(std::uint32_t rate_hz) {
+    periods_ = FractionalPeriod(kBoardClockHz, rate_hz);
     register_at(kTimer0Control) = 0;
     register_at(kTimer0Reload) = periods_.whole() / 2;
     register_at(kTimer0Value) = periods_.whole() / 2;
@@ -45,7 +47,7 @@ class TickTimer {
  private:
   static constexpr std::uintptr_t kInterruptControlState = 0xE000ED04;  // ICSR
   static constexpr std::uint32_t kPendSysTickClear = 1u << 25;
-  FractionalPeriod periods_{kBoardClockHz, kTickRateHz};
+  FractionalPeriod periods_{kBoardClockHz, kMinTickRateHz};
 };
 
 // CMSDK timer 1, free-running from 2^32 - 1 downwards at 25 MHz: counts elapsed since start()

@@ -20,6 +20,9 @@ const char* describe(Status status) {
     case Status::store_failed: return "the persistent coefficient store could not be written";
     case Status::bad_fixed_point_scaling:
       return "fixed-point scaling missing or not representable in Q31 (re-export the set with `rths design`)";
+    case Status::bad_tick_rate: return "tick rate outside 512..8192 Hz";
+    case Status::bad_time_step: return "structure time step is not the tick period (1/rate)";
+    case Status::bad_actuator_count: return "structure's actuator count differs from the tick's channels (1)";
   }
   return "unknown status";
 }

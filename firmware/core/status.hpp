@@ -21,6 +21,9 @@ enum class Status : std::uint8_t {
   activation_pending,  // calibration: the previous activation is not yet taken by the tick
   store_failed,        // calibration: the persistent store could not be written
   bad_fixed_point_scaling,  // Q31 exponents missing, out of range, or a row not representable
+  bad_tick_rate,            // the rig's tick rate is outside kMinTickRateHz..kMaxTickRateHz
+  bad_time_step,            // the structure's time step is not the tick period 1/rate
+  bad_actuator_count,       // the structure drives more or fewer actuators than the tick serves
 };
 
 // A short English phrase for each status, for consoles and host tools.

@@ -30,8 +30,6 @@
 // No heap, no virtual calls, no exceptions; a few hundred operations per tick.
 namespace rths {
 
-inline constexpr int kVelocityWindowTicks = 8;  // velocity = displacement change over 7.8 ms
-
 struct SafetyInputs {
   InterlockInputs interlocks;
   AdcFrame adc;                  // raw counts (range and stuck checks)
@@ -56,6 +54,8 @@ class SafetySupervisor {
         !non_negative(limits.max_desired_displacement) || !non_negative(limits.sensor_stuck_travel) ||
         !non_negative(limits.max_displacement_noise) || !non_negative(limits.max_force_noise) ||
         limits.tracking_error_ticks < 1 || limits.adc_rail_margin_counts < 0 ||
+        limits.velocity_window_ticks < 1 || limits.velocity_window_ticks > kMaxVelocityWindowTicks ||
+        limits.noise_average_ticks < 1 ||
         !(limits.safe_position - limits.safe_position == 0.0) ||
         limits.safe_position > limits.max_command || limits.safe_position < -limits.max_command)
       return Status::bad_limit;
@@ -67,19 +67,20 @@ class SafetySupervisor {
     return Status::ok;
   }
 
-  // Takes limits checked by check(). From boot the command starts at 0 (the DAC's mid-scale,
-  // what it drove before the image ran); a later configure keeps the last command, so that
-  // reconfiguring never steps the actuator.
-  void configure(const CommandLimits& limits) {
+  // Takes limits checked by check(), for a tick at tick_rate_hz (checked by the tick). From
+  // boot the command starts at 0 (the DAC's mid-scale, what it drove before the image ran); a
+  // later configure keeps the last command, so that reconfiguring never steps the actuator.
+  void configure(const CommandLimits& limits, std::uint32_t tick_rate_hz) {
     limits_ = limits;
+    velocity_per_window_change_ = real(tick_rate_hz) / real(limits.velocity_window_ticks);
     max_command_ = real(limits.max_command);
     max_step_ = real(limits.max_command_step);
     ramp_step_ = real(limits.safe_ramp_step > 0.0 ? limits.safe_ramp_step : limits.max_command_step);
     const real stuck_travel = real(limits.sensor_stuck_travel);
     displacement_monitor_.configure(limits.adc_rail_margin_counts, limits.sensor_stuck_ticks, stuck_travel,
-                                    real(limits.max_displacement_noise));
+                                    real(limits.max_displacement_noise), limits.noise_average_ticks);
     force_monitor_.configure(limits.adc_rail_margin_counts, limits.sensor_stuck_ticks, stuck_travel,
-                             real(limits.max_force_noise));
+                             real(limits.max_force_noise), limits.noise_average_ticks);
     if (state_ == SafetyState::boot) last_command_ = real(0);
     state_ = limits.start_on_configure ? SafetyState::running : SafetyState::safe;
     latched_ = 0;
@@ -188,14 +189,15 @@ class SafetySupervisor {
     mark(running && magnitude(requested - last_command_) > max_step_, TripCause::command_rate);
 
     // Velocity over a window of LVDT samples: a difference over one tick would turn the LVDT's
-    // noise into 1.4 * 1024 times its RMS.
+    // noise into 1.4 times the rate times its RMS.
+    const int window = static_cast<int>(limits_.velocity_window_ticks);
     const real oldest = displacement_window_[velocity_head_];
     displacement_window_[velocity_head_] = is_finite(x) ? x : real(0);
-    velocity_head_ = (velocity_head_ + 1) % kVelocityWindowTicks;
-    if (velocity_samples_ < kVelocityWindowTicks) {
+    velocity_head_ = (velocity_head_ + 1) % window;
+    if (velocity_samples_ < window) {
       ++velocity_samples_;
     } else if (limits_.max_velocity > 0.0) {
-      const real velocity = (x - oldest) * (real(kTickRateHz) / real(kVelocityWindowTicks));
+      const real velocity = (x - oldest) * velocity_per_window_change_;
       mark(magnitude(velocity) > real(limits_.max_velocity), TripCause::velocity_limit);
     }
 
@@ -341,7 +343,8 @@ class SafetySupervisor {
   std::uint32_t command_deviation_ticks_ = 0;
   real previous_desired_ = 0;
   bool have_previous_desired_ = false;
-  real displacement_window_[kVelocityWindowTicks]{};
+  real velocity_per_window_change_ = 0;  // tick rate / window ticks: 1/(window in seconds)
+  real displacement_window_[kMaxVelocityWindowTicks]{};
   int velocity_head_ = 0;
   int velocity_samples_ = 0;
   SensorMonitor displacement_monitor_;

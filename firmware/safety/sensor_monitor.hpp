@@ -16,10 +16,9 @@
 //  - noise: an estimate of the white-noise RMS from the second difference of the value,
 //    e(k) = v(k) - 2 v(k-1) + v(k-2). For white noise of RMS s, E[e^2] = 6 s^2, while a test
 //    signal contributes (w T)^2 times its amplitude, negligible in band (5 Hz: 1e-3). The mean
-//    of e^2 is an exponential average over kNoiseAverageTicks ticks.
+//    of e^2 is an exponential average over a configured number of ticks (a fixed time, so
+//    the reader converts it for the rig's tick rate).
 namespace rths {
-
-inline constexpr int kNoiseAverageTicks = 64;
 
 struct SensorFindings {
   bool out_of_range;
@@ -31,7 +30,8 @@ class SensorMonitor {
  public:
   // stuck_ticks = 0 or max_noise_rms = 0 switch that check off.
   void configure(std::int32_t rail_margin_counts, std::uint32_t stuck_ticks, real stuck_travel,
-                 real max_noise_rms) {
+                 real max_noise_rms, std::uint32_t noise_average_ticks) {
+    noise_average_weight_ = real(1) / real(noise_average_ticks);
     rail_margin_counts_ = rail_margin_counts;
     stuck_ticks_ = stuck_ticks;
     stuck_travel_ = stuck_travel;
@@ -76,7 +76,7 @@ class SensorMonitor {
       // Exponential average; a non-finite value must not poison it (non_finite catches that).
       if (difference - difference == real(0))
         mean_square_difference_ +=
-            (difference * difference - mean_square_difference_) * (real(1) / real(kNoiseAverageTicks));
+            (difference * difference - mean_square_difference_) * noise_average_weight_;
     }
     findings.noisy = noise_check_on_ && mean_square_difference_ > noise_limit_squared_times_six_;
 
@@ -96,6 +96,7 @@ class SensorMonitor {
   real stuck_travel_ = 0;
   real noise_limit_squared_times_six_ = 0;
   bool noise_check_on_ = false;
+  real noise_average_weight_ = real(1) / real(64);
 
   std::uint32_t samples_seen_ = 0;
   std::uint32_t unchanged_ticks_ = 0;

@@ -35,10 +35,18 @@ class ControlTick {
   explicit ControlTick(Board& board) : board_(board) {}
 
   // Configuration happens before the timer starts (or between tests); each part validates
-  // its input first and nothing is taken when any part refuses.
+  // its input first and nothing is taken when any part refuses. The tick rate is the rig's:
+  // the coefficient image must be designed for it and the structure integrated at its period.
   Status configure(const RigConfiguration& rig, const StructureConfiguration& structure,
                    const CoefficientImage& coefficients) {
-    const Status image_status = check_coefficient_image(coefficients, kTickRateHz);
+    if (rig.tick_rate_hz < kMinTickRateHz || rig.tick_rate_hz > kMaxTickRateHz) return Status::bad_tick_rate;
+    // One tick period, to the last bits of its decimal spelling (a file's 1/4096 = 0.000244140625).
+    const double period = 1.0 / double(rig.tick_rate_hz);
+    const double step_error = structure.time_step - period;
+    if (!(step_error <= 1e-9 * period && step_error >= -1e-9 * period)) return Status::bad_time_step;
+    // A second actuator would get no force and no DAC output from this tick.
+    if (structure.actuators != kTickChannels) return Status::bad_actuator_count;
+    const Status image_status = check_coefficient_image(coefficients, rig.tick_rate_hz);
     if (image_status != Status::ok) return image_status;
     if (!arithmetic_can_run(coefficients)) return Status::bad_fixed_point_scaling;
     if (SafetySupervisor::check(rig.limits) != Status::ok || (rig.dac_bits != 16 && rig.dac_bits != 18))
@@ -54,7 +62,7 @@ class ControlTick {
     filter_.configure(coefficients);
     controller_.configure(coefficients);
     desired_feedthrough_ = real(coefficients.d[0]);
-    safety_.configure(rig.limits);
+    safety_.configure(rig.limits, rig.tick_rate_hz);
     tick_ = 0;
     return Status::ok;
   }

@@ -5,14 +5,30 @@
 #include "firmware/safety/safety_causes.hpp"
 // What the control image knows about the rig it drives: the tick rate, sensor and converter
 // calibrations, and the actuator's limits. Engineering units are the lab's choice (the thesis
-// uses in, lb, s); every value here is in those units.
+// uses in, lb, s; SI works the same); every value here is in those units.
 namespace rths {
 
-inline constexpr std::uint32_t kTickRateHz = 1024;
+// The tick rate is the rig's (RigConfiguration::tick_rate_hz, from the rig file's
+// sample_rate_hz); the tick refuses a rate outside these bounds. 512 Hz is the slowest rate at
+// which an RTHS loop of a few Hz still has a useful phase margin; 8192 Hz is the fastest the
+// fixed windows below are sized for (kMaxVelocityWindowTicks).
+inline constexpr std::uint32_t kMinTickRateHz = 512;
+inline constexpr std::uint32_t kMaxTickRateHz = 8192;
+// The thesis's rig runs at 1024 Hz: the rate a rig file that names none gets, and the rate of
+// the XCP node, which has no rig. Nothing in the tick uses it.
+inline constexpr std::uint32_t kThesisTickRateHz = 1024;
+// The channels one tick serves: one actuator, one LVDT, one load cell (MIMO is a later issue).
+inline constexpr int kTickChannels = 1;
 
-// The supervisor's limits (docs/safety-concept.md). The first four are required; every other
-// field has a default that keeps its check off (0) or a conservative reaction, so that a rig
-// that does not name a limit still runs, and one that does gets exactly what it names.
+// The velocity check's window: at most 64 ticks (7.8 ms at 8192 Hz).
+inline constexpr std::uint32_t kMaxVelocityWindowTicks = 64;
+
+// The supervisor's limits (docs/safety-concept.md), per tick: the rig file gives every window in
+// seconds and every rate per second, and its reader converts them once for the rig's tick rate
+// (host-tools/config/rig_file.cpp), so that detection times hold in seconds at any rate. The
+// first four are required; every other field has a default that keeps its check off (0) or a
+// conservative reaction, so that a rig that does not name a limit still runs, and one that does
+// gets exactly what it names.
 struct CommandLimits {
   double max_command;          // |x_c| (displacement units), inside the actuator stroke
   double max_command_step;     // |x_c(k) - x_c(k-1)| per tick: the rate limit, in every state
@@ -21,7 +37,9 @@ struct CommandLimits {
 
   double safe_position = 0.0;     // where "ramp to safe" takes the command (mid-stroke)
   double safe_ramp_step = 0.0;    // per-tick step of that ramp; 0 = max_command_step
-  double max_velocity = 0.0;      // |v_m| from the LVDT over kVelocityWindowTicks; 0 = off
+  double max_velocity = 0.0;      // |v_m| (units/s) from the LVDT over the window below; 0 = off
+  std::uint32_t velocity_window_ticks = 8;  // 1..kMaxVelocityWindowTicks (8 = 7.8 ms at 1024 Hz)
+  std::uint32_t noise_average_ticks = 64;   // the noise estimate's averaging (62.5 ms at 1024 Hz)
   double max_tracking_error = 0.0;        // |x_m(k) - x_d(k)|; 0 = off
   std::uint32_t tracking_error_ticks = 1; // ... for this many consecutive running ticks
   double max_command_deviation = 0.0;     // |x_c(k) - x_d(k+1)| while running, for as many
@@ -66,6 +84,7 @@ struct CommandLimits {
 };
 
 struct RigConfiguration {
+  std::uint32_t tick_rate_hz;              // kMinTickRateHz..kMaxTickRateHz
   ChannelCalibration displacement_sensor;  // LVDT: units per volt
   ChannelCalibration force_sensor;         // load cell: units per volt
   ChannelCalibration command_output;       // DAC: displacement units per volt of command

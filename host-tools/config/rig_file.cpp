@@ -32,17 +32,41 @@ ChannelCalibration calibration(const JsonFields& fields, const std::string& key)
   return {units_per_volt, 0.0};
 }
 
-// "limits": the safety supervisor's settings (docs/safety-concept.md). The four limits of the
-// skeleton are required; the others are optional and default to off (CommandLimits).
-void parse_limits(const JsonFields& limits, CommandLimits& out) {
-  limits.only({"max_command", "max_command_step", "max_displacement", "max_force", "actuator_half_stroke",
-               "actuator_force_capacity", "safe_position", "safe_ramp_step", "max_velocity", "max_tracking_error",
-               "tracking_error_ticks", "max_command_deviation", "max_desired_displacement", "sensor_stuck_ticks", "sensor_stuck_travel",
-               "max_displacement_noise", "max_force_noise", "adc_rail_margin_counts", "max_missed_ticks",
-               "start_on_configure", "actions"});
+// Ticks for a window given in seconds, at `rate_hz`: the nearest whole tick. The one place the
+// file's seconds become the firmware's tick counts.
+std::uint32_t ticks_for(double seconds, std::uint32_t rate_hz) {
+  return static_cast<std::uint32_t>(std::llround(seconds * double(rate_hz)));
+}
+
+// Fields that counted ticks or steps per tick before the tick rate was the rig's; a file that
+// still has one is told the new name (a tick count would mean a different time at another rate).
+void refuse_tick_counted_fields(const JsonFields& limits) {
+  const char* const renamed[][2] = {{"max_command_step", "max_command_rate (units per second)"},
+                                    {"safe_ramp_step", "safe_ramp_rate (units per second)"},
+                                    {"tracking_error_ticks", "tracking_error_s (seconds)"},
+                                    {"sensor_stuck_ticks", "sensor_stuck_s (seconds)"},
+                                    {"max_missed_ticks", "max_missed_s (seconds)"}};
+  for (const auto& pair : renamed)
+    if (limits.has(pair[0]))
+      limits.fail(limits.field_path(pair[0]),
+                  std::string("counts ticks, and the tick rate is the rig's: give ") + pair[1] + " instead");
+}
+
+// "limits": the safety supervisor's settings (docs/safety-concept.md), with every window in
+// seconds and every rate per second, converted here once for the rig's tick rate. The four
+// limits of the skeleton are required; the others are optional and default to off
+// (CommandLimits).
+void parse_limits(const JsonFields& limits, std::uint32_t rate_hz, CommandLimits& out) {
+  refuse_tick_counted_fields(limits);
+  limits.only({"max_command", "max_command_rate", "max_displacement", "max_force", "actuator_half_stroke",
+               "actuator_force_capacity", "safe_position", "safe_ramp_rate", "max_velocity", "velocity_window_s",
+               "max_tracking_error", "tracking_error_s", "max_command_deviation", "max_desired_displacement",
+               "sensor_stuck_s", "sensor_stuck_travel", "max_displacement_noise", "max_force_noise",
+               "noise_average_s", "adc_rail_margin_counts", "max_missed_s", "start_on_configure", "actions"});
+  const double period = 1.0 / double(rate_hz);
   CommandLimits parsed{};
   parsed.max_command = limits.positive("max_command");
-  parsed.max_command_step = limits.positive("max_command_step");
+  parsed.max_command_step = limits.positive("max_command_rate") / double(rate_hz);
   parsed.max_displacement = limits.positive("max_displacement");
   parsed.max_force = limits.positive("max_force");
   // The soft limits must sit inside what the actuator can physically do.
@@ -53,9 +77,9 @@ void parse_limits(const JsonFields& limits, CommandLimits& out) {
   parsed.safe_position = limits.number_or("safe_position", 0.0);
   if (std::abs(parsed.safe_position) > parsed.max_command)
     limits.fail(limits.field_path("safe_position"), "must be within +-max_command");
-  parsed.safe_ramp_step = limits.has("safe_ramp_step") ? limits.positive("safe_ramp_step") : 0.0;
+  parsed.safe_ramp_step = limits.has("safe_ramp_rate") ? limits.positive("safe_ramp_rate") / double(rate_hz) : 0.0;
   if (parsed.safe_ramp_step > parsed.max_command_step)
-    limits.fail(limits.field_path("safe_ramp_step"), "must not exceed max_command_step (the rate limit)");
+    limits.fail(limits.field_path("safe_ramp_rate"), "must not exceed max_command_rate (the rate limit)");
   const auto optional_non_negative = [&limits](const std::string& key) {
     return limits.has(key) ? limits.non_negative(key) : 0.0;
   };
@@ -65,17 +89,35 @@ void parse_limits(const JsonFields& limits, CommandLimits& out) {
       limits.fail(limits.field_path(key), "must be " + std::to_string(minimum) + " to 1000000");
     return value;
   };
+  // A window in seconds, as whole ticks of this rig: at least `minimum_ticks` of them.
+  const auto window = [&limits, rate_hz, period](const std::string& key, double fallback_s, std::uint32_t minimum_ticks,
+                                                 std::uint32_t maximum_ticks) {
+    const double seconds = limits.has(key) ? limits.non_negative(key) : fallback_s;
+    if (seconds > 1000.0) limits.fail(limits.field_path(key), "must be at most 1000 s");
+    const std::uint32_t ticks = ticks_for(seconds, rate_hz);
+    if (ticks < minimum_ticks || ticks > maximum_ticks)
+      limits.fail(limits.field_path(key), "is " + std::to_string(ticks) + " ticks at " + std::to_string(rate_hz) +
+                                              " Hz; must be " + std::to_string(minimum_ticks) + " to " +
+                                              std::to_string(maximum_ticks) + " ticks (" +
+                                              std::to_string(minimum_ticks * period) + " to " +
+                                              std::to_string(maximum_ticks * period) + " s)");
+    return ticks;
+  };
+  const std::uint32_t unbounded = 0xFFFFFFFFu;
   parsed.max_velocity = optional_non_negative("max_velocity");
+  // 7.8 ms: long enough that LVDT noise does not read as velocity, short enough for a runaway.
+  parsed.velocity_window_ticks = window("velocity_window_s", 1.0 / 128, 1, kMaxVelocityWindowTicks);
   parsed.max_tracking_error = optional_non_negative("max_tracking_error");
-  parsed.tracking_error_ticks = static_cast<std::uint32_t>(optional_count("tracking_error_ticks", 1, 1));
+  parsed.tracking_error_ticks = window("tracking_error_s", period, 1, unbounded);
   parsed.max_command_deviation = optional_non_negative("max_command_deviation");
   parsed.max_desired_displacement = optional_non_negative("max_desired_displacement");
-  parsed.sensor_stuck_ticks = static_cast<std::uint32_t>(optional_count("sensor_stuck_ticks", 0, 0));
+  parsed.sensor_stuck_ticks = limits.has("sensor_stuck_s") ? window("sensor_stuck_s", 0.0, 1, unbounded) : 0;
   parsed.sensor_stuck_travel = optional_non_negative("sensor_stuck_travel");
   parsed.max_displacement_noise = optional_non_negative("max_displacement_noise");
   parsed.max_force_noise = optional_non_negative("max_force_noise");
+  parsed.noise_average_ticks = window("noise_average_s", 1.0 / 16, 1, unbounded);
   parsed.adc_rail_margin_counts = static_cast<std::int32_t>(optional_count("adc_rail_margin_counts", 0, 0));
-  parsed.max_missed_ticks = static_cast<std::uint32_t>(optional_count("max_missed_ticks", 0, 0));
+  parsed.max_missed_ticks = window("max_missed_s", 0.0, 0, unbounded);
   parsed.start_on_configure = limits.boolean_or("start_on_configure", true);
   if (limits.has("actions")) {
     const JsonFields actions = limits.object("actions");
@@ -106,8 +148,15 @@ void parse_limits(const JsonFields& limits, CommandLimits& out) {
 }  // namespace
 
 Rig parse_rig(const JsonFields& fields) {
-  fields.only({"name", "actuator", "specimen", "sensors", "limits"});
+  fields.only({"name", "sample_rate_hz", "actuator", "specimen", "sensors", "limits"});
   Rig rig{};
+  // The tick rate is the rig's; a rig file that names none runs at the thesis's 1024 Hz.
+  const long rate = fields.integer_or("sample_rate_hz", kThesisTickRateHz);
+  if (rate < long(kMinTickRateHz) || rate > long(kMaxTickRateHz))
+    fields.fail(fields.field_path("sample_rate_hz"), "must be " + std::to_string(kMinTickRateHz) + " to " +
+                                                         std::to_string(kMaxTickRateHz) + " Hz, found " +
+                                                         std::to_string(rate));
+  rig.firmware.tick_rate_hz = static_cast<std::uint32_t>(rate);
   const JsonFields actuator = fields.object("actuator");
   const std::string model = actuator.text("model");
   if (model == "transfer_function") {
@@ -145,7 +194,7 @@ Rig parse_rig(const JsonFields& fields) {
   if (latency < 0 || latency > kMaxIoLatencyTicks)
     sensors.fail(sensors.field_path("io_latency_ticks"), "must be 0 to " + std::to_string(kMaxIoLatencyTicks));
   model_sensors.io_latency_ticks = static_cast<int>(latency);
-  rig.emulated.period = 1.0 / kTickRateHz;
+  rig.emulated.period = 1.0 / double(rig.firmware.tick_rate_hz);
 
   rig.firmware.displacement_sensor = model_sensors.displacement_sensor;
   rig.firmware.force_sensor = model_sensors.force_sensor;
@@ -153,7 +202,7 @@ Rig parse_rig(const JsonFields& fields) {
   rig.firmware.dac_bits = model_sensors.dac_bits;
 
   const JsonFields limits = fields.object("limits");
-  parse_limits(limits, rig.firmware.limits);
+  parse_limits(limits, rig.firmware.tick_rate_hz, rig.firmware.limits);
   const double stroke_full_scale = 10.0 * std::abs(model_sensors.displacement_sensor.units_per_volt);
   if (rig.firmware.limits.max_displacement >= stroke_full_scale)
     limits.fail(limits.field_path("max_displacement"),

@@ -1,8 +1,10 @@
 #include "host-tools/config/test_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
+#include "firmware/substructure/ground_motion_buffer.hpp"
 #include "firmware/tick/rig_configuration.hpp"
 #include "host-tools/config/relative_path.hpp"
 #include "host-tools/design/coefficient_image_file.hpp"
@@ -17,14 +19,14 @@ namespace {
 PartitionedStructure parse_structure(const JsonFields& fields) {
   const std::string recipe = fields.text_or("recipe", "explicit");
   if (recipe == "thesis_table1") {
-    fields.only({"recipe", "frequency_hz", "physical_damping", "integrator"});
+    fields.only({"recipe", "frequency_hz", "physical_damping", "integrator", "time_step"});
     const double frequency = fields.positive("frequency_hz");
     return thesis_table1(frequency, fields.number_or("physical_damping", kThesisPhysicalDamping));
   }
   if (recipe != "explicit")
     fields.fail(fields.field_path("recipe"), "unknown recipe '" + recipe + "' (known: thesis_table1, explicit)");
   fields.only({"recipe", "numerical_mass", "numerical_damping", "numerical_stiffness", "physical_mass",
-               "physical_damping", "physical_stiffness", "integrator"});
+               "physical_damping", "physical_stiffness", "integrator", "time_step"});
   PartitionedStructure s{};
   s.numerical_mass = fields.positive("numerical_mass");
   s.numerical_damping = fields.number("numerical_damping");
@@ -37,7 +39,20 @@ PartitionedStructure parse_structure(const JsonFields& fields) {
   return s;
 }
 
-StructureConfiguration to_structure_configuration(const PartitionedStructure& s, const JsonFields& fields) {
+// The structure is integrated at the tick's period: a file that states its time step must
+// state that one.
+void check_time_step(const JsonFields& fields, std::uint32_t rate_hz) {
+  if (!fields.has("time_step")) return;
+  const double step = fields.positive("time_step");
+  const double period = 1.0 / double(rate_hz);
+  if (std::abs(step - period) > 1e-9 * period)
+    fields.fail(fields.field_path("time_step"), "must equal the tick period 1/sample_rate_hz = 1/" +
+                                                    std::to_string(rate_hz) + " s, found " + std::to_string(step));
+}
+
+StructureConfiguration to_structure_configuration(const PartitionedStructure& s, const JsonFields& fields,
+                                                  std::uint32_t rate_hz) {
+  check_time_step(fields, rate_hz);
   const std::string integrator = fields.text_or("integrator", "chen_ricles");
   Integrator chosen = Integrator::chen_ricles;
   if (integrator == "newmark_average") {
@@ -48,10 +63,11 @@ StructureConfiguration to_structure_configuration(const PartitionedStructure& s,
   if (!(s.numerical_mass > 0))
     fields.fail(fields.field_path("numerical_mass"), "numerical mass must be positive (the explicit integrator needs it), found " +
                                         std::to_string(s.numerical_mass));
-  return one_dof_structure(s, chosen);
+  return one_dof_structure(s, chosen, rate_hz);
 }
 
-CoefficientImage parse_controller(const JsonFields& fields, const std::string& test_file, std::string& description) {
+CoefficientImage parse_controller(const JsonFields& fields, const std::string& test_file, std::uint32_t rate_hz,
+                                  std::string& description) {
   if (fields.has("image")) {
     fields.only({"image"});
     const std::string path = relative_to(test_file, fields.text("image"));
@@ -89,17 +105,17 @@ CoefficientImage parse_controller(const JsonFields& fields, const std::string& t
   if (strategy == "inner_loop_only") {
     fields.only({"strategy"});
     description = "inner_loop_only";
-    return make_inner_loop_only_image(kTickRateHz);
+    return make_inner_loop_only_image(rate_hz);
   }
   if (strategy == "linear_inverse") {
     fields.only({"strategy", "alpha"});
     const double alpha = fields.number("alpha");
     if (alpha < 1.0) fields.fail(fields.field_path("alpha"), "must be at least 1");
     description = "linear_inverse (alpha = " + std::to_string(alpha) + ")";
-    return make_linear_inverse_image(alpha, kTickRateHz);
+    return make_linear_inverse_image(alpha, rate_hz);
   }
   if (strategy == "model_based_feedforward")
-    return model_based_feedforward_from_json(fields, nullptr, nullptr, kTickRateHz, {}, description);
+    return model_based_feedforward_from_json(fields, nullptr, nullptr, rate_hz, {}, description);
   fields.fail(fields.field_path("strategy"),
               "unknown strategy '" + strategy + "' (known here: inner_loop_only, linear_inverse, model_based_feedforward; or give \"design\" or \"image\")");
 }
@@ -108,10 +124,15 @@ CoefficientImage parse_controller(const JsonFields& fields, const std::string& t
 
 TestSetup read_test_file(const std::string& path) { return parse_test(read_json_file(path), path); }
 
-StructureConfiguration one_dof_structure(const PartitionedStructure& s, Integrator integrator) {
+std::uint32_t ground_samples_used(const TestSetup& setup) {
+  const std::uint64_t needed = std::uint64_t(setup.ticks) + 1;
+  return static_cast<std::uint32_t>(std::min<std::uint64_t>(setup.ground_acceleration.size(), needed));
+}
+
+StructureConfiguration one_dof_structure(const PartitionedStructure& s, Integrator integrator, std::uint32_t rate_hz) {
   StructureConfiguration c{};
   c.dofs = 1;
-  c.time_step = 1.0 / kTickRateHz;
+  c.time_step = 1.0 / double(rate_hz);
   c.integrator = integrator;
   c.mass[0][0] = s.numerical_mass;
   c.damping[0][0] = s.numerical_damping;
@@ -132,11 +153,24 @@ TestSetup parse_test(const nlohmann::json& json, const std::string& path) {
   setup.file = path;
   setup.name = fields.text_or("name", std::filesystem::path(path).stem().string());
 
+  if (fields.raw("rig").is_string()) {
+    setup.rig = read_rig_file(relative_to(path, fields.text("rig")));
+  } else {
+    setup.rig = parse_rig(fields.object("rig"));
+  }
+  // The rig's tick rate: the structure's time step, the controller's design and the ground
+  // motion's grid all follow it.
+  const std::uint32_t rate_hz = setup.rig.firmware.tick_rate_hz;
+
   const JsonFields structure = fields.object("structure");
   setup.partition = parse_structure(structure);
-  setup.structure = to_structure_configuration(setup.partition, structure);
+  setup.structure = to_structure_configuration(setup.partition, structure, rate_hz);
 
-  setup.coefficients = parse_controller(fields.object("controller"), path, setup.controller_description);
+  setup.coefficients = parse_controller(fields.object("controller"), path, rate_hz, setup.controller_description);
+  if (setup.coefficients.sample_rate_hz != rate_hz)
+    fields.fail("controller", setup.controller_description + " is for " + std::to_string(setup.coefficients.sample_rate_hz) +
+                                  " Hz, the rig's tick runs at " + std::to_string(rate_hz) +
+                                  " Hz (sample_rate_hz of the design and of the rig file must agree)");
   // Which arithmetic the filter and controller run in: the image's (docs/target.md).
   const std::string arithmetic = fields.text_or("controller_arithmetic", "floating_point");
   if (arithmetic == "q31") {
@@ -149,11 +183,6 @@ TestSetup parse_test(const nlohmann::json& json, const std::string& path) {
     fields.fail(fields.field_path("controller_arithmetic"), "must be \"floating_point\" or \"q31\", found '" + arithmetic + "'");
   }
 
-  if (fields.raw("rig").is_string()) {
-    setup.rig = read_rig_file(relative_to(path, fields.text("rig")));
-  } else {
-    setup.rig = parse_rig(fields.object("rig"));
-  }
 
   const JsonFields motion = fields.object("ground_motion");
   motion.only({"file", "time_step", "scale", "target_pga_g", "units"});
@@ -178,9 +207,9 @@ TestSetup parse_test(const nlohmann::json& json, const std::string& path) {
     motion.fail(motion.field_path("units"), "unknown units '" + units + "' (known: in/s^2, m/s^2)");
   }
   setup.ground_acceleration =
-      scaled_samples(resample_linear(record, 1.0 / kTickRateHz), units_per_g, setup.ground_motion_scale);
+      scaled_samples(resample_linear(record, 1.0 / double(rate_hz)), units_per_g, setup.ground_motion_scale);
 
-  const double record_duration = double(setup.ground_acceleration.size()) / kTickRateHz;
+  const double record_duration = double(setup.ground_acceleration.size()) / double(rate_hz);
   // By default the record plus 8 s of free vibration, in which the stability verdict looks for
   // growth (host-tools/run/stability_verdict.hpp).
   if (fields.has("duration_s") && fields.has("free_vibration_s"))
@@ -188,8 +217,14 @@ TestSetup parse_test(const nlohmann::json& json, const std::string& path) {
   const double duration = fields.has("duration_s")
                               ? fields.positive("duration_s")
                               : record_duration + fields.number_or("free_vibration_s", 8.0);
-  if (duration * kTickRateHz > 4.0e9) fields.fail("duration_s", "too long for a 32-bit tick counter");
-  setup.ticks = static_cast<std::uint32_t>(std::llround(duration * kTickRateHz));
+  if (duration * rate_hz > 4.0e9) fields.fail("duration_s", "too long for a 32-bit tick counter");
+  setup.ticks = static_cast<std::uint32_t>(std::llround(duration * rate_hz));
+  if (ground_samples_used(setup) > kMaxGroundMotionSamples)
+    fields.fail(fields.has("duration_s") ? "duration_s" : "ground_motion",
+                std::to_string(duration) + " s of the record at " + std::to_string(rate_hz) + " Hz needs " +
+                    std::to_string(ground_samples_used(setup)) + " samples; the tick's buffer holds " +
+                    std::to_string(kMaxGroundMotionSamples) + " (" +
+                    std::to_string(double(kMaxGroundMotionSamples) / rate_hz) + " s at this rate): give a shorter duration_s");
   return setup;
 }
 

@@ -25,14 +25,22 @@ struct TestSetup {
   double ground_motion_scale;            // factor on the record (in g)
   std::vector<double> ground_acceleration;  // on the tick grid, structure units
   std::uint32_t ticks;
+  std::uint32_t rate_hz() const { return rig.firmware.tick_rate_hz; }
 };
 
 TestSetup read_test_file(const std::string& path);
 
+// The ground-motion samples a run of the test reads: up to tick `ticks` (the last tick's
+// Newmark step looks one sample ahead), the rest of the record never reaches the tick. What the
+// tick's buffer holds and the target image carries; parse_test refuses a test that needs more
+// than the buffer's kMaxGroundMotionSamples.
+std::uint32_t ground_samples_used(const TestSetup& setup);
+
 // The firmware's structure for a 1-DOF partition: the numerical part integrated by the tick,
 // the physical part's damping and stiffness as the integrator's estimates, one actuator.
 // The numerical mass must be positive (parse_test says so for a file).
-StructureConfiguration one_dof_structure(const PartitionedStructure& structure, Integrator integrator);
+StructureConfiguration one_dof_structure(const PartitionedStructure& structure, Integrator integrator,
+                                         std::uint32_t rate_hz);
 
 // The same from JSON already in memory (sweeps build their cases this way); `path` names the
 // source in errors and anchors relative paths.

@@ -35,7 +35,10 @@ CoefficientImage read_coefficient_image(const std::string& path) {
   char extra = 0;
   if (stream.read(&extra, 1))
     throw std::runtime_error(path + ": coefficient image is longer than " + std::to_string(sizeof(image)) + " bytes");
-  const Status status = check_coefficient_image(image, kTickRateHz);
+  // Checked for the rate it was designed for; the test file checks that it is the rig's.
+  const Status status = image.sample_rate_hz < kMinTickRateHz || image.sample_rate_hz > kMaxTickRateHz
+                            ? Status::bad_tick_rate
+                            : check_coefficient_image(image, image.sample_rate_hz);
   if (status != Status::ok) throw std::runtime_error(path + ": invalid coefficient image: " + describe(status));
   return image;
 }

@@ -54,7 +54,8 @@ int export_target_command(const std::vector<std::string>& arguments) {
     return 2;
   }
   const TestSetup setup = read_test_file(arguments[0]);
-  for (std::size_t i = 0; i < setup.ground_acceleration.size(); ++i) {
+  const std::uint32_t samples = ground_samples_used(setup);  // what the run reads, as on the host
+  for (std::size_t i = 0; i < samples; ++i) {
     if (!std::isfinite(setup.ground_acceleration[i]))
       throw std::runtime_error(setup.file + ": ground acceleration sample " + std::to_string(i) + " is not finite");
   }
@@ -71,9 +72,9 @@ int export_target_command(const std::vector<std::string>& arguments) {
   write_bytes(out, "kCoefficientImageBytes", "CoefficientImage", setup.coefficients);
 
   // Hex-float literals are exact: the target's doubles are the host's, bit for bit.
-  out << "const std::uint32_t kGroundAccelerationSamples = " << setup.ground_acceleration.size() << ";\n";
-  out << "const double kGroundAcceleration[" << setup.ground_acceleration.size() << "] = {";
-  for (std::size_t i = 0; i < setup.ground_acceleration.size(); ++i) {
+  out << "const std::uint32_t kGroundAccelerationSamples = " << samples << ";\n";
+  out << "const double kGroundAcceleration[" << samples << "] = {";
+  for (std::size_t i = 0; i < samples; ++i) {
     out << (i % 4 == 0 ? "\n    " : " ") << formatted("%a,", setup.ground_acceleration[i]);
   }
   out << "\n};\n\n";
@@ -97,7 +98,7 @@ int export_target_command(const std::vector<std::string>& arguments) {
     if (!file) throw std::runtime_error(partial + ": write failed");
   }
   if (std::rename(partial.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot replace the file");
-  std::cout << "rths export-target: " << path << ": " << setup.ticks << " ticks, " << setup.ground_acceleration.size()
+  std::cout << "rths export-target: " << path << ": " << setup.ticks << " ticks at " << setup.rate_hz() << " Hz, " << samples
             << " ground-motion samples\n";
   return 0;
 }

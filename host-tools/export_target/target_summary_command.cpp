@@ -22,7 +22,7 @@ int target_summary_command(const std::vector<std::string>& arguments) {
   if (result.status != Status::ok)
     throw std::runtime_error(setup.file + ": the firmware refused the configuration: " + describe(result.status));
   for (const std::string& line : summary_header_lines(setup)) std::cout << line << "\n";
-  for (const std::string& line : run_summary_lines(result.summary)) std::cout << line << "\n";
+  for (const std::string& line : run_summary_lines(result.summary, setup.rate_hz())) std::cout << line << "\n";
   return 0;
 }
 

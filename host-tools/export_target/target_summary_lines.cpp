@@ -21,10 +21,10 @@ std::vector<std::string> summary_header_lines(const TestSetup& setup) {
 }
 
 // Keep in step with print_summary() in bsp/mps2-an386/main.cpp (the target tests diff them).
-std::vector<std::string> run_summary_lines(const RunSummary& s) {
+std::vector<std::string> run_summary_lines(const RunSummary& s, std::uint32_t rate_hz) {
   const double rms = s.ticks > 1 ? std::sqrt(s.tracking_error_sum_squares / (s.ticks - 1)) : 0.0;
   return {
-      formatted("ticks: %u (%.3f s at %u Hz)", s.ticks, s.ticks / double(kTickRateHz), kTickRateHz),
+      formatted("ticks: %u (%.3f s at %u Hz)", s.ticks, s.ticks / double(rate_hz), rate_hz),
       formatted("peak desired displacement: %.6f", s.peak_desired_displacement),
       formatted("peak measured displacement: %.6f", s.peak_measured_displacement),
       formatted("peak measured force: %.3f", s.peak_measured_force),

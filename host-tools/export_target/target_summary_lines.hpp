@@ -13,6 +13,6 @@ namespace rths::host {
 std::vector<std::string> summary_header_lines(const TestSetup& setup);
 
 // ticks, peaks, rms and peak tracking error, safety state, history checksum
-std::vector<std::string> run_summary_lines(const RunSummary& summary);
+std::vector<std::string> run_summary_lines(const RunSummary& summary, std::uint32_t rate_hz);
 
 }  // namespace rths::host

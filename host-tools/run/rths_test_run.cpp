@@ -38,7 +38,7 @@ EmulationInputs emulation_inputs(const TestSetup& setup) {
   inputs.coefficients = setup.coefficients;
   inputs.controller_arithmetic = setup.controller_arithmetic;
   inputs.ground_acceleration = setup.ground_acceleration.data();
-  inputs.ground_samples = static_cast<std::uint32_t>(setup.ground_acceleration.size());
+  inputs.ground_samples = ground_samples_used(setup);
   inputs.ticks = setup.ticks;
   inputs.keep_history = false;
   return inputs;
@@ -46,7 +46,7 @@ EmulationInputs emulation_inputs(const TestSetup& setup) {
 
 TestOutcome run_test(const TestSetup& setup, const TestRunOptions& options) {
   TestOutcome outcome;
-  const double period = 1.0 / kTickRateHz;
+  const double period = 1.0 / double(setup.rate_hz());
   outcome.reference = reference_displacement(setup.partition, setup.ground_acceleration, period, setup.ticks);
   double reference_peak = 0;
   for (double value : outcome.reference) reference_peak = std::max(reference_peak, std::fabs(value));
@@ -54,7 +54,7 @@ TestOutcome run_test(const TestSetup& setup, const TestRunOptions& options) {
   EmulationInputs inputs = emulation_inputs(setup);
   inputs.keep_history = true;
   inputs.abort_displacement = options.abort_ratio > 0 ? options.abort_ratio * reference_peak : 0.0;
-  inputs.stop_ticks_after_trip = 2 * kTickRateHz;  // keep 2 s after a trip: the hold is visible
+  inputs.stop_ticks_after_trip = 2 * setup.rate_hz();  // keep 2 s after a trip: the hold is visible
   inputs.pacer = options.pacer;
   const bool progress = options.show_progress && isatty(STDERR_FILENO);
   if (progress) inputs.progress = print_progress;
@@ -98,7 +98,7 @@ std::vector<std::string> write_test_outputs(const TestSetup& setup, const TestOu
     for (std::size_t k = 0; k < history.size(); ++k) {
       const TickRecord& r = history[k];
       std::snprintf(line, sizeof line, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d,%.9g,%.9g,%.9g\n",
-                    k / double(kTickRateHz), double(r.ground_acceleration), outcome.reference[k], outcome.rths[k],
+                    k / double(setup.rate_hz()), double(r.ground_acceleration), outcome.reference[k], outcome.rths[k],
                     outcome.desired[k], double(r.measured_displacement), double(r.filtered_displacement),
                     double(r.measured_force), double(r.command), static_cast<int>(r.dac_counts),
                     static_cast<int>(r.safety_state), outcome.emulation.true_displacement[k],
@@ -188,7 +188,7 @@ std::string summary_text(const TestSetup& setup, const TestOutcome& outcome) {
       setup.partition.numerical_damping, setup.partition.numerical_stiffness, setup.partition.physical_mass,
       setup.partition.physical_damping, setup.partition.physical_stiffness, setup.controller_description.c_str(),
       setup.ground_motion_file.c_str(), setup.ground_motion_scale, outcome.emulation.ticks_run, setup.ticks,
-      outcome.emulation.ticks_run / double(kTickRateHz), kTickRateHz, outcome.verdict.stable ? "stable" : "UNSTABLE",
+      outcome.emulation.ticks_run / double(setup.rate_hz()), setup.rate_hz(), outcome.verdict.stable ? "stable" : "UNSTABLE",
       outcome.verdict.stable ? "" : ": ", outcome.verdict.reason.c_str(), m.reference_peak, m.rths_peak,
       m.normalised_rms_rths_error, m.normalised_peak_rths_error, m.rms_tracking_error, m.normalised_rms_tracking_error,
       m.peak_tracking_error, 1e3 * m.delay_s, s.peak_measured_force, s.peak_command,

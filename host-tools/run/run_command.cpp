@@ -13,7 +13,7 @@ namespace rths::host {
 int run_command(const std::vector<std::string>& arguments) {
   std::string test_file, out_directory;
   bool plots = true;
-  bool realtime = false;  // --realtime: pace the ticks at 1024 Hz of wall-clock time
+  bool realtime = false;  // --realtime: pace the ticks at the rig's rate of wall-clock time
   RealtimePacingSettings pacing;
   for (std::size_t i = 0; i < arguments.size(); ++i) {
     const std::string& argument = arguments[i];
@@ -58,6 +58,7 @@ int run_command(const std::vector<std::string>& arguments) {
   TestRunOptions options;
   options.show_progress = true;
   // Real-time pacing (docs/hydraulics.md): SCHED_FIFO and locked memory, or a clear refusal.
+  pacing.tick_rate_hz = setup.rate_hz();
   RealtimePacer pacer(pacing);
   if (realtime) {
     const PacerStartReport report = pacer.start();

@@ -74,7 +74,8 @@ int node_command(const std::vector<std::string>& arguments) {
 
   static CalibrationPages pages;  // 8 KiB: static like on the target
   FileCoefficientStore store(store_directory);
-  const Status boot = pages.boot(&store, make_inner_loop_only_image(kTickRateHz), kTickRateHz);
+  // This node has no rig, so no rig file to take a tick rate from: it serves the thesis's.
+  const Status boot = pages.boot(&store, make_inner_loop_only_image(kThesisTickRateHz), kThesisTickRateHz);
   if (boot == Status::ok) {
     print_set(("boot: active set from " + store.image_path()).c_str(), pages.active());
   } else {
@@ -88,7 +89,7 @@ int node_command(const std::vector<std::string>& arguments) {
                                                      options.identifiers.extended}});
   NodeCanController controller(can);
   xcp::XcpSlaveConfiguration configuration;
-  configuration.tick_rate_hz = kTickRateHz;
+  configuration.tick_rate_hz = kThesisTickRateHz;
   configuration.seed_key_secret = options.secret;
   configuration.seed_entropy = std::uint32_t(std::time(nullptr)) ^ (std::uint32_t(::getpid()) << 16);
   configuration.store = &store;

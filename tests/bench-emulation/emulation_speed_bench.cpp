@@ -38,7 +38,7 @@ void run_and_count(benchmark::State& state, const rths::EmulationInputs& inputs)
     }
     benchmark::DoNotOptimize(result.summary.checksum);
   }
-  const double simulated_seconds = double(inputs.ticks) / rths::kTickRateHz;
+  const double simulated_seconds = double(inputs.ticks) / rths::kThesisTickRateHz;
   state.counters["x_real_time"] =
       benchmark::Counter(simulated_seconds * state.iterations(), benchmark::Counter::kIsRate);
 }

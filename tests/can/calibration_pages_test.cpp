@@ -15,31 +15,31 @@ namespace {
 
 ActivationRequest idle_request(CoefficientStore* store = nullptr) {
   ActivationRequest request;
-  request.tick_rate_hz = kTickRateHz;
+  request.tick_rate_hz = kThesisTickRateHz;
   request.store = store;
   return request;
 }
 
 TEST(CalibrationPages, BootTakesAValidStoredSetElseTheFallback) {
   test::MemoryStore store;
-  const CoefficientImage fallback = make_inner_loop_only_image(kTickRateHz);
+  const CoefficientImage fallback = make_inner_loop_only_image(kThesisTickRateHz);
   static CalibrationPages pages;
-  EXPECT_EQ(pages.boot(&store, fallback, kTickRateHz), Status::bad_magic) << "empty store";
+  EXPECT_EQ(pages.boot(&store, fallback, kThesisTickRateHz), Status::bad_magic) << "empty store";
   EXPECT_TRUE(test::same_bytes(pages.active(), fallback));
 
   store.save(test::linear_inverse(15.0, 42));
-  EXPECT_EQ(pages.boot(&store, fallback, kTickRateHz), Status::ok);
+  EXPECT_EQ(pages.boot(&store, fallback, kThesisTickRateHz), Status::ok);
   EXPECT_EQ(pages.active().design_id, 42u);
 
   store.stored.d[0] = 99.0;  // damaged on disk: the CRC no longer matches
-  EXPECT_EQ(pages.boot(&store, fallback, kTickRateHz), Status::bad_crc);
+  EXPECT_EQ(pages.boot(&store, fallback, kThesisTickRateHz), Status::bad_crc);
   EXPECT_TRUE(test::same_bytes(pages.active(), fallback));
 }
 
 TEST(CalibrationPages, ActivationPublishesOnceAndTheTickTakesIt) {
   static CalibrationPages pages;
   test::MemoryStore store;
-  pages.boot(nullptr, make_inner_loop_only_image(kTickRateHz), kTickRateHz);
+  pages.boot(nullptr, make_inner_loop_only_image(kThesisTickRateHz), kThesisTickRateHz);
   EXPECT_EQ(pages.take_pending(), nullptr);
   pages.staged() = test::linear_inverse(15.0, 1);
   ASSERT_EQ(pages.activate_staged(idle_request(&store)), Status::ok);
@@ -55,18 +55,18 @@ TEST(CalibrationPages, ActivationPublishesOnceAndTheTickTakesIt) {
 
 TEST(CalibrationPages, ChecksBeyondTheImageItself) {
   CoefficientImage image = test::linear_inverse(15.0, 1);
-  EXPECT_EQ(check_activation(image, kTickRateHz), Status::ok);
+  EXPECT_EQ(check_activation(image, kThesisTickRateHz), Status::ok);
   image.a[3][3] = 0.5;  // outside the declared order 1
   seal_coefficient_image(image);
-  EXPECT_EQ(check_activation(image, kTickRateHz), Status::bad_dimension);
-  EXPECT_EQ(check_activation(test::linear_inverse(15.0, 1, 1u << 5), kTickRateHz), Status::bad_dimension);
-  EXPECT_EQ(check_activation(test::linear_inverse(15.0, 1, kFlagBumpless), kTickRateHz), Status::ok);
+  EXPECT_EQ(check_activation(image, kThesisTickRateHz), Status::bad_dimension);
+  EXPECT_EQ(check_activation(test::linear_inverse(15.0, 1, 1u << 5), kThesisTickRateHz), Status::bad_dimension);
+  EXPECT_EQ(check_activation(test::linear_inverse(15.0, 1, kFlagBumpless), kThesisTickRateHz), Status::ok);
   EXPECT_EQ(check_activation(test::linear_inverse(15.0, 1), 2048), Status::bad_sample_rate);
 }
 
 TEST(CalibrationPages, RunningTestAcceptsOnlyBumpless) {
   static CalibrationPages pages;
-  pages.boot(nullptr, make_inner_loop_only_image(kTickRateHz), kTickRateHz);
+  pages.boot(nullptr, make_inner_loop_only_image(kThesisTickRateHz), kThesisTickRateHz);
   ActivationRequest running = idle_request();
   running.test_running = true;
   pages.staged() = test::linear_inverse(15.0, 1);
@@ -82,7 +82,7 @@ TEST(CalibrationPages, RunningTestAcceptsOnlyBumpless) {
 // gets is whole (its CRC matches) and one of those that were published, in order.
 TEST(CalibrationPages, PublishedSetsAreNeverTornUnderPreemption) {
   static CalibrationPages pages;
-  pages.boot(nullptr, make_inner_loop_only_image(kTickRateHz), kTickRateHz);
+  pages.boot(nullptr, make_inner_loop_only_image(kThesisTickRateHz), kThesisTickRateHz);
   static CoefficientImage candidates[2] = {test::linear_inverse(3.0, 0), test::linear_inverse(20.0, 0)};
   std::atomic<bool> done{false};
   std::atomic<int> torn{0}, taken{0}, out_of_order{0};

@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  rths::CoefficientImage image = rths::host::make_linear_inverse_image(alpha, rths::kTickRateHz);
+  rths::CoefficientImage image = rths::host::make_linear_inverse_image(alpha, rths::kThesisTickRateHz);
   image.design_id = std::uint32_t(design_id);
   if (bumpless) image.flags |= rths::kFlagBumpless;
   if (layout >= 0) image.layout_version = std::uint16_t(layout);

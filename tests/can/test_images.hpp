@@ -9,7 +9,7 @@
 namespace rths::test {
 
 inline CoefficientImage linear_inverse(double alpha, std::uint32_t design_id, std::uint32_t flags = 0) {
-  CoefficientImage image = host::make_linear_inverse_image(alpha, kTickRateHz);
+  CoefficientImage image = host::make_linear_inverse_image(alpha, kThesisTickRateHz);
   image.design_id = design_id;
   image.flags = flags;
   seal_coefficient_image(image);

@@ -24,7 +24,7 @@ struct Bench {
               Status::ok);
     board.history.reserve(4096);
     board.true_displacement.reserve(4096);
-    pages.boot(nullptr, setup.coefficients, kTickRateHz);
+    pages.boot(nullptr, setup.coefficients, kThesisTickRateHz);
     tick->attach_calibration(&pages);
   }
   void run(int ticks) {
@@ -53,7 +53,7 @@ const host::TestSetup& thesis() {
 ActivationRequest running() {
   ActivationRequest request;
   request.test_running = true;
-  request.tick_rate_hz = kTickRateHz;
+  request.tick_rate_hz = kThesisTickRateHz;
   return request;
 }
 

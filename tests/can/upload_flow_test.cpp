@@ -84,14 +84,14 @@ struct Outcome {
 class UploadFlow : public ::testing::Test {
  protected:
   void SetUp() override {
-    pages.boot(&store, test::linear_inverse(8.0, 0x01D), kTickRateHz);
+    pages.boot(&store, test::linear_inverse(8.0, 0x01D), kThesisTickRateHz);
     before = pages.active();
   }
 
   Outcome upload(const CoefficientImage& image, const Faults& faults = {}, unsigned seed = 1, bool running = false,
                  const std::uint8_t* secret = xcp::kDefaultSeedKeySecret) {
     xcp::XcpSlaveConfiguration configuration;
-    configuration.tick_rate_hz = kTickRateHz;
+    configuration.tick_rate_hz = kThesisTickRateHz;
     configuration.store = &store;
     configuration.seed_entropy = seed;
     xcp::XcpSlave slave(pages, configuration);
@@ -128,7 +128,7 @@ TEST_F(UploadFlow, FaultyBusNeverActivatesAnythingButTheWholeImage) {
   int succeeded = 0;
   std::string last_failure;
   for (unsigned seed = 1; seed <= 40; ++seed) {
-    pages.boot(nullptr, before, kTickRateHz);
+    pages.boot(nullptr, before, kThesisTickRateHz);
     store = test::MemoryStore();
     const Outcome outcome = upload(image, faults, seed);
     if (outcome.exit_status == 0) {

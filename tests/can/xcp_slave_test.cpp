@@ -22,8 +22,8 @@ std::uint32_t le32(const std::uint8_t* b) { return b[0] | (b[1] << 8) | (b[2] <<
 class XcpSlaveTest : public ::testing::Test {
  protected:
   XcpSlaveTest() {
-    pages.boot(&store, make_inner_loop_only_image(kTickRateHz), kTickRateHz);
-    configuration.tick_rate_hz = kTickRateHz;
+    pages.boot(&store, make_inner_loop_only_image(kThesisTickRateHz), kThesisTickRateHz);
+    configuration.tick_rate_hz = kThesisTickRateHz;
     configuration.store = &store;
     configuration.seed_entropy = 1234;
     slave = std::make_unique<XcpSlave>(pages, configuration);

@@ -99,7 +99,7 @@ TEST(FixedPointAccuracy, TheThresholdCatchesAScalingThatWastesBits) {
 // The measure itself, on a system whose answer is known: x_c = g x_d (order 0), g = 1/3 in
 // float: the gain error is float's rounding of g, and the phase error 0.
 TEST(FixedPointAccuracy, TheMeasureGivesTheKnownErrorOfAStaticGain) {
-  CoefficientImage image = make_inner_loop_only_image(kTickRateHz);
+  CoefficientImage image = make_inner_loop_only_image(kThesisTickRateHz);
   image.d[0] = 1.0 / 3.0;
   image.output_exponent = 1;  // |x_c| <= 4/3 < 2
   seal_coefficient_image(image);

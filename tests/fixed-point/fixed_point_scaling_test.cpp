@@ -110,7 +110,7 @@ TEST(FixedPointScaling, RandomFullRangeInputsNeverSaturate) {
 }
 
 TEST(FixedPointScaling, BeyondTheRangeTheQ31ControllerSaturatesInsteadOfWrapping) {
-  const CoefficientImage image = make_inner_loop_only_image(kTickRateHz);  // x_c = x_d, +-4 in
+  const CoefficientImage image = make_inner_loop_only_image(kThesisTickRateHz);  // x_c = x_d, +-4 in
   Q31StateSpaceController fixed;
   fixed.configure(image);
   EXPECT_NEAR(fixed.output(3.5, 0.0), 3.5, 1e-8);
@@ -142,17 +142,17 @@ CoefficientImage scaled_h_infinity() {
 
 TEST(FixedPointScaling, AnImageWithUnusableScalingIsRefused) {
   CoefficientImage image = scaled_h_infinity();
-  ASSERT_EQ(check_coefficient_image(image, kTickRateHz), Status::ok);
+  ASSERT_EQ(check_coefficient_image(image, kThesisTickRateHz), Status::ok);
   CoefficientImage out_of_range = image;
   out_of_range.state_exponent[0] = 40;
   seal_coefficient_image(out_of_range);
-  EXPECT_EQ(check_coefficient_image(out_of_range, kTickRateHz), Status::bad_fixed_point_scaling);
+  EXPECT_EQ(check_coefficient_image(out_of_range, kThesisTickRateHz), Status::bad_fixed_point_scaling);
   // One state scaled 2^-25 of the others: its row's coefficients a'_0j = a_0j 2^(e_j - e_0)
   // no longer fit 31 bits.
   CoefficientImage unrepresentable = image;
   unrepresentable.state_exponent[0] = static_cast<std::int8_t>(image.state_exponent[0] - 25);
   seal_coefficient_image(unrepresentable);
-  EXPECT_EQ(check_coefficient_image(unrepresentable, kTickRateHz), Status::bad_fixed_point_scaling);
+  EXPECT_EQ(check_coefficient_image(unrepresentable, kThesisTickRateHz), Status::bad_fixed_point_scaling);
   // The host tool refuses to write what the firmware would refuse, and says why.
   try {
     host::write_coefficient_image(::testing::TempDir() + "unrepresentable.bin", unrepresentable);
@@ -163,7 +163,7 @@ TEST(FixedPointScaling, AnImageWithUnusableScalingIsRefused) {
 }
 
 TEST(FixedPointScaling, ASetWhoseRangeExceedsQ31IsRefusedByTheHostTool) {
-  CoefficientImage image = make_inner_loop_only_image(kTickRateHz);
+  CoefficientImage image = make_inner_loop_only_image(kThesisTickRateHz);
   image.d[0] = 1e10;  // 4e10 in of command for 4 in of input
   try {
     host::scale_for_fixed_point(image);

@@ -24,9 +24,9 @@ rths::CalibrationPages pages;
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace rths;
   if (size == 0) return 0;
-  pages.boot(nullptr, make_inner_loop_only_image(kTickRateHz), kTickRateHz);
+  pages.boot(nullptr, make_inner_loop_only_image(kThesisTickRateHz), kThesisTickRateHz);
   xcp::XcpSlaveConfiguration configuration;
-  configuration.tick_rate_hz = kTickRateHz;
+  configuration.tick_rate_hz = kThesisTickRateHz;
   configuration.calibration_protected = (data[0] & 1) != 0;
   configuration.seed_entropy = data[0];
   xcp::XcpSlave slave(pages, configuration);
@@ -53,7 +53,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // checked one byte for byte (cheaper than the CRC every packet, and as strict).
     if (pages.activations() != activations) {
       activations = pages.activations();
-      if (check_activation(pages.active(), kTickRateHz) != Status::ok) std::abort();
+      if (check_activation(pages.active(), kThesisTickRateHz) != Status::ok) std::abort();
       if (std::memcmp(&pages.active(), &pages.staged(), sizeof(CoefficientImage)) != 0) std::abort();
       active_before = pages.active();
     } else if (std::memcmp(&pages.active(), &active_before, sizeof(CoefficientImage)) != 0) {
@@ -62,7 +62,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     pages.take_pending();  // the tick
     // Sometimes stage a whole valid set directly, so that SET_CAL_PAGE activations succeed.
     if (packet[0] == 0xEB && (packet[1] & 0x40)) {
-      pages.staged() = make_inner_loop_only_image(kTickRateHz);
+      pages.staged() = make_inner_loop_only_image(kThesisTickRateHz);
       pages.staged().design_id = packet[2];
       seal_coefficient_image(pages.staged());
     }

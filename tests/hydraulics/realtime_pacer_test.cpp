@@ -40,6 +40,7 @@ TEST(RealtimePacer, ScheduleIsExactIntegerNanosecondsWithoutDrift) {
 
 TEST(RealtimePacer, RefusesAnImpossiblePriorityEvenWhenDegradedPacingIsAllowed) {
   RealtimePacingSettings settings;
+  settings.tick_rate_hz = kThesisTickRateHz;
   settings.fifo_priority = 500;
   settings.allow_degraded = true;
   RealtimePacer pacer(settings);
@@ -55,6 +56,7 @@ int refused_start_in_unprivileged_child() {
   setrlimit(RLIMIT_RTPRIO, &no_realtime);
   if (geteuid() == 0 && (setgid(65534) != 0 || setuid(65534) != 0)) return 10;
   RealtimePacingSettings settings;  // SCHED_FIFO 80, mlockall, degraded pacing not allowed
+  settings.tick_rate_hz = kThesisTickRateHz;
   RealtimePacer pacer(settings);
   const PacerStartReport report = pacer.start();
   if (report.started) return 11;
@@ -98,6 +100,7 @@ TEST(RealtimePacer, PacedRunGivesTheIdenticalHistoryAndCountsAnInjectedOverrun) 
 
   std::uint64_t slow_tick = 300;
   RealtimePacingSettings settings;
+  settings.tick_rate_hz = setup.rate_hz();  // the rig's
   settings.allow_degraded = true;
   settings.before_wait = sleep_through_three_periods;
   settings.before_wait_context = &slow_tick;
@@ -130,6 +133,7 @@ TEST(RealtimePacer, WithoutASlowTickOverrunsAreOnlyWhatTheMachineCaused) {
   // On an idle machine the first part gives 0 overruns; a shared VM may add a few, so the check
   // is that the stall adds the overruns it must.
   RealtimePacingSettings settings;
+  settings.tick_rate_hz = kThesisTickRateHz;
   settings.fifo_priority = 0;
   settings.lock_memory = false;
   std::uint64_t slow_tick = 150;

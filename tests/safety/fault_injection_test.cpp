@@ -117,7 +117,7 @@ TEST_P(NominalTest, RunsWithoutTripOrWarning) {
   ASSERT_EQ(bench.start(setup.scenario), Status::ok);
   InvariantChecker invariants;
   invariants.configure(setup.scenario.rig.limits.max_command, setup.scenario.rig.limits.max_command_step, 0x7fffffff);
-  const std::uint32_t ticks = setup.test.ticks + 2 * kTickRateHz;
+  const std::uint32_t ticks = setup.test.ticks + 2 * kThesisTickRateHz;
   for (std::uint32_t k = 0; k < ticks; ++k) {
     tick.run_once();
     bench.emulated_rig.advance();
@@ -173,7 +173,7 @@ TEST_P(EveryReaction, DoesWhatItSays) {
   const FaultScenario scenario{"stroke", Injection::displacement_offset, TripCause::stroke_limit, 0, true};
   // Inject where the command is largest in the first 10 s, so that the ramp has a way to go.
   ScenarioTiming timing;
-  timing.warmup_ticks = tick_of_peak_command(setup, 10 * kTickRateHz);
+  timing.warmup_ticks = tick_of_peak_command(setup, 10 * kThesisTickRateHz);
   const ScenarioResult r =
       run_fault_scenario(setup.scenario, scenario, *bench.tick, bench.emulated_rig, bench.board, timing);
   std::printf("[safety] %s reaction %-14s injected at tick %u: safe state after %u ticks (bound %u)\n",

@@ -111,7 +111,7 @@ inline std::uint32_t ramp_ticks(double command, const CommandLimits& limits) {
 
 // Switches the scenario's fault on (active) or off for the coming tick.
 inline void set_fault(const FaultScenario& scenario, bool active, std::uint32_t ticks_active, EmulatedRig& rig,
-                      FaultBoard& board, const CommandLimits& limits) {
+                      FaultBoard& board, const CommandLimits& limits, std::uint32_t tick_rate_hz) {
   InterlockInputs& lines = rig.interlock_inputs;
   switch (scenario.injection) {
     case Injection::emergency_stop: lines.emergency_stop = active; break;
@@ -130,7 +130,7 @@ inline void set_fault(const FaultScenario& scenario, bool active, std::uint32_t 
     case Injection::displacement_fast_drift: {
       // 2.5x the velocity limit for 8 ticks, then the reading stays offset (and then returns
       // slowly, so that removing the fault does not itself trip the velocity check).
-      const double per_tick = 2.5 * limits.max_velocity / double(kTickRateHz);
+      const double per_tick = 2.5 * limits.max_velocity / double(tick_rate_hz);
       if (active) {
         board.displacement_fault.drift_per_tick = ticks_active < 8 ? per_tick : 0.0;
       } else {
@@ -143,7 +143,7 @@ inline void set_fault(const FaultScenario& scenario, bool active, std::uint32_t 
     }
     case Injection::displacement_slow_drift: {
       // 0.5 in/s, far below the velocity limit, until the error is 2x the tracking limit.
-      const double per_tick = 0.5 / double(kTickRateHz);
+      const double per_tick = 0.5 / double(tick_rate_hz);
       double& offset = board.displacement_fault.offset;
       if (active) {
         board.displacement_fault.drift_per_tick = offset < 2.0 * limits.max_tracking_error ? per_tick : 0.0;
@@ -230,7 +230,7 @@ ScenarioResult run_fault_scenario(const ScenarioSetup& setup, const FaultScenari
   bool onset_seen = false;
   std::uint32_t active_ticks = 0;
   for (std::uint32_t k = 0; k < timing.detect_timeout && !result.detected; ++k) {
-    set_fault(scenario, true, active_ticks++, rig, board, limits);
+    set_fault(scenario, true, active_ticks++, rig, board, limits, setup.rig.tick_rate_hz);
     const real command_before = tick.safety().last_command();
     step(SafetyCommand::none);
     const bool spike = scenario.injection == Injection::ground_motion_spike ||
@@ -282,7 +282,7 @@ ScenarioResult run_fault_scenario(const ScenarioSetup& setup, const FaultScenari
   // Fault kept on: the latch holds, and a reset halfway must be refused.
   bool latch_held = !tripping || tick.safety().state() == SafetyState::tripped;
   for (std::uint32_t k = 1; k <= timing.latched_ticks; ++k) {
-    set_fault(scenario, true, active_ticks++, rig, board, limits);
+    set_fault(scenario, true, active_ticks++, rig, board, limits, setup.rig.tick_rate_hz);
     const bool reset_now = k == scenario.reset_probe_after;
     step(reset_now ? SafetyCommand::reset : SafetyCommand::none);
     if (reset_now) result.reset_while_active = tick.safety().last_command_result();
@@ -292,13 +292,13 @@ ScenarioResult run_fault_scenario(const ScenarioSetup& setup, const FaultScenari
 
   // Fault removed: still latched until the reset.
   for (std::uint32_t k = 1; k <= timing.settle_ticks; ++k) {
-    set_fault(scenario, false, 0, rig, board, limits);
+    set_fault(scenario, false, 0, rig, board, limits, setup.rig.tick_rate_hz);
     step(SafetyCommand::none);
     if (tripping && tick.safety().state() != SafetyState::tripped) latch_held = false;
     check_safe_state(timing.latched_ticks + k);
   }
   result.latch_held = latch_held;
-  set_fault(scenario, false, 0, rig, board, limits);
+  set_fault(scenario, false, 0, rig, board, limits, setup.rig.tick_rate_hz);
   step(SafetyCommand::reset);
   result.reset_after_clear = tick.safety().last_command_result();
   result.active_at_reset = tick.safety().active_causes();
@@ -329,7 +329,7 @@ inline constexpr FaultScenario kFaultScenarios[] = {
     {"stroke soft limit", Injection::displacement_offset, TripCause::stroke_limit, 0, true},
     {"force soft limit", Injection::force_offset, TripCause::force_limit, 0, true},
     // A velocity is over when the motion stops: the reset is probed while it lasts.
-    {"velocity limit", Injection::displacement_fast_drift, TripCause::velocity_limit, kVelocityWindowTicks, true, 2},
+    {"velocity limit", Injection::displacement_fast_drift, TripCause::velocity_limit, 8, true, 2},  // the window: 8 ticks
     {"tracking error", Injection::displacement_slow_drift, TripCause::tracking_error, 32 + 8, true},
     {"LVDT at the ADC rail", Injection::displacement_rail, TripCause::displacement_sensor_range, 0, true},
     {"load cell at the ADC rail", Injection::force_rail, TripCause::force_sensor_range, 0, true},

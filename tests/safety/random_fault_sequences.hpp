@@ -73,7 +73,7 @@ inline RandomCaseResult run_random_supervisor_case(std::uint64_t seed, const Com
   CaseRandom random(seed);
   RandomCaseResult result;
   SafetySupervisor supervisor;
-  supervisor.configure(limits);
+  supervisor.configure(limits, kThesisTickRateHz);  // the thesis rig's limits
   result.invariants.configure(limits.max_command, limits.max_command_step, 0x7fffffff);
   SafetyInputs in{};
   // Each case has its own fault rate, from none to frequent, so that some cases run long

@@ -40,7 +40,7 @@ TEST(SafetyStateMachine, BootsIntoSafeAndNeedsArmThenStart) {
   SafetySupervisor s;
   EXPECT_EQ(s.state(), SafetyState::boot);
   EXPECT_TRUE(s.outputs().program_hold);
-  s.configure(test_limits());
+  s.configure(test_limits(), kThesisTickRateHz);
   EXPECT_EQ(s.state(), SafetyState::safe);
   EXPECT_TRUE(s.outputs().program_hold);
   // The controller's request is ignored until running.
@@ -60,14 +60,14 @@ TEST(SafetyStateMachine, StartOnConfigureGoesStraightToRunning) {
   SafetySupervisor s;
   CommandLimits limits = test_limits();
   limits.start_on_configure = true;
-  s.configure(limits);
+  s.configure(limits, kThesisTickRateHz);
   EXPECT_EQ(s.state(), SafetyState::running);
   EXPECT_FALSE(s.outputs().program_hold);
 }
 
 TEST(SafetyStateMachine, ArmIsRefusedWhileACauseIsPresent) {
   SafetySupervisor s;
-  s.configure(test_limits());
+  s.configure(test_limits(), kThesisTickRateHz);
   SafetyInputs in = quiet_inputs();
   in.interlocks.emergency_stop = true;
   tick(s, in);  // E-stop in safe: latches and trips
@@ -89,7 +89,7 @@ TEST(SafetyStateMachine, TripLatchesUntilAnAcceptedReset) {
   SafetySupervisor s;
   CommandLimits limits = test_limits();
   limits.start_on_configure = true;
-  s.configure(limits);
+  s.configure(limits, kThesisTickRateHz);
   SafetyInputs in = quiet_inputs(0.3);
   for (int k = 0; k < 50; ++k) tick(s, in);
   EXPECT_DOUBLE_EQ(s.last_command(), 0.3);
@@ -117,7 +117,7 @@ TEST(SafetyStateMachine, HoldAndResumeAreBumpless) {
   SafetySupervisor s;
   CommandLimits limits = test_limits();
   limits.start_on_configure = true;
-  s.configure(limits);
+  s.configure(limits, kThesisTickRateHz);
   for (int k = 0; k < 20; ++k) tick(s, quiet_inputs(0.1));
   tick(s, quiet_inputs(0.1), SafetyCommand::hold);
   EXPECT_EQ(s.state(), SafetyState::hold);
@@ -142,7 +142,7 @@ TEST(SafetyStateMachine, RampToSafeMovesAtTheRampRate) {
   CommandLimits limits = test_limits();
   limits.start_on_configure = true;
   limits.safe_position = -0.2;
-  s.configure(limits);
+  s.configure(limits, kThesisTickRateHz);
   for (int k = 0; k < 100; ++k) tick(s, quiet_inputs(0.6));
   ASSERT_DOUBLE_EQ(s.last_command(), 0.6);
   SafetyInputs in = quiet_inputs(0.6);
@@ -165,7 +165,7 @@ TEST(SafetyStateMachine, MostSevereReactionWins) {
   SafetySupervisor s;
   CommandLimits limits = test_limits();
   limits.start_on_configure = true;
-  s.configure(limits);
+  s.configure(limits, kThesisTickRateHz);
   for (int k = 0; k < 30; ++k) tick(s, quiet_inputs(0.3));
   SafetyInputs in = quiet_inputs(0.3);
   in.measured_displacement = real(1.6);
@@ -185,7 +185,7 @@ TEST(SafetyStateMachine, IndicateLatchesAWarningAndKeepsRunning) {
   SafetySupervisor s;
   CommandLimits limits = test_limits();
   limits.start_on_configure = true;
-  s.configure(limits);
+  s.configure(limits, kThesisTickRateHz);
   // Requests beyond max_command: clamped (command_magnitude is "indicate" by default).
   for (int k = 0; k < 200; ++k) EXPECT_LE(double(tick(s, quiet_inputs(5.0))), 1.0);
   EXPECT_DOUBLE_EQ(s.last_command(), 1.0);
@@ -208,7 +208,7 @@ TEST(SafetyStateMachine, NonFiniteRequestsNeverReachTheOutput) {
     SafetySupervisor s;
     CommandLimits limits = test_limits();
     limits.start_on_configure = true;
-    s.configure(limits);
+    s.configure(limits, kThesisTickRateHz);
     for (int k = 0; k < 10; ++k) tick(s, quiet_inputs(0.05));
     const real c = tick(s, quiet_inputs(bad));
     EXPECT_TRUE(std::isfinite(double(c)));
@@ -226,7 +226,7 @@ TEST(SafetyStateMachine, TrackingErrorNeedsNConsecutiveTicks) {
   limits.start_on_configure = true;
   limits.max_tracking_error = 0.05;
   limits.tracking_error_ticks = 10;
-  s.configure(limits);
+  s.configure(limits, kThesisTickRateHz);
   SafetyInputs in = quiet_inputs(0.0);
   in.desired_displacement = real(0.1);  // x_m stays 0: error 0.1 > 0.05
   tick(s, in);                          // first tick: no previous desired yet
@@ -250,27 +250,27 @@ TEST(SafetyStateMachine, VelocityFromTheDisplacementWindow) {
   CommandLimits limits = test_limits();
   limits.start_on_configure = true;
   limits.max_velocity = 10.0;  // in/s
-  s.configure(limits);
+  s.configure(limits, kThesisTickRateHz);
   SafetyInputs in = quiet_inputs();
   for (int k = 0; k < 20; ++k) tick(s, in);
   // 9 in/s for a while: below the limit.
   double x = 0;
   for (int k = 0; k < 30; ++k) {
-    x += 9.0 / kTickRateHz;
+    x += 9.0 / kThesisTickRateHz;
     in.measured_displacement = real(x);
     tick(s, in);
   }
   EXPECT_EQ(s.state(), SafetyState::running);
-  // 11 in/s: above once the window has seen it (at most kVelocityWindowTicks ticks).
+  // 11 in/s: above once the window has seen it (at most limits.velocity_window_ticks ticks).
   int ticks = 0;
   while (s.state() == SafetyState::running && ticks < 100) {
-    x += 11.0 / kTickRateHz;
+    x += 11.0 / kThesisTickRateHz;
     in.measured_displacement = real(x);
     tick(s, in);
     ++ticks;
   }
   EXPECT_EQ(s.cause(), TripCause::velocity_limit);
-  EXPECT_LE(ticks, kVelocityWindowTicks);
+  EXPECT_LE(ticks, int(limits.velocity_window_ticks));
 }
 
 // Reconfiguring is a new test: it clears the latch, but a cause still present trips again on
@@ -279,13 +279,13 @@ TEST(SafetyStateMachine, ReconfigureDoesNotEscapeAPresentCause) {
   SafetySupervisor s;
   CommandLimits limits = test_limits();
   limits.start_on_configure = true;
-  s.configure(limits);
+  s.configure(limits, kThesisTickRateHz);
   for (int k = 0; k < 40; ++k) tick(s, quiet_inputs(0.3));
   SafetyInputs in = quiet_inputs(0.8);
   in.interlocks.emergency_stop = true;
   EXPECT_DOUBLE_EQ(tick(s, in), 0.3);
   ASSERT_EQ(s.state(), SafetyState::tripped);
-  s.configure(limits);
+  s.configure(limits, kThesisTickRateHz);
   EXPECT_EQ(s.state(), SafetyState::running);
   EXPECT_DOUBLE_EQ(tick(s, in), 0.3);  // no step, no move: tripped again at once
   EXPECT_EQ(s.state(), SafetyState::tripped);
@@ -316,13 +316,13 @@ TEST(SafetyStateMachine, ChecksRefuseBadLimits) {
 // command chatters around a noise-free, quantised reading; that moves no actuator.
 TEST(SensorMonitor, StuckNeedsTheCommandToMoveAwayNotToChatter) {
   SensorMonitor chatter;
-  chatter.configure(16, 16, real(0.002), real(0));
+  chatter.configure(16, 16, real(0.002), real(0), 64);
   bool stuck = false;
   for (int k = 0; k < 200; ++k)  // +-0.0015 in every tick: path 0.6 in, excursion 0.0015 in
     stuck = stuck || chatter.update(1000, real(0.015), real((k % 2) ? 0.0015 : 0.0)).stuck;
   EXPECT_FALSE(stuck);
   SensorMonitor moving;
-  moving.configure(16, 16, real(0.002), real(0));
+  moving.configure(16, 16, real(0.002), real(0), 64);
   int first = -1;
   for (int k = 0; k < 200 && first < 0; ++k)  // 0.0001 in per tick away: 0.002 in after 20 ticks
     if (moving.update(1000, real(0.015), real(0.0001 * k)).stuck) first = k;
@@ -336,7 +336,7 @@ TEST(SafetyStateMachine, CommandDeviationTripsTrackingErrorWhileRunning) {
   limits.max_command_deviation = 0.1;
   limits.tracking_error_ticks = 8;
   SafetySupervisor s;
-  s.configure(limits);
+  s.configure(limits, kThesisTickRateHz);
   tick(s, quiet_inputs(), SafetyCommand::arm);
   tick(s, quiet_inputs(), SafetyCommand::start);
   ASSERT_EQ(s.state(), SafetyState::running);
@@ -357,7 +357,7 @@ TEST(SafetyStateMachine, CommandDeviationTripsTrackingErrorWhileRunning) {
 // A reset is refused while a tripping cause is present that has not latched yet.
 TEST(SafetyStateMachine, ResetRefusedWhileAnUnlatchedTrippingCauseAppears) {
   SafetySupervisor s;
-  s.configure(test_limits());
+  s.configure(test_limits(), kThesisTickRateHz);
   SafetyInputs in = quiet_inputs();
   in.interlocks.sc6000_limit = true;
   tick(s, in);

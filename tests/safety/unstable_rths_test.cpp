@@ -35,7 +35,7 @@ UnstableRun run_inner_loop_only(const RigConfiguration& rig, const HostSetup& se
   ControlTick<FaultBoard>& tick = *bench.tick;
   UnstableRun run;
   EXPECT_EQ(bench.emulated_rig.configure(setup.scenario.emulated), Status::ok);
-  EXPECT_EQ(tick.configure(rig, setup.scenario.structure, make_inner_loop_only_image(kTickRateHz)), Status::ok);
+  EXPECT_EQ(tick.configure(rig, setup.scenario.structure, make_inner_loop_only_image(kThesisTickRateHz)), Status::ok);
   EXPECT_EQ(tick.ground_motion().load(setup.ground.data(), static_cast<std::uint32_t>(setup.ground.size())),
             Status::ok);
   run.invariants.configure(rig.limits.max_command, rig.limits.max_command_step, 0x7fffffff);
@@ -69,7 +69,7 @@ TEST(UnstableRths, DivergesWithoutTheSupervisorsLimits) {
   limits.max_desired_displacement = 0;
   for (LimitAction& action : limits.action) action = LimitAction::indicate;
   limits.action[static_cast<int>(TripCause::emergency_stop)] = LimitAction::interlock;  // required; not used
-  const UnstableRun run = run_inner_loop_only(open, *setup, 20 * kTickRateHz);
+  const UnstableRun run = run_inner_loop_only(open, *setup, 20 * kThesisTickRateHz);
   std::printf("[safety] inner loop only, limits open: peak true |x| %.3f in, peak true |f| %.0f lb, peak |x_d| %.3g\n",
               run.peak_true_displacement, run.peak_true_force, run.peak_desired);
   EXPECT_FALSE(run.tripped);
@@ -81,10 +81,10 @@ TEST(UnstableRths, DivergesWithoutTheSupervisorsLimits) {
 
 TEST(UnstableRths, IsStoppedBeforeStrokeOrForceCapacity) {
   const auto setup = thesis_setup();
-  const UnstableRun run = run_inner_loop_only(setup->scenario.rig, *setup, 20 * kTickRateHz);
+  const UnstableRun run = run_inner_loop_only(setup->scenario.rig, *setup, 20 * kThesisTickRateHz);
   std::printf("[safety] inner loop only, thesis limits: tripped at tick %u (%.3f s) on %s; peak true |x| %.3f in, "
               "peak true |f| %.0f lb, largest command step %.4f\n",
-              run.trip_tick, run.trip_tick / double(kTickRateHz), cause_name(run.cause), run.peak_true_displacement,
+              run.trip_tick, run.trip_tick / double(kThesisTickRateHz), cause_name(run.cause), run.peak_true_displacement,
               run.peak_true_force, run.invariants.largest_step);
   ASSERT_TRUE(run.tripped);
   EXPECT_LT(run.peak_true_displacement, kHalfStroke);
@@ -107,10 +107,10 @@ TEST(UnstableRths, IsStoppedByTheForceLimitAlone) {
   rig.limits.max_command_deviation = 0;
   rig.limits.max_desired_displacement = 0;
   rig.limits.max_velocity = 0;
-  const UnstableRun run = run_inner_loop_only(rig, *setup, 20 * kTickRateHz);
+  const UnstableRun run = run_inner_loop_only(rig, *setup, 20 * kThesisTickRateHz);
   std::printf("[safety] inner loop only, soft limits only: tripped at tick %u (%.3f s) on %s; peak true |x| %.3f in, "
               "peak true |f| %.0f lb\n",
-              run.trip_tick, run.trip_tick / double(kTickRateHz), cause_name(run.cause), run.peak_true_displacement,
+              run.trip_tick, run.trip_tick / double(kThesisTickRateHz), cause_name(run.cause), run.peak_true_displacement,
               run.peak_true_force);
   ASSERT_TRUE(run.tripped);
   EXPECT_TRUE(run.cause == TripCause::force_limit || run.cause == TripCause::stroke_limit);

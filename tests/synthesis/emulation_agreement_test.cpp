@@ -36,7 +36,7 @@ EmulationResult emulate(const PartitionedStructure& s, const CoefficientImage& i
   inputs.emulated_rig.specimen.mass = s.physical_mass;
   inputs.emulated_rig.specimen.damping = s.physical_damping;
   inputs.emulated_rig.specimen.stiffness = s.physical_stiffness;
-  inputs.structure = one_dof_structure(s, Integrator::chen_ricles);
+  inputs.structure = one_dof_structure(s, Integrator::chen_ricles, kThesisTickRateHz);
   inputs.coefficients = image;
   inputs.ground_acceleration = ground.data();
   inputs.ground_samples = static_cast<std::uint32_t>(ground.size());

@@ -107,6 +107,25 @@ add_test(NAME target_q31_timer_driven
          COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR}-q31 50)
 set_tests_properties(target_q31_timer_driven PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run_q31)
 
+# The thesis's worst case on a 4096 Hz rig (rig file, H-infinity design and structure at 4096
+# Hz; the first 15 s, what the tick's 64 Ki-sample ground-motion buffer holds at this rate):
+# the image, whose tick timer takes the rate from the exported configuration, agrees with the
+# host bit for bit, and its ticks start on the 4096 Hz grid.
+set(RTHS_TARGET_4096_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case-5hz-4096.json)
+add_test(NAME target_4096_qemu_run
+         COMMAND ${RTHS_TARGET_SCRIPTS}/run_target_image.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-4096.elf $<TARGET_FILE:rths>
+                 ${RTHS_TARGET_4096_TEST_FILE} ${RTHS_TARGET_RUN_DIR}-4096)
+set_tests_properties(target_4096_qemu_run PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image
+                     FIXTURES_SETUP rths_target_run_4096 TIMEOUT 180)
+add_test(NAME target_4096_agrees_with_host
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_host_agreement.sh ${RTHS_TARGET_RUN_DIR}-4096)
+# The M4F in software double needs more than a 4096 Hz period at 25 MHz (it is here for the
+# rate, not the budget): the grid and the interrupts are checked, the time budget is not.
+add_test(NAME target_4096_timer_driven
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR}-4096 none)
+set_tests_properties(target_4096_agrees_with_host target_4096_timer_driven PROPERTIES LABELS target
+                     FIXTURES_REQUIRED rths_target_run_4096)
+
 # The image's portable pieces, on the host: the printf-free decimal formatting that the
 # summary comparison relies on, and the fractional tick period.
 add_executable(target_unit_tests

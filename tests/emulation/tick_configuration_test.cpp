@@ -1,0 +1,88 @@
+// ControlTick::configure and the tick rate, the time step and the channel count: each refusal
+// leaves the tick with its previous configuration (nothing is taken), and a structure that
+// drives another number of actuators than the tick's one channel is refused.
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "bsp/host-emu/host_board.hpp"
+#include "firmware/tick/control_tick.hpp"
+#include "host-tools/config/test_file.hpp"
+
+namespace rths {
+namespace {
+
+struct Configured {
+  host::TestSetup setup = host::read_test_file(std::string(RTHS_SOURCE_DIR) + "/examples/tests/thesis-linear-inverse-5hz.json");
+  EmulatedRig rig;
+  HostBoard board{rig};
+  std::unique_ptr<ControlTick<HostBoard>> tick = std::make_unique<ControlTick<HostBoard>>(board);
+
+  Configured() {
+    EXPECT_EQ(rig.configure(setup.rig.emulated), Status::ok);
+    EXPECT_EQ(tick->configure(setup.rig.firmware, setup.structure, setup.coefficients), Status::ok);
+    EXPECT_EQ(tick->ground_motion().load(setup.ground_acceleration.data(), 2048), Status::ok);
+    for (int k = 0; k < 5; ++k) tick->run_once();
+  }
+  // A refused configure must leave the tick where it was: its tick count and its structure.
+  void expect_untouched() const {
+    EXPECT_EQ(tick->tick(), 5u);
+    EXPECT_EQ(tick->substructure().configuration().time_step, setup.structure.time_step);
+    EXPECT_EQ(tick->substructure().configuration().actuators, 1);
+  }
+};
+
+TEST(TickConfiguration, RateOutsideTheRangeIsRefused) {
+  Configured c;
+  for (const std::uint32_t rate : {0u, 511u, 8193u}) {
+    RigConfiguration rig = c.setup.rig.firmware;
+    rig.tick_rate_hz = rate;
+    StructureConfiguration structure = c.setup.structure;
+    if (rate) structure.time_step = 1.0 / rate;
+    CoefficientImage image = make_inner_loop_only_image(rate);
+    EXPECT_EQ(c.tick->configure(rig, structure, image), Status::bad_tick_rate) << rate;
+    c.expect_untouched();
+  }
+}
+
+TEST(TickConfiguration, TimeStepMustBeTheTickPeriod) {
+  Configured c;
+  StructureConfiguration structure = c.setup.structure;
+  for (const double step : {1.0 / 2048, 1.0 / 1000, 0.0, 1.0 / 1024 * (1 + 1e-6)}) {
+    structure.time_step = step;
+    EXPECT_EQ(c.tick->configure(c.setup.rig.firmware, structure, c.setup.coefficients), Status::bad_time_step) << step;
+    c.expect_untouched();
+  }
+  // The image for another rate than the rig's is refused too.
+  EXPECT_EQ(c.tick->configure(c.setup.rig.firmware, c.setup.structure, make_inner_loop_only_image(2048)),
+            Status::bad_sample_rate);
+  c.expect_untouched();
+}
+
+TEST(TickConfiguration, ActuatorCountMustBeTheTicksChannels) {
+  Configured c;
+  for (const int actuators : {0, 2, 3}) {
+    StructureConfiguration structure = c.setup.structure;
+    structure.actuators = actuators;
+    EXPECT_EQ(c.tick->configure(c.setup.rig.firmware, structure, c.setup.coefficients), Status::bad_actuator_count)
+        << actuators;
+    c.expect_untouched();
+  }
+  EXPECT_NE(std::string(describe(Status::bad_actuator_count)).find("actuator count"), std::string::npos);
+}
+
+// The same test at 2048 Hz (rig, structure and controller all at the rig's rate) configures
+// and runs: the rate is a configuration value, not a build constant.
+TEST(TickConfiguration, AnotherRateConfiguresAndRuns) {
+  Configured c;
+  RigConfiguration rig = c.setup.rig.firmware;
+  rig.tick_rate_hz = 2048;
+  StructureConfiguration structure = c.setup.structure;
+  structure.time_step = 1.0 / 2048;
+  EXPECT_EQ(c.tick->configure(rig, structure, make_inner_loop_only_image(2048)), Status::ok);
+  EXPECT_EQ(c.tick->tick(), 0u);
+  EXPECT_EQ(c.tick->substructure().configuration().time_step, 1.0 / 2048);
+}
+
+}  // namespace
+}  // namespace rths

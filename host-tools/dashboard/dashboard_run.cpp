@@ -164,7 +164,7 @@ void DashboardRun::loop() {
         lag_ticks_ = 0;
       } else {
         const double elapsed = std::chrono::duration<double>(Clock::now() - base_time_).count();
-        const double due = double(base_tick_) + std::floor(elapsed * kTickRateHz * speed_);
+        const double due = double(base_tick_) + std::floor(elapsed * double(setup_->rate_hz()) * speed_);
         const double behind = due - double(run_.ticks_run());
         if (behind > 0) run_.step(static_cast<std::uint32_t>(std::min<double>(behind, kMaxTicksPerPiece)));
         lag_ticks_ = static_cast<std::int64_t>(std::max(0.0, due - double(run_.ticks_run())));
@@ -195,7 +195,7 @@ nlohmann::json DashboardRun::make_status() const {
       {"name", setup_->name},
       {"tick", run_.ticks_run()},
       {"ticks", setup_->ticks},
-      {"tick_rate_hz", kTickRateHz},
+      {"tick_rate_hz", setup_->rate_hz()},
       {"speed", speed_},
       {"paced", paced_},
       {"finished", run_.finished()},

@@ -123,7 +123,7 @@ ChoiceResult read_test_choice(const nlohmann::json& request, const AllowedFolder
       {"rig.sensors.lvdt_noise_rms", setup.rig.emulated.sensors.displacement_noise_rms},
       {"rig.sensors.load_cell_noise_rms", setup.rig.emulated.sensors.force_noise_rms},
       {"ticks", setup.ticks},
-      {"duration_s", setup.ticks / double(kTickRateHz)},
+      {"duration_s", setup.ticks / double(setup.rate_hz())},
       {"storeys", setup.structure.dofs},
       {"start_on_configure", setup.rig.firmware.limits.start_on_configure},
   };

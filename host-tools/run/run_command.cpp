@@ -16,7 +16,7 @@ namespace {
 struct RunArguments {
   std::string test_file, out_directory;
   bool plots = true;
-  bool realtime = false;  // --realtime: pace the ticks at the tick rate of wall-clock time
+  bool realtime = false;  // --realtime: pace the ticks at the rig's rate of wall-clock time
   RealtimePacingSettings pacing;
 };
 
@@ -59,6 +59,7 @@ int run(const RunArguments& arguments) {
   TestRunOptions options;
   options.show_progress = true;
   // Real-time pacing (docs/hydraulics.md): SCHED_FIFO and locked memory, or a clear refusal.
+  pacing.tick_rate_hz = setup.rate_hz();
   RealtimePacer pacer(pacing);
   if (realtime) {
     const PacerStartReport report = pacer.start();

@@ -96,7 +96,7 @@ struct Outcome {
 class UploadFlow : public ::testing::Test {
  protected:
   void SetUp() override {
-    pages.boot(&store, test::linear_inverse(8.0, 0x01D), kTickRateHz);
+    pages.boot(&store, test::linear_inverse(8.0, 0x01D), kThesisTickRateHz);
     before = pages.active();
   }
 
@@ -104,7 +104,7 @@ class UploadFlow : public ::testing::Test {
                  const std::uint8_t* secret = xcp::kDefaultSeedKeySecret,
                  const std::function<void(const CanFrame&)>& before_delivery = {}) {
     xcp::XcpSlaveConfiguration configuration;
-    configuration.tick_rate_hz = kTickRateHz;
+    configuration.tick_rate_hz = kThesisTickRateHz;
     configuration.store = &store;
     configuration.seed_entropy = seed;
     xcp::XcpSlave slave(pages, configuration);
@@ -142,7 +142,7 @@ TEST_F(UploadFlow, FaultyBusNeverActivatesAnythingButTheWholeImage) {
   int succeeded = 0;
   std::string last_failure;
   for (unsigned seed = 1; seed <= 40; ++seed) {
-    pages.boot(nullptr, before, kTickRateHz);
+    pages.boot(nullptr, before, kThesisTickRateHz);
     store = test::MemoryStore();
     const Outcome outcome = upload(image, faults, seed);
     if (outcome.exit_status == 0) {

@@ -205,14 +205,25 @@ int analysis_command(const std::vector<std::string>& arguments) {
 
   std::printf("analysis: %s (%s), %zu sweep points, %g Hz tick, I/O latency %d ticks\n", path.c_str(), setup.name.c_str(),
               setup.sweep_hz.size(), setup.sample_rate_hz, setup.io_latency_ticks);
+  // Each strategy's tracking loop on this file's plant as the tick runs it (real_loop.hpp); a
+  // designed strategy is held to its design file's requirements.
+  bool refused = false;
   for (const auto& strategy : setup.strategies) {
+    const RealLoop loop = assess_real_loop(setup.plant, strategy.model.image, setup.io_latency_ticks);
+    std::printf("%s real loop: %s\n", strategy.model.name.c_str(), real_loop_summary(loop).c_str());
     if (!strategy.design) continue;
     const HInfinityDesign& d = *strategy.design;
-    std::printf("%s: gamma_min %.4f, gamma %.4f (epsilon %.4f), controller order %d; discrete loop: GM %.2f dB at %.1f Hz, "
-                "PM %.1f deg at %.1f Hz; second closed-loop mode %.1f Hz (damping %.3f)\n",
+    std::printf("%s: gamma_min %.4f, gamma %.4f (epsilon %.4f), controller order %d; shaped plant, discrete controller: GM %.2f dB "
+                "at %.1f Hz, PM %.1f deg at %.1f Hz; second closed-loop mode %.1f Hz (damping %.3f)\n",
                 strategy.model.name.c_str(), d.ncf.gamma_min, d.ncf.gamma, 1 / d.ncf.gamma, d.controller_continuous.states(),
                 d.discrete_margins.gain_margin_db, d.discrete_margins.phase_crossover_hz, d.discrete_margins.phase_margin_deg,
                 d.discrete_margins.gain_crossover_hz, d.second_mode.frequency_hz, d.second_mode.damping_ratio);
+    RealLoopRequirements requirements = d.parameters.requirements;
+    requirements.io_latency_ticks = setup.io_latency_ticks;
+    for (const std::string& v : real_loop_violations(loop, requirements, setup.plant)) {
+      std::fprintf(stderr, "rths analyze: %s: %s\n", strategy.model.name.c_str(), v.c_str());
+      refused = true;
+    }
   }
   std::ostringstream csv;
   csv << "frequency_hz,strategy,stable_discrete,spectral_radius,stable_continuous,max_real_part,es_discrete,es_continuous,"
@@ -254,6 +265,10 @@ int analysis_command(const std::vector<std::string>& arguments) {
   write_text(out + "/summary.json", summary.dump(2) + "\n");
   std::printf("tables: %s/sweep.csv, %s/summary.json\n", out.c_str(), out.c_str());
   write_figures(setup, sweeps, out);
+  if (refused) {
+    std::fprintf(stderr, "rths analyze: a designed controller's real loop does not meet its design file's requirements (exit 3)\n");
+    return 3;
+  }
   return 0;
 }
 

@@ -7,25 +7,84 @@
 #include <iostream>
 
 #include "host-tools/design/coefficient_image_file.hpp"
+#include "host-tools/design/controller_export.hpp"
 #include "host-tools/design/design_file.hpp"
 
 namespace rths::host {
 
+void print_real_loop(const HInfinityDesign& d) {
+  const RealLoopRequirements& q = d.parameters.requirements;
+  std::printf("real loop (plant ZOH at %g Hz, %d extra latency ticks, image filter and controller): %s\n",
+              d.parameters.sample_rate_hz, q.io_latency_ticks, real_loop_summary(d.real_loop).c_str());
+  std::printf("real loop requirements: GM >= %.2f dB, PM >= %.2f deg, closed-loop damping >= %.4f: %s\n",
+              q.minimum_gain_margin_db, q.minimum_phase_margin_deg, q.minimum_closed_loop_damping,
+              d.violations.empty() ? "met" : "NOT MET");
+}
+
+namespace {
+
+void write_text_atomically(const std::string& path, const std::string& text) {
+  const std::string temporary = path + ".partial";
+  {
+    std::ofstream stream(temporary);
+    if (!stream) throw std::runtime_error(path + ": cannot create the export");
+    stream << text;
+    if (!stream) throw std::runtime_error(path + ": write failed");
+  }
+  std::filesystem::rename(temporary, path);
+}
+
+void print_robustness(const Robustness& r, const PlantSetSpecification& set) {
+  std::printf("plant set: %zu plants (nominal first; %ld seeded draws, seed %llu); %zu unstable, %zu below the requirements\n",
+              r.cases.size(), set.draws, static_cast<unsigned long long>(set.seed), r.unstable, r.failing);
+  const std::size_t shown = std::min<std::size_t>(r.cases.size(), 40);
+  for (std::size_t i = 0; i < shown; ++i) {
+    const PlantCaseResult& c = r.cases[i];
+    const RealLoopMargins& m = c.loop.margins;
+    std::printf("  %-28s %s GM %6.2f dB  PM %6.2f deg  delay margin %6.3f ms  max|S| %5.2f  radius %.5f  lightest %.1f Hz/%.4f",
+                c.plant.name.c_str(), c.loop.stable() ? "stable  " : "UNSTABLE", m.gain_margin_db, m.phase_margin_deg,
+                m.delay_margin_s * 1e3, m.peak_sensitivity, c.loop.spectral_radius, c.loop.lightest_mode.frequency_hz,
+                c.loop.lightest_mode.damping_ratio);
+    if (set.structure) std::printf("  RTHS stable to %.2f Hz", c.limit.unstable_at_first ? 0.0 : c.limit.refined_hz);
+    std::printf("\n");
+  }
+  if (shown < r.cases.size()) std::printf("  ... %zu more in the report\n", r.cases.size() - shown);
+  const auto name = [&](std::size_t i) { return r.cases[i].plant.name.c_str(); };
+  std::printf("worst case: GM %.2f dB (%s), PM %.2f deg (%s), delay margin %.3f ms (%s), closed-loop damping %.4f (%s), "
+              "spectral radius %.6f (%s)\n",
+              r.cases[r.worst_gain_margin].loop.margins.gain_margin_db, name(r.worst_gain_margin),
+              r.cases[r.worst_phase_margin].loop.margins.phase_margin_deg, name(r.worst_phase_margin),
+              r.cases[r.worst_delay_margin].loop.margins.delay_margin_s * 1e3, name(r.worst_delay_margin),
+              r.cases[r.worst_damping].loop.lightest_mode.damping_ratio, name(r.worst_damping),
+              r.cases[r.worst_spectral_radius].loop.spectral_radius, name(r.worst_spectral_radius));
+  if (set.structure) {
+    const StabilityLimit& l = r.cases[r.worst_limit].limit;
+    const StabilityLimit& n = r.cases[0].limit;
+    std::printf("RTHS stability limit (thesis Table 1 partition, tick-exact): nominal %.2f Hz, worst %.2f Hz (%s)\n",
+                n.unstable_at_first ? 0.0 : n.refined_hz, l.unstable_at_first ? 0.0 : l.refined_hz, name(r.worst_limit));
+  }
+}
+}  // namespace
+
 int design_command(const std::vector<std::string>& arguments) {
-  std::string design_path, image_path, report_path;
+  std::string design_path, image_path, report_path, export_stem;
+  bool force = false;
   for (std::size_t i = 0; i < arguments.size(); ++i) {
-    if ((arguments[i] == "--image" || arguments[i] == "--report") && i + 1 < arguments.size()) {
-      (arguments[i] == "--image" ? image_path : report_path) = arguments[i + 1];
+    if (arguments[i] == "--force") {
+      force = true;
+    } else if ((arguments[i] == "--image" || arguments[i] == "--report" || arguments[i] == "--export") &&
+               i + 1 < arguments.size()) {
+      (arguments[i] == "--image" ? image_path : arguments[i] == "--report" ? report_path : export_stem) = arguments[i + 1];
       ++i;
     } else if (design_path.empty() && arguments[i].rfind("--", 0) != 0) {
       design_path = arguments[i];
     } else {
-      std::cerr << "usage: rths design DESIGN.json [--image PATH] [--report PATH]\n";
+      std::cerr << "usage: rths design DESIGN.json [--image PATH] [--report PATH] [--export STEM] [--force]\n";
       return 2;
     }
   }
   if (design_path.empty()) {
-    std::cerr << "usage: rths design DESIGN.json [--image PATH] [--report PATH]\n";
+    std::cerr << "usage: rths design DESIGN.json [--image PATH] [--report PATH] [--export STEM] [--force]\n";
     return 2;
   }
   const std::string stem = std::filesystem::path(design_path).stem().string();
@@ -33,7 +92,42 @@ int design_command(const std::vector<std::string>& arguments) {
   if (report_path.empty()) report_path = stem + "-report.json";
 
   const HInfinityDesign d = design_h_infinity_from_file(design_path);
-  const nlohmann::json report = design_report(d);
+  std::printf("design: %s\n", design_path.c_str());
+  std::printf("gamma_min = %.4f (sign route %.4f), gamma = %.4f, epsilon = %.4f\n", d.ncf.gamma_min, d.sign_route_gamma_min,
+              d.ncf.gamma, 1.0 / d.ncf.gamma);
+  std::printf("riccati relative residuals: X %.2e, Z %.2e\n", d.ncf.control.relative_residual, d.ncf.filter.relative_residual);
+  std::printf("orders: shaped plant %d, K_inf %d, W %d, C %d (full %d)\n", d.shaped_plant.states(), d.ncf.controller.states(),
+              d.precompensator.states(), d.controller_continuous.states(), d.full_order);
+  if (!d.reduction.hankel_singular_values.empty()) std::printf("balanced truncation error bound: %.3e\n", d.reduction.error_bound);
+  std::printf("tustin pre-warp: %.2f Hz\n", d.prewarp_hz);
+  const Margins& m = d.continuous_margins;
+  std::printf("shaped plant Gs K (continuous, the loop the synthesis sees): GM %.2f dB at %.2f Hz, PM %.2f deg at %.2f Hz, "
+              "max|S| %.3f at %.2f Hz\n",
+              m.gain_margin_db, m.phase_crossover_hz, m.phase_margin_deg, m.gain_crossover_hz, m.peak_sensitivity,
+              m.peak_sensitivity_hz);
+  print_real_loop(d);
+  const std::int8_t* states = d.image.state_exponent;
+  const int order = d.image.controller_order;
+  std::printf("Q31 scaling: inputs 2^%d 2^%d, output 2^%d, filter 2^%d, states 2^%d..2^%d (docs/target.md)\n",
+              d.image.input_exponent[0], d.image.input_exponent[1], d.image.output_exponent, d.image.filter_exponent,
+              order > 0 ? *std::min_element(states, states + order) : 0, order > 0 ? *std::max_element(states, states + order) : 0);
+  const PlantSetSpecification set = read_plant_set(design_path);
+  Robustness robustness;
+  if (set.given) {
+    robustness = assess_robustness(d, set);
+    print_robustness(robustness, set);
+  }
+  if (!d.violations.empty()) {
+    for (const std::string& v : d.violations) std::fprintf(stderr, "rths design: %s: %s\n", design_path.c_str(), v.c_str());
+    if (!force) {
+      std::fprintf(stderr, "rths design: %s: refused, no image written (the file's real_loop fields set the minimums; "
+                           "--force writes the image anyway)\n", design_path.c_str());
+      return 3;
+    }
+    std::fprintf(stderr, "rths design: --force: writing the image although the real loop does not meet the requirements\n");
+  }
+  nlohmann::json report = design_report(d);
+  if (set.given) report["robustness"] = robustness_report(robustness, set);
   // Write the report first beside, then the image; the image write is atomic (rename).
   {
     const std::string temporary = report_path + ".partial";
@@ -45,27 +139,12 @@ int design_command(const std::vector<std::string>& arguments) {
     write_coefficient_image(image_path, d.image);
     std::filesystem::rename(temporary, report_path);
   }
-  std::printf("design: %s\n", design_path.c_str());
-  std::printf("gamma_min = %.4f (sign route %.4f), gamma = %.4f, epsilon = %.4f\n", d.ncf.gamma_min, d.sign_route_gamma_min,
-              d.ncf.gamma, 1.0 / d.ncf.gamma);
-  std::printf("riccati relative residuals: X %.2e, Z %.2e\n", d.ncf.control.relative_residual, d.ncf.filter.relative_residual);
-  std::printf("orders: shaped plant %d, K_inf %d, W %d, C %d (full %d)\n", d.shaped_plant.states(), d.ncf.controller.states(),
-              d.precompensator.states(), d.controller_continuous.states(), d.full_order);
-  if (!d.reduction.hankel_singular_values.empty()) std::printf("balanced truncation error bound: %.3e\n", d.reduction.error_bound);
-  std::printf("tustin pre-warp: %.2f Hz\n", d.prewarp_hz);
-  const auto print_margins = [](const char* name, const Margins& m) {
-    std::printf("%s: gain margin %.2f dB at %.2f Hz, phase margin %.2f deg at %.2f Hz, max|S| %.3f at %.2f Hz\n", name,
-                m.gain_margin_db, m.phase_crossover_hz, m.phase_margin_deg, m.gain_crossover_hz, m.peak_sensitivity,
-                m.peak_sensitivity_hz);
-  };
-  print_margins("margins (continuous)", d.continuous_margins);
-  print_margins("margins (discrete, ZOH plant)", d.discrete_margins);
-  std::printf("second closed-loop mode: %.2f Hz, damping ratio %.3f\n", d.second_mode.frequency_hz, d.second_mode.damping_ratio);
-  const std::int8_t* states = d.image.state_exponent;
-  const int order = d.image.controller_order;
-  std::printf("Q31 scaling: inputs 2^%d 2^%d, output 2^%d, filter 2^%d, states 2^%d..2^%d (docs/target.md)\n",
-              d.image.input_exponent[0], d.image.input_exponent[1], d.image.output_exponent, d.image.filter_exponent,
-              order > 0 ? *std::min_element(states, states + order) : 0, order > 0 ? *std::max_element(states, states + order) : 0);
+  if (!export_stem.empty()) {
+    write_text_atomically(export_stem + ".json",
+                          controller_export_json(d.image, d.parameters.displacement_unit, design_path).dump(2) + "\n");
+    write_text_atomically(export_stem + ".m", controller_export_octave(d.image, d.parameters.displacement_unit, design_path));
+    std::printf("controller export: %s.json, %s.m\n", export_stem.c_str(), export_stem.c_str());
+  }
   std::printf("image: %s (%d states, %d filter sections)\nreport: %s\n", image_path.c_str(), d.image.controller_order,
               d.image.filter_sections, report_path.c_str());
   return 0;

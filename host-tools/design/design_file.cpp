@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "host-tools/design/fixed_point_scaling.hpp"
+#include "host-tools/design/plant_set.hpp"
 
 namespace rths::host {
 namespace {
@@ -66,8 +67,40 @@ nlohmann::json complex_list(const Eigen::VectorXcd& v) {
   return list;
 }
 
+nlohmann::json finite_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+nlohmann::json real_loop_json(const HInfinityDesign& d) {
+  const RealLoop& r = d.real_loop;
+  const RealLoopMargins& m = r.margins;
+  const RealLoopRequirements& q = d.parameters.requirements;
+  nlohmann::json modes = nlohmann::json::array();
+  for (const Mode& mode : r.modes) modes.push_back({{"frequency_hz", mode.frequency_hz}, {"damping_ratio", mode.damping_ratio}});
+  return {{"io_latency_ticks", q.io_latency_ticks},
+          {"requirements", {{"minimum_gain_margin_db", q.minimum_gain_margin_db},
+                            {"minimum_phase_margin_deg", q.minimum_phase_margin_deg},
+                            {"minimum_closed_loop_damping", q.minimum_closed_loop_damping}}},
+          {"acceptable", d.violations.empty()},
+          {"violations", d.violations},
+          {"gain_margin_db", finite_or_null(m.gain_margin_db)},
+          {"phase_crossover_hz", finite_or_null(m.phase_crossover_hz)},
+          {"lower_gain_margin_db", finite_or_null(m.lower_gain_margin_db)},
+          {"phase_margin_deg", finite_or_null(m.phase_margin_deg)},
+          {"gain_crossover_hz", finite_or_null(m.gain_crossover_hz)},
+          {"gain_crossovers", m.gain_crossovers},
+          {"delay_margin_s", finite_or_null(m.delay_margin_s)},
+          {"delay_margin_at_hz", finite_or_null(m.delay_margin_hz)},
+          {"peak_sensitivity", m.peak_sensitivity},
+          {"peak_sensitivity_hz", finite_or_null(m.peak_sensitivity_hz)},
+          {"spectral_radius", r.spectral_radius},
+          {"unstable_poles", r.unstable_poles},
+          {"unstable_poles_nyquist", r.unstable_poles_nyquist},
+          {"closed_loop_poles", complex_list(r.closed_loop_poles)},
+          {"closed_loop_modes", modes},
+          {"lightest_mode", {{"frequency_hz", finite_or_null(r.lightest_mode.frequency_hz)},
+                             {"damping_ratio", finite_or_null(r.lightest_mode.damping_ratio)}}}};
+}
+
 nlohmann::json margins_json(const Margins& m) {
-  const auto finite_or_null = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
   return {{"gain_margin_db", finite_or_null(m.gain_margin_db)},
           {"phase_crossover_hz", m.phase_crossover_hz},
           {"phase_margin_deg", finite_or_null(m.phase_margin_deg)},
@@ -81,7 +114,7 @@ nlohmann::json margins_json(const Margins& m) {
 
 HInfinityDesignParameters parse_design(const JsonFields& fields) {
   fields.only({"name", "comment", "sample_rate_hz", "plant", "target", "filter", "precompensator", "gamma_factor",
-               "discretisation", "reduced_order"});
+               "discretisation", "reduced_order", "real_loop", "plant_set", "units"});
   HInfinityDesignParameters p;
   p.sample_rate_hz = fields.has("sample_rate_hz") ? fields.positive("sample_rate_hz") : 1024.0;
   parse_transfer_function(fields.object("plant"), p.plant_numerator, p.plant_denominator);
@@ -134,6 +167,29 @@ HInfinityDesignParameters parse_design(const JsonFields& fields) {
     if (order < 0) fields.fail(fields.field_path("reduced_order"), "must not be negative");
     p.reduced_order = static_cast<int>(order);
   }
+  if (fields.has("real_loop")) {
+    const JsonFields loop = fields.object("real_loop");
+    loop.only({"io_latency_ticks", "minimum_gain_margin_db", "minimum_phase_margin_deg", "minimum_closed_loop_damping"});
+    RealLoopRequirements& q = p.requirements;
+    const long latency = loop.integer_or("io_latency_ticks", 0);
+    if (latency < 0 || latency > 64) loop.fail(loop.field_path("io_latency_ticks"), "must be 0..64 whole ticks");
+    q.io_latency_ticks = static_cast<int>(latency);
+    q.minimum_gain_margin_db = loop.number_or("minimum_gain_margin_db", q.minimum_gain_margin_db);
+    if (!(q.minimum_gain_margin_db >= 0)) loop.fail(loop.field_path("minimum_gain_margin_db"), "must be a number >= 0 dB");
+    q.minimum_phase_margin_deg = loop.number_or("minimum_phase_margin_deg", q.minimum_phase_margin_deg);
+    if (!(q.minimum_phase_margin_deg >= 0 && q.minimum_phase_margin_deg < 180))
+      loop.fail(loop.field_path("minimum_phase_margin_deg"), "must be 0..180 deg");
+    q.minimum_closed_loop_damping = loop.number_or("minimum_closed_loop_damping", q.minimum_closed_loop_damping);
+    if (!(q.minimum_closed_loop_damping >= 0 && q.minimum_closed_loop_damping < 1))
+      loop.fail(loop.field_path("minimum_closed_loop_damping"), "must be 0..1 (a damping ratio)");
+  }
+  if (fields.has("units")) {
+    const JsonFields units = fields.object("units");
+    units.only({"displacement"});
+    p.displacement_unit = units.text("displacement");
+    if (p.displacement_unit.empty()) units.fail(units.field_path("displacement"), "is empty");
+  }
+  if (fields.has("plant_set")) parse_plant_set(fields.object("plant_set"));  // checked here, used by read_plant_set
   return p;
 }
 
@@ -145,6 +201,12 @@ HInfinityDesignParameters read_design_file(const std::string& path) {
     throw ConfigError(path, "(file)", e.what());
   }
   return parse_design(JsonFields(json, path, ""));
+}
+
+PlantSetSpecification read_plant_set(const std::string& path) {
+  const nlohmann::json json = read_json_file(path);
+  const JsonFields fields(json, path, "");
+  return fields.has("plant_set") ? parse_plant_set(fields.object("plant_set")) : PlantSetSpecification{};
 }
 
 HInfinityDesign design_h_infinity_from_file(const std::string& path) {
@@ -204,6 +266,7 @@ nlohmann::json design_report(const HInfinityDesign& d) {
   for (const Mode& m : d.closed_loop_modes) modes.push_back({{"frequency_hz", m.frequency_hz}, {"damping_ratio", m.damping_ratio}});
   r["closed_loop_modes_discrete"] = modes;
   r["second_mode"] = {{"frequency_hz", d.second_mode.frequency_hz}, {"damping_ratio", d.second_mode.damping_ratio}};
+  r["real_loop"] = real_loop_json(d);
   // Loop, S and T, continuous and discrete, on a log grid.
   const double period = 1.0 / p.sample_rate_hz;
   const StateSpace plant_zoh = zero_order_hold(d.plant, period);
@@ -241,6 +304,45 @@ nlohmann::json design_report(const HInfinityDesign& d) {
       {"output_exponent", image.output_exponent},
       {"output_bound", bounds.output_bound}};
   return r;
+}
+
+}  // namespace rths::host
+
+namespace rths::host {
+
+nlohmann::json robustness_report(const Robustness& r, const PlantSetSpecification& set) {
+  nlohmann::json cases = nlohmann::json::array();
+  for (const PlantCaseResult& c : r.cases) {
+    const RealLoopMargins& m = c.loop.margins;
+    nlohmann::json entry = {{"name", c.plant.name},
+                            {"numerator", c.plant.numerator},
+                            {"denominator", c.plant.denominator},
+                            {"extra_latency_ticks", c.plant.extra_latency_ticks},
+                            {"stable", c.loop.stable()},
+                            {"spectral_radius", c.loop.spectral_radius},
+                            {"gain_margin_db", finite_or_null(m.gain_margin_db)},
+                            {"phase_margin_deg", finite_or_null(m.phase_margin_deg)},
+                            {"delay_margin_s", finite_or_null(m.delay_margin_s)},
+                            {"peak_sensitivity", m.peak_sensitivity},
+                            {"lightest_mode_hz", finite_or_null(c.loop.lightest_mode.frequency_hz)},
+                            {"lightest_mode_damping", finite_or_null(c.loop.lightest_mode.damping_ratio)},
+                            {"violations", c.violations}};
+    if (set.structure) entry["rths_stable_to_hz"] = c.limit.unstable_at_first ? nlohmann::json(0.0) : finite_or_null(c.limit.refined_hz);
+    cases.push_back(entry);
+  }
+  const auto worst = [&](std::size_t i, double value) { return nlohmann::json{{"plant", r.cases[i].plant.name}, {"value", finite_or_null(value)}}; };
+  nlohmann::json w = {
+      {"gain_margin_db", worst(r.worst_gain_margin, r.cases[r.worst_gain_margin].loop.margins.gain_margin_db)},
+      {"phase_margin_deg", worst(r.worst_phase_margin, r.cases[r.worst_phase_margin].loop.margins.phase_margin_deg)},
+      {"delay_margin_s", worst(r.worst_delay_margin, r.cases[r.worst_delay_margin].loop.margins.delay_margin_s)},
+      {"closed_loop_damping", worst(r.worst_damping, r.cases[r.worst_damping].loop.lightest_mode.damping_ratio)},
+      {"spectral_radius", worst(r.worst_spectral_radius, r.cases[r.worst_spectral_radius].loop.spectral_radius)}};
+  if (set.structure) {
+    const StabilityLimit& l = r.cases[r.worst_limit].limit;
+    w["rths_stable_to_hz"] = worst(r.worst_limit, l.unstable_at_first ? 0.0 : l.refined_hz);
+  }
+  return {{"plants", r.cases.size()}, {"draws", set.draws}, {"seed", set.seed}, {"unstable", r.unstable},
+          {"below_requirements", r.failing}, {"worst", w}, {"cases", cases}};
 }
 
 }  // namespace rths::host

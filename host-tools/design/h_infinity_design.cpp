@@ -148,6 +148,8 @@ HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
   scale_for_fixed_point(image);
   seal_coefficient_image(image);
   d.image = image;
+  d.real_loop = assess_real_loop(d.plant, d.image, p.requirements.io_latency_ticks);
+  d.violations = real_loop_violations(d.real_loop, p.requirements, d.plant);
   return d;
 }
 

@@ -7,6 +7,7 @@
 #include "host-tools/design/butterworth_filter.hpp"
 #include "host-tools/design/loop_analysis.hpp"
 #include "host-tools/design/ncf_loop_shaping.hpp"
+#include "host-tools/design/real_loop.hpp"
 // The thesis's H-infinity loop-shaping design (chapter 4), from plant and target to image:
 //  1. pre-compensator W = Gd / G * 1/R(s), R(s) = (s/wr + 1)^r: the exact plant inverse times the
 //     target, made proper by r extra roll-off poles at wr (r = rel. degree of G minus that of
@@ -32,6 +33,8 @@ struct HInfinityDesignParameters {
   double gamma_factor = 1.1;
   double prewarp_hz = -1;         // -1: the loop's gain crossover; 0: plain Tustin
   int reduced_order = 0;          // 0: keep the full order
+  RealLoopRequirements requirements;  // what the loop that runs must meet (real_loop.hpp)
+  std::string displacement_unit = "the plant's displacement unit";  // for exports ("units" field)
 };
 
 struct HInfinityDesign {
@@ -55,6 +58,8 @@ struct HInfinityDesign {
   std::vector<Mode> closed_loop_modes;  // discrete loop, as s-plane modes
   Mode second_mode{0, 0};               // least-damped closed-loop mode above 10 Hz
   CoefficientImage image;
+  RealLoop real_loop;                   // the image with the plant as the tick runs it
+  std::vector<std::string> violations;  // of parameters.requirements by real_loop; empty: acceptable
 };
 
 // Throws std::invalid_argument with the name of the offending parameter ("plant.denominator:

@@ -7,10 +7,13 @@ add_executable(synthesis_tests
   analysis_test.cpp
   emulation_agreement_test.cpp
   identify_test.cpp
+  real_loop_test.cpp
+  plant_set_test.cpp
+  controller_export_test.cpp
   strategies_test.cpp)
 target_link_libraries(synthesis_tests PRIVATE rths_host_tools GTest::gtest_main)
 target_compile_definitions(synthesis_tests PRIVATE RTHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-gtest_discover_tests(synthesis_tests PROPERTIES LABELS synthesis DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(synthesis_tests PROPERTIES LABELS synthesis TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

@@ -75,13 +75,39 @@ CommandLog read_command_log(const std::string& path, const std::string& command_
   return log;
 }
 
+namespace {
+
+void print_fit(const FitResult& fit) {
+  std::printf("numerator:  ");
+  for (double c : fit.numerator) std::printf(" %.6g", c);
+  std::printf("\ndenominator:");
+  for (double c : fit.denominator) std::printf(" %.6g", c);
+  std::printf("\nDC gain %.4f, relative fit error %.3e over the band, %d iterations\n",
+              fit.numerator.back() / fit.denominator.back(), fit.relative_error, fit.iterations);
+  std::printf("fit error per band:");
+  for (const BandError& b : fit.band_errors) std::printf("  %.3g-%.3g Hz %.2e", b.low_hz, b.high_hz, b.relative_error);
+  std::printf("\npoles:");
+  for (const auto& p : fit.poles) {
+    if (p.imag() < 0) continue;
+    const double w = std::abs(p);
+    if (p.imag() == 0) std::printf("  real %.4g (%.3f Hz)%s", p.real(), w / (2 * M_PI), p.real() < 0 ? "" : " UNSTABLE");
+    else std::printf("  %.3f Hz damping %.4f%s", w / (2 * M_PI), -p.real() / w, p.real() < 0 ? "" : " UNSTABLE");
+  }
+  std::printf("\n");
+}
+
+}  // namespace
+
 int identify_command(const std::vector<std::string>& arguments) {
   const char* usage =
-      "usage: rths identify LOG.csv [--poles N] [--zeros M] [--band LOW HIGH] [--rate HZ] [--command COL] "
-      "[--displacement COL] [--out FIT.json]\n";
+      "usage: rths identify LOG.csv [--poles N | --orders MIN MAX] [--zeros M] [--band LOW HIGH] [--frequencies F] "
+      "[--rate HZ] [--command COL] [--displacement COL] [--out FIT.json]\n";
   std::string path, out, command_column = "command", displacement_column = "displacement";
   FitOptions options;
+  options.frequencies = 600;
   double rate = 1024;
+  bool band_given = false, poles_given = false;
+  int min_poles = 2, max_poles = 8;
   try {
     for (std::size_t i = 0; i < arguments.size(); ++i) {
       const std::string& a = arguments[i];
@@ -89,9 +115,11 @@ int identify_command(const std::vector<std::string>& arguments) {
         if (i + 1 >= arguments.size()) throw std::invalid_argument(a + " needs a value");
         return arguments[++i];
       };
-      if (a == "--poles") options.poles = std::stoi(next());
+      if (a == "--poles") { options.poles = std::stoi(next()); poles_given = true; }
+      else if (a == "--orders") { min_poles = std::stoi(next()); max_poles = std::stoi(next()); }
       else if (a == "--zeros") options.zeros = std::stoi(next());
-      else if (a == "--band") { options.band_low_hz = std::stod(next()); options.band_high_hz = std::stod(next()); }
+      else if (a == "--frequencies") options.frequencies = std::stoi(next());
+      else if (a == "--band") { options.band_low_hz = std::stod(next()); options.band_high_hz = std::stod(next()); band_given = true; }
       else if (a == "--rate") rate = std::stod(next());
       else if (a == "--command") command_column = next();
       else if (a == "--displacement") displacement_column = next();
@@ -108,15 +136,35 @@ int identify_command(const std::vector<std::string>& arguments) {
     return 2;
   }
   const CommandLog log = read_command_log(path, command_column, displacement_column, rate);
-  const FitResult fit = fit_transfer_function(log.command, log.displacement, log.sample_rate_hz, options);
+  if (!band_given) {
+    band_with_energy(log.command, log.sample_rate_hz, options.band_low_hz, options.band_high_hz);
+    std::printf("band from the log: %.3g-%.3g Hz (the command's spectrum within 30 dB of its peak)\n", options.band_low_hz,
+                options.band_high_hz);
+  }
+  FitResult fit;
+  if (poles_given) {
+    fit = fit_transfer_function(log.command, log.displacement, log.sample_rate_hz, options);
+  } else {
+    const OrderSelection selection =
+        select_model_order(log.command, log.displacement, log.sample_rate_hz, options, min_poles, max_poles);
+    std::printf("model order by validation error (fit on every other frequency, judged on the rest; the smallest stable "
+                "order within 5 %% of the best):\n");
+    for (std::size_t i = 0; i < selection.candidates.size(); ++i)
+      std::printf("  %d poles: validation error %.3e%s%s\n", selection.candidate_poles[i], selection.candidates[i].validation_error,
+                  selection.candidates[i].stable ? "" : " (UNSTABLE fit, excluded)",
+                  selection.candidate_poles[i] == selection.chosen_poles ? "  <- chosen" : "");
+    fit = selection.chosen;
+    options.poles = selection.chosen_poles;
+  }
   std::printf("identified from %s (%zu samples at %.4g Hz, band %.3g-%.3g Hz): %d poles, %d zeros\n", path.c_str(),
               log.command.size(), log.sample_rate_hz, options.band_low_hz, options.band_high_hz, options.poles, options.zeros);
-  std::printf("numerator:  ");
-  for (double c : fit.numerator) std::printf(" %.6g", c);
-  std::printf("\ndenominator:");
-  for (double c : fit.denominator) std::printf(" %.6g", c);
-  std::printf("\nDC gain %.4f, relative fit error %.3e over the band, %d iterations\n",
-              fit.numerator.back() / fit.denominator.back(), fit.relative_error, fit.iterations);
+  print_fit(fit);
+  if (!fit.stable) {
+    std::fprintf(stderr, "rths identify: %s: refused: the %d-pole fit is UNSTABLE (a pole on or right of the imaginary axis); "
+                         "nothing written. Try another order (--orders MIN MAX picks one by validation error) or band.\n",
+                 path.c_str(), options.poles);
+    return 3;
+  }
   if (!out.empty()) {
     std::ofstream stream(out);
     if (!stream) throw std::runtime_error(out + ": cannot write");

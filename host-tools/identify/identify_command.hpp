@@ -3,8 +3,12 @@
 #include <vector>
 
 #include "host-tools/identify/transfer_function_fit.hpp"
-// `rths identify LOG.csv [--poles N] [--zeros M] [--band LOW HIGH] [--rate HZ]
-//                        [--command COLUMN] [--displacement COLUMN] [--out FIT.json]`
+// `rths identify LOG.csv [--poles N | --orders MIN MAX] [--zeros M] [--band LOW HIGH]
+//                        [--frequencies F] [--rate HZ] [--command COLUMN] [--displacement COLUMN]
+//                        [--out FIT.json]`
+// Without --poles the order is chosen from MIN..MAX (default 2..8) by validation error
+// (select_model_order); without --band the band is where the command has energy
+// (band_with_energy). An unstable fit is refused: printed, exit 3, nothing written.
 // LOG.csv: a header row naming the columns, then one row per tick. The command column
 // (default "command") is what the DAC sent, the displacement column (default "displacement",
 // or "measured_displacement") what the LVDT read. The sample rate is taken from a "time"

@@ -1,4 +1,6 @@
 #pragma once
+#include <cmath>
+#include <complex>
 #include <vector>
 
 #include "host-tools/design/polynomial.hpp"
@@ -25,15 +27,44 @@ struct FitOptions {
   int iterations = 30;
 };
 
+struct BandError {
+  double low_hz, high_hz;
+  double relative_error;  // weighted RMS of |G_fit - H| / |H| over this part of the band
+};
+
 struct FitResult {
   Polynomial numerator, denominator;  // denominator monic, highest power first
   double relative_error = 0;          // weighted RMS of |G_fit - H| / |H| over the band
   int iterations = 0;
+  std::vector<std::complex<double>> poles;
+  bool stable = false;                // every pole strictly in the left half-plane
+  std::vector<BandError> band_errors; // the band in four log-equal parts
+  double validation_error = NAN;      // at the held-out frequencies (select_model_order)
 };
 
 // Throws std::invalid_argument for records of unequal length, too short, non-finite, or a band
 // outside (0, Nyquist).
 FitResult fit_transfer_function(const std::vector<double>& command, const std::vector<double>& displacement,
                                 double sample_rate_hz, const FitOptions& options);
+
+// The band where the command has energy: from the lowest to the highest frequency at which the
+// command's spectrum |U(f)|^2 is within 30 dB of its peak (searched from 2/duration to 0.45 fs
+// on a logarithmic grid), so a 0-10 Hz chirp gives about 0.2-10 Hz and a 0-100 Hz one 0.2-100.
+void band_with_energy(const std::vector<double>& command, double sample_rate_hz, double& low_hz, double& high_hz);
+
+// Model order by validation error. The empirical response is split in two interleaved halves
+// of the frequency grid: each order from min_poles to max_poles (zeros as in options) is
+// fitted on the even points and judged on the odd ones. The chosen order is the smallest one
+// whose fit is stable and whose validation error is within 5 % of the best stable fit's; the
+// chosen model is then refitted on all points. `candidates` gets every order's fit (unstable
+// ones included, flagged). Throws std::runtime_error when no order gives a stable fit.
+struct OrderSelection {
+  FitResult chosen;
+  int chosen_poles = 0;
+  std::vector<FitResult> candidates;
+  std::vector<int> candidate_poles;
+};
+OrderSelection select_model_order(const std::vector<double>& command, const std::vector<double>& displacement,
+                                  double sample_rate_hz, const FitOptions& options, int min_poles, int max_poles);
 
 }  // namespace rths::host

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 
 namespace rths::host {
 namespace {
@@ -23,7 +24,59 @@ double correlation_at(const std::vector<double>& desired, const std::vector<doub
   return sum;
 }
 
+double standard_deviation(const std::vector<double>& values, std::size_t count) {
+  double mean = 0, squares = 0;
+  for (std::size_t i = 0; i < count; ++i) mean += values[i] / double(count);
+  for (std::size_t i = 0; i < count; ++i) squares += (values[i] - mean) * (values[i] - mean);
+  return std::sqrt(squares / double(count));
+}
+
+std::complex<double> dft_at(const std::vector<double>& record, double hz, double period) {
+  const std::complex<double> step = std::polar(1.0, -2 * M_PI * hz * period);
+  std::complex<double> phasor = 1.0, sum = 0.0;
+  for (std::size_t i = 0; i < record.size(); ++i) {
+    sum += record[i] * phasor;
+    phasor *= step;
+    if ((i & 1023) == 1023) phasor /= std::abs(phasor);
+  }
+  return sum;
+}
+
 }  // namespace
+
+double cross_spectrum_delay(const std::vector<double>& desired, const std::vector<double>& measured, double period,
+                            double* band_low_hz, double* band_high_hz) {
+  const std::size_t count = std::min(desired.size(), measured.size());
+  if (count < 16) return NAN;
+  const std::vector<double> d(desired.begin(), desired.begin() + static_cast<long>(count));
+  const std::vector<double> m(measured.begin(), measured.begin() + static_cast<long>(count));
+  const double low = 2.0 / (count * period), high = 0.45 / period;
+  const int points = 96;
+  std::vector<double> hz, energy;
+  std::vector<std::complex<double>> cross;
+  double peak = 0;
+  for (int i = 0; i < points; ++i) {
+    const double f = low * std::pow(high / low, double(i) / (points - 1));
+    const std::complex<double> xd = dft_at(d, f, period), xm = dft_at(m, f, period);
+    hz.push_back(f);
+    energy.push_back(std::norm(xd));
+    cross.push_back(xm * std::conj(xd));
+    peak = std::max(peak, energy.back());
+  }
+  if (!(peak > 0)) return NAN;
+  double numerator = 0, denominator = 0, first = NAN, last = NAN;
+  for (int i = 0; i < points; ++i) {
+    if (energy[i] < 1e-2 * peak) continue;
+    const double omega = 2 * M_PI * hz[i];
+    numerator += energy[i] * std::arg(cross[i]) * omega;
+    denominator += energy[i] * omega * omega;
+    if (std::isnan(first)) first = hz[i];
+    last = hz[i];
+  }
+  if (band_low_hz) *band_low_hz = first;
+  if (band_high_hz) *band_high_hz = last;
+  return denominator > 0 ? -numerator / denominator : NAN;
+}
 
 double cross_correlation_lag(const std::vector<double>& desired, const std::vector<double>& measured,
                              int max_lag_ticks) {
@@ -70,6 +123,12 @@ RthsMetrics compute_rths_metrics(const std::vector<double>& rths, const std::vec
   std::vector<double> desired_part(desired.begin(), desired.begin() + static_cast<long>(count));
   std::vector<double> measured_part(measured.begin(), measured.begin() + static_cast<long>(count));
   metrics.delay_s = cross_correlation_lag(desired_part, measured_part, max_lag_ticks) * period;
+  const double reference_deviation = standard_deviation(reference, count), desired_deviation = standard_deviation(desired, count);
+  metrics.rms_rths_error_over_reference_std = reference_deviation > 0 ? std::sqrt(error_squares / count) / reference_deviation : 0.0;
+  metrics.rms_tracking_error_over_desired_std = desired_deviation > 0 ? metrics.rms_tracking_error / desired_deviation : 0.0;
+  metrics.normalised_peak_tracking_error = desired_peak > 0 ? tracking_peak / desired_peak : 0.0;
+  metrics.cross_spectrum_delay_s = cross_spectrum_delay(desired_part, measured_part, period, &metrics.cross_spectrum_band_low_hz,
+                                                        &metrics.cross_spectrum_band_high_hz);
   return metrics;
 }
 

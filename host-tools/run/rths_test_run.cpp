@@ -81,6 +81,20 @@ TestOutcome run_test(const TestSetup& setup, const TestRunOptions& options) {
   outcome.verdict = judge_stability(outcome.rths, outcome.reference, setup.ground_acceleration.size(), period, tripped,
                                     outcome.emulation.aborted);
   if (!options.keep_history) outcome.emulation.history.clear();
+  const SensorModel& sensors = setup.rig.emulated.sensors;
+  if (options.noise_free_companion && (sensors.displacement_noise_rms > 0 || sensors.force_noise_rms > 0)) {
+    TestSetup quiet = setup;
+    quiet.rig.emulated.sensors.displacement_noise_rms = 0;
+    quiet.rig.emulated.sensors.force_noise_rms = 0;
+    TestRunOptions quiet_options = options;
+    quiet_options.noise_free_companion = false;
+    quiet_options.keep_history = false;
+    quiet_options.show_progress = false;
+    const TestOutcome companion = run_test(quiet, quiet_options);
+    outcome.has_noise_free = true;
+    outcome.noise_free_metrics = companion.metrics;
+    outcome.noise_free_stable = companion.verdict.stable;
+  }
   return outcome;
 }
 
@@ -131,10 +145,27 @@ std::vector<std::string> write_test_outputs(const TestSetup& setup, const TestOu
       {"peak_tracking_error", m.peak_tracking_error},
       {"normalised_rms_tracking_error", m.normalised_rms_tracking_error},
       {"delay_s", m.delay_s},
+      {"rms_rths_error_over_reference_std", m.rms_rths_error_over_reference_std},
+      {"rms_tracking_error_over_desired_std", m.rms_tracking_error_over_desired_std},
+      {"normalised_peak_tracking_error", m.normalised_peak_tracking_error},
+      {"cross_spectrum_delay_s", m.cross_spectrum_delay_s},
+      {"cross_spectrum_band_hz", {m.cross_spectrum_band_low_hz, m.cross_spectrum_band_high_hz}},
       {"peak_measured_force", s.peak_measured_force},
       {"peak_command", s.peak_command},
       {"history_checksum", checksum_text(s.checksum)},
   };
+  if (outcome.has_noise_free) {
+    const RthsMetrics& q = outcome.noise_free_metrics;
+    summary["noise_free"] = {{"stable", outcome.noise_free_stable},
+                             {"normalised_rms_rths_error", q.normalised_rms_rths_error},
+                             {"normalised_peak_rths_error", q.normalised_peak_rths_error},
+                             {"rms_rths_error_over_reference_std", q.rms_rths_error_over_reference_std},
+                             {"rms_tracking_error", q.rms_tracking_error},
+                             {"rms_tracking_error_over_desired_std", q.rms_tracking_error_over_desired_std},
+                             {"peak_tracking_error", q.peak_tracking_error},
+                             {"delay_s", q.delay_s},
+                             {"cross_spectrum_delay_s", q.cross_spectrum_delay_s}};
+  }
   std::ofstream(directory + "/summary.json") << summary.dump(2) << "\n";
 
   std::vector<std::string> written;
@@ -180,6 +211,8 @@ std::string summary_text(const TestSetup& setup, const TestOutcome& outcome) {
       "RMS tracking error: %.4g (normalised %.4g)\n"
       "peak tracking error: %.4g\n"
       "delay (cross-correlation): %.3f ms\n"
+      "RMS errors over the signal's std: RTHS %.4g, tracking %.4g; peak tracking error / desired peak %.4g\n"
+      "delay (in-band cross-spectrum phase, %.3g-%.3g Hz): %.3f ms\n"
       "peak measured force: %.4g\n"
       "peak command: %.6g\n"
       "safety: %s\n"
@@ -191,10 +224,22 @@ std::string summary_text(const TestSetup& setup, const TestOutcome& outcome) {
       outcome.emulation.ticks_run / double(kTickRateHz), kTickRateHz, outcome.verdict.stable ? "stable" : "UNSTABLE",
       outcome.verdict.stable ? "" : ": ", outcome.verdict.reason.c_str(), m.reference_peak, m.rths_peak,
       m.normalised_rms_rths_error, m.normalised_peak_rths_error, m.rms_tracking_error, m.normalised_rms_tracking_error,
-      m.peak_tracking_error, 1e3 * m.delay_s, s.peak_measured_force, s.peak_command,
+      m.peak_tracking_error, 1e3 * m.delay_s, m.rms_rths_error_over_reference_std, m.rms_tracking_error_over_desired_std,
+      m.normalised_peak_tracking_error, m.cross_spectrum_band_low_hz, m.cross_spectrum_band_high_hz, 1e3 * m.cross_spectrum_delay_s,
+      s.peak_measured_force, s.peak_command,
       s.final_safety_state == SafetyState::running ? "running" : "tripped",
       static_cast<unsigned long long>(s.checksum));
-  return text;
+  std::string result = text;
+  if (outcome.has_noise_free) {
+    const RthsMetrics& q = outcome.noise_free_metrics;
+    std::snprintf(text, sizeof text,
+                  "without sensor noise (same test, noise off): %s; normalised RMS RTHS error %.4g (noisy %.4g), "
+                  "RMS tracking error %.4g (noisy %.4g), delay %.3f ms (noisy %.3f)\n",
+                  outcome.noise_free_stable ? "stable" : "UNSTABLE", q.normalised_rms_rths_error, m.normalised_rms_rths_error,
+                  q.rms_tracking_error, m.rms_tracking_error, 1e3 * q.cross_spectrum_delay_s, 1e3 * m.cross_spectrum_delay_s);
+    result += text;
+  }
+  return result;
 }
 
 }  // namespace rths::host

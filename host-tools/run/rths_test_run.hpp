@@ -19,6 +19,9 @@ struct TestRunOptions {
   // Opt-in real-time pacing, start()ed by the caller (bsp/host-emu/realtime_pacer.hpp); null:
   // as fast as the host goes. The results are the same either way.
   RealtimePacer* pacer = nullptr;
+  // When the rig has sensor noise, run the test a second time without it (same everything
+  // else) and keep that run's metrics beside the noisy ones: what the noise costs.
+  bool noise_free_companion = false;
 };
 
 struct TestOutcome {
@@ -29,6 +32,9 @@ struct TestOutcome {
   std::vector<double> measured;   // measured actuator displacement, x_m(k)
   RthsMetrics metrics;
   StabilityVerdict verdict;
+  bool has_noise_free = false;     // noise_free_companion ran (the rig has sensor noise)
+  RthsMetrics noise_free_metrics;
+  bool noise_free_stable = false;
 };
 
 // The emulation's inputs for a test as read: its rig, structure, coefficients and record, all

@@ -57,6 +57,7 @@ int run_command(const std::vector<std::string>& arguments) {
   const TestSetup setup = read_test_file(test_file);
   TestRunOptions options;
   options.show_progress = true;
+  options.noise_free_companion = true;
   // Real-time pacing (docs/hydraulics.md): SCHED_FIFO and locked memory, or a clear refusal.
   RealtimePacer pacer(pacing);
   if (realtime) {

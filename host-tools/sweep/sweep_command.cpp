@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -13,6 +14,7 @@
 #include "host-tools/report/gnuplot_plot.hpp"
 #include "host-tools/run/reference_solution.hpp"
 #include "host-tools/run/rths_test_run.hpp"
+#include "host-tools/sweep/monte_carlo.hpp"
 #include "host-tools/sweep/sweep_file.hpp"
 
 namespace rths::host {
@@ -58,6 +60,54 @@ double metric_of(const CaseResult& result, const std::string& metric) {
   return NAN;
 }
 
+// A Monte Carlo sweep: every draw's test is parsed (and so checked) before any runs, then parsed
+// again and run on the worker threads, keeping only its metrics: N copies of the ground motion
+// and the reference would cost N times their memory.
+int run_monte_carlo(const SweepPlan& plan, const std::string& out_directory, bool plots) {
+  const std::size_t count = plan.axes[0].values.size();
+  std::vector<MonteCarloDraw> draws(count);
+  std::vector<std::string> errors(count);
+  const unsigned threads = std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
+  const auto parallel = [&](const std::function<void(std::size_t)>& job) {
+    std::atomic<std::size_t> next{0};
+    std::vector<std::thread> pool;
+    for (unsigned t = 0; t < threads; ++t)
+      pool.emplace_back([&] {
+        for (std::size_t i = next++; i < count; i = next++) job(i);
+      });
+    for (std::thread& thread : pool) thread.join();
+  };
+  const auto setup_of = [&](std::size_t i) {
+    TestSetup setup = parse_test(sweep_case(plan, {i}), plan.base_test_file);
+    apply_intensity(plan, setup);
+    return setup;
+  };
+  parallel([&](std::size_t i) {
+    try {
+      setup_of(i);
+    } catch (const std::exception& error) {
+      errors[i] = error.what();
+    }
+  });
+  for (std::size_t i = 0; i < count; ++i)
+    if (!errors[i].empty()) throw std::runtime_error(plan.file + " (draw " + std::to_string(i + 1) + "): " + errors[i]);
+  parallel([&](std::size_t i) {
+    try {
+      TestRunOptions options;
+      options.keep_history = false;
+      const TestOutcome outcome = run_test(setup_of(i), options);
+      draws[i] = {outcome.verdict.stable, outcome.verdict.reason, outcome.metrics};
+    } catch (const std::exception& error) {
+      errors[i] = error.what();
+    }
+  });
+  for (std::size_t i = 0; i < count; ++i)
+    if (!errors[i].empty()) throw std::runtime_error(plan.file + " (draw " + std::to_string(i + 1) + "): " + errors[i]);
+  std::cout << write_monte_carlo_outputs(plan, draws, out_directory, plots);
+  std::cout << "report: " << out_directory << "/report.md\ndraws: " << out_directory << "/draws.csv\n";
+  return 0;
+}
+
 }  // namespace
 
 int sweep_command(const std::vector<std::string>& arguments) {
@@ -81,6 +131,7 @@ int sweep_command(const std::vector<std::string>& arguments) {
   }
   if (out_directory.empty()) out_directory = "out/" + std::filesystem::path(sweep_file).stem().string();
   const SweepPlan plan = read_sweep_file(sweep_file);
+  if (plan.monte_carlo) return run_monte_carlo(plan, out_directory, plots);
 
   // Build and check every case before running any: a bad value in case 57 must not cost the
   // first 56 runs.

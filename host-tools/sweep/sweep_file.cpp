@@ -1,6 +1,8 @@
 #include "host-tools/sweep/sweep_file.hpp"
 
+#include <cmath>
 #include <filesystem>
+#include <random>
 
 #include "host-tools/config/json_fields.hpp"
 #include "host-tools/config/relative_path.hpp"
@@ -50,12 +52,76 @@ std::string label_of(const nlohmann::json& value) {
   return value.dump();
 }
 
+constexpr long kMaxDraws = 100000;
+
+MonteCarloPlan read_monte_carlo(const JsonFields& f) {
+  f.only({"draws", "seed", "parameters", "comment"});
+  MonteCarloPlan plan;
+  const nlohmann::json& draws = f.raw("draws");
+  if (!draws.is_number() || !(draws.get<double>() >= 1 && draws.get<double>() <= kMaxDraws) ||
+      draws.get<double>() != std::floor(draws.get<double>()))
+    f.fail(f.field_path("draws"), "must be a whole number 1.." + std::to_string(kMaxDraws) + ", found " + draws.dump());
+  plan.draws = static_cast<long>(draws.get<double>());
+  if (f.has("seed")) {
+    const long seed = f.integer("seed");
+    if (seed < 0) f.fail(f.field_path("seed"), "must not be negative");
+    plan.seed = static_cast<std::uint64_t>(seed);
+  }
+  const nlohmann::json& list = f.raw("parameters");
+  if (!list.is_array() || list.empty()) f.fail(f.field_path("parameters"), "must be a non-empty array of parameters to draw");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const JsonFields p(list[i], f.file(), f.field_path("parameters") + "[" + std::to_string(i) + "]");
+    p.only({"path", "name", "min", "max", "mean", "std", "values", "integer"});
+    MonteCarloParameter q;
+    q.path = p.text("path");
+    if (q.path.empty()) p.fail(p.field_path("path"), "is empty");
+    q.name = p.text_or("name", q.path);
+    const bool range = p.has("min") || p.has("max"), normal = p.has("mean") || p.has("std"), values = p.has("values");
+    if (int(range) + int(normal) + int(values) != 1)
+      p.fail(p.field_path("min"), "give exactly one of min and max (uniform), mean and std (normal), or values");
+    if (range) {
+      q.kind = MonteCarloParameter::Kind::uniform;
+      q.minimum = p.number("min");
+      q.maximum = p.number("max");
+      if (q.minimum > q.maximum) p.fail(p.field_path("min"), "exceeds max (" + std::to_string(q.minimum) + " > " + std::to_string(q.maximum) + ")");
+    } else if (normal) {
+      q.kind = MonteCarloParameter::Kind::normal;
+      q.mean = p.number("mean");
+      q.deviation = p.non_negative("std");
+    } else {
+      q.kind = MonteCarloParameter::Kind::values;
+      const nlohmann::json& v = p.raw("values");
+      if (!v.is_array() || v.empty()) p.fail(p.field_path("values"), "must be a non-empty array");
+      for (const auto& value : v) q.values.push_back(value);
+    }
+    q.integer = p.boolean_or("integer", false);
+    plan.parameters.push_back(q);
+  }
+  std::mt19937_64 random(plan.seed);
+  for (long d = 0; d < plan.draws; ++d) {
+    std::vector<nlohmann::json> row;
+    for (std::size_t i = 0; i < plan.parameters.size(); ++i) {
+      const MonteCarloParameter& q = plan.parameters[i];
+      double value = 0;
+      if (q.kind == MonteCarloParameter::Kind::values) {
+        row.push_back(q.values[std::uniform_int_distribution<std::size_t>(0, q.values.size() - 1)(random)]);
+        continue;
+      }
+      value = q.kind == MonteCarloParameter::Kind::uniform ? std::uniform_real_distribution<double>(q.minimum, q.maximum)(random)
+                                                          : std::normal_distribution<double>(q.mean, q.deviation)(random);
+      row.push_back(q.integer ? nlohmann::json(std::lround(value)) : nlohmann::json(value));
+    }
+    plan.drawn.push_back(row);
+  }
+  return plan;
+}
+
 }  // namespace
 
 SweepPlan read_sweep_file(const std::string& path) {
   const nlohmann::json json = read_json_file(path);
   const JsonFields fields(json, path, "");
-  fields.only({"name", "base_test", "set", "axes", "intensity"});
+  fields.only({"name", "base_test", "set", "axes", "intensity", "monte_carlo"});
   SweepPlan plan;
   plan.file = path;
   plan.name = fields.text_or("name", std::filesystem::path(path).stem().string());
@@ -79,6 +145,19 @@ SweepPlan read_sweep_file(const std::string& path) {
       set_at_path(plan.base_test, it.key(), value);
       plan.settings[it.key()] = value;
     }
+  }
+  if (fields.has("monte_carlo") == fields.has("axes")) fields.fail("axes", "give exactly one of axes or monte_carlo");
+  if (fields.has("monte_carlo")) {
+    plan.monte_carlo = true;
+    plan.draws = read_monte_carlo(fields.object("monte_carlo"));
+    SweepAxis axis;
+    axis.name = "draw";
+    for (long i = 0; i < plan.draws.draws; ++i) {
+      axis.values.push_back(i);
+      axis.labels.push_back(std::to_string(i + 1));
+    }
+    plan.axes.push_back(axis);
+    return plan;
   }
   const nlohmann::json& axes = fields.raw("axes");
   if (!axes.is_array() || axes.empty() || axes.size() > 2) fields.fail("axes", "must be an array of one or two axes");
@@ -123,6 +202,16 @@ SweepPlan read_sweep_file(const std::string& path) {
 
 nlohmann::json sweep_case(const SweepPlan& plan, const std::vector<std::size_t>& indices) {
   nlohmann::json test = plan.base_test;
+  if (plan.monte_carlo) {
+    const std::vector<nlohmann::json>& row = plan.draws.drawn[indices[0]];
+    std::string name = plan.name + ", draw " + std::to_string(indices[0] + 1);
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      set_at_path(test, plan.draws.parameters[i].path, row[i]);
+      name += ", " + plan.draws.parameters[i].name + " = " + label_of(row[i]);
+    }
+    test["name"] = name;
+    return test;
+  }
   for (std::size_t a = 0; a < plan.axes.size(); ++a) set_at_path(test, plan.axes[a].path, plan.axes[a].values[indices[a]]);
   std::string name = plan.name;
   for (std::size_t a = 0; a < plan.axes.size(); ++a) name += ", " + plan.axes[a].name + " = " + plan.axes[a].labels[indices[a]];

@@ -1,5 +1,6 @@
 #pragma once
 #include <nlohmann/json.hpp>
+#include <cstdint>
 #include <string>
 #include <vector>
 // A sweep file (examples/sweeps/*.json): one base test and up to two axes of variation. Each
@@ -21,6 +22,28 @@ struct SweepAxis {
   std::vector<std::string> labels;
 };
 
+// "monte_carlo" (instead of "axes"): N seeded random draws of test fields, e.g.
+//   {"draws": 1000, "seed": 1, "parameters": [
+//      {"path": "rig.actuator.proportional_gain", "min": 2.5, "max": 3.5},          uniform
+//      {"path": "rig.specimen.stiffness", "mean": 8600, "std": 430},               normal
+//      {"path": "rig.sensors.noise_seed", "values": [1, 2, 3], "integer": true}]}   picked uniformly
+// Each draw is one case; the report gives the distributions of the errors (monte_carlo.hpp).
+struct MonteCarloParameter {
+  std::string path;
+  std::string name;
+  enum class Kind { uniform, normal, values } kind = Kind::uniform;
+  double minimum = 0, maximum = 0, mean = 0, deviation = 0;
+  std::vector<nlohmann::json> values;
+  bool integer = false;  // a drawn number rounded to a whole one (a seed, a count)
+};
+
+struct MonteCarloPlan {
+  long draws = 0;
+  std::uint64_t seed = 1;
+  std::vector<MonteCarloParameter> parameters;
+  std::vector<std::vector<nlohmann::json>> drawn;  // [draw][parameter]
+};
+
 struct SweepPlan {
   std::string file;
   std::string name;
@@ -30,6 +53,8 @@ struct SweepPlan {
   nlohmann::json settings = nlohmann::json::object();  // "set": fixed for every case
   double reference_peak_force = 0;  // 0: keep the base test's scale
   double max_scale = 1.0;
+  bool monte_carlo = false;  // then axes holds one axis "draw" 1..N and draws the values
+  MonteCarloPlan draws;
 };
 
 SweepPlan read_sweep_file(const std::string& path);

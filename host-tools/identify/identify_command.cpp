@@ -81,11 +81,32 @@ CommandLog read_command_log(const std::string& path, const std::string& command_
 
 namespace {
 
+void print_fit(const FitResult& fit) {
+  std::printf("numerator:  ");
+  for (double c : fit.numerator) std::printf(" %.6g", c);
+  std::printf("\ndenominator:");
+  for (double c : fit.denominator) std::printf(" %.6g", c);
+  std::printf("\nDC gain %.4f, relative fit error %.3e over the band, %d iterations\n",
+              fit.numerator.back() / fit.denominator.back(), fit.relative_error, fit.iterations);
+  std::printf("fit error per band:");
+  for (const BandError& b : fit.band_errors) std::printf("  %.3g-%.3g Hz %.2e", b.low_hz, b.high_hz, b.relative_error);
+  std::printf("\npoles:");
+  for (const auto& p : fit.poles) {
+    if (p.imag() < 0) continue;
+    const double w = std::abs(p);
+    if (p.imag() == 0) std::printf("  real %.4g (%.3f Hz)%s", p.real(), w / (2 * M_PI), p.real() < 0 ? "" : " UNSTABLE");
+    else std::printf("  %.3f Hz damping %.4f%s", w / (2 * M_PI), -p.real() / w, p.real() < 0 ? "" : " UNSTABLE");
+  }
+  std::printf("\n");
+}
+
 struct IdentifyArguments {
   std::string path, out, command_column = "command", displacement_column = "displacement";
   FitOptions options;
   std::vector<double> band;
+  std::vector<int> orders;
   double rate = 1024;
+  bool poles_given = false;
 };
 
 int identify(IdentifyArguments arguments);
@@ -94,21 +115,30 @@ int identify(IdentifyArguments arguments);
 
 SubcommandAction add_identify_subcommand(CLI::App& rths) {
   auto arguments = std::make_shared<IdentifyArguments>();
+  arguments->options.frequencies = 600;
   CLI::App* identify_app = rths.add_subcommand("identify", "fit a transfer function to a command/displacement log (CSV)");
   identify_app->add_option("LOG.csv", arguments->path, "the log: a header row naming the columns, then one row per tick")->required();
-  identify_app->add_option("--poles", arguments->options.poles, "poles of the fitted G(s)")->check(CLI::PositiveNumber);
+  identify_app->add_option("--poles", arguments->options.poles, "poles of the fitted G(s); without it the order is chosen (--orders)")
+      ->check(CLI::Range(1, 20));
+  identify_app->add_option("--orders", arguments->orders, "pole counts to choose from by validation error: MIN MAX")
+      ->expected(2)
+      ->default_str("2 8");
   identify_app->add_option("--zeros", arguments->options.zeros, "zeros of the fitted G(s)")->check(CLI::NonNegativeNumber);
+  identify_app->add_option("--frequencies", arguments->options.frequencies, "points of the fit's frequency grid")
+      ->check(CLI::Range(8, 100000));
   identify_app->add_option("--band", arguments->band, "the fitted band, LOW HIGH in Hz")
       ->expected(2)
-      ->default_str(CLI::detail::to_string(arguments->options.band_low_hz) + " " +
-                    CLI::detail::to_string(arguments->options.band_high_hz));
+      ->default_str("where the command has energy");
   identify_app->add_option("--rate", arguments->rate, "sample rate (Hz) when the log has no time column")
       ->check(CLI::PositiveNumber);
   identify_app->add_option("--command", arguments->command_column, "the column the DAC sent");
   identify_app->add_option("--displacement", arguments->displacement_column,
                            "the column the LVDT read (\"measured_displacement\" is taken too)");
   identify_app->add_option("--out", arguments->out, "write the fit as JSON (the plant format of design files)")->default_str("none");
-  return [arguments] { return identify(*arguments); };
+  return [arguments, identify_app] {
+    arguments->poles_given = identify_app->count("--poles") > 0;
+    return identify(*arguments);
+  };
 }
 
 int identify_command(const std::vector<std::string>& arguments) { return run_single_subcommand(add_identify_subcommand, arguments); }
@@ -116,14 +146,24 @@ int identify_command(const std::vector<std::string>& arguments) { return run_sin
 namespace {
 
 int identify(IdentifyArguments arguments) {
-  if (arguments.band.size() == 2) {
+  const bool band_given = arguments.band.size() == 2;
+  if (band_given) {
     if (!(arguments.band[0] > 0 && arguments.band[1] > arguments.band[0]))
       throw UsageError("--band: LOW must be positive and below HIGH, found " + CLI::detail::to_string(arguments.band[0]) + " " +
                        CLI::detail::to_string(arguments.band[1]));
     arguments.options.band_low_hz = arguments.band[0];
     arguments.options.band_high_hz = arguments.band[1];
   }
-  if (arguments.options.zeros > arguments.options.poles)
+  int min_poles = 2, max_poles = 8;
+  if (arguments.orders.size() == 2) {
+    min_poles = arguments.orders[0];
+    max_poles = arguments.orders[1];
+    if (!(min_poles >= 1 && max_poles >= min_poles && max_poles <= 20))
+      throw UsageError("--orders: MIN MAX with 1 <= MIN <= MAX <= 20, found " + std::to_string(min_poles) + " " +
+                       std::to_string(max_poles));
+  }
+  const bool poles_given = arguments.poles_given;
+  if (poles_given && arguments.options.zeros > arguments.options.poles)
     throw UsageError("--zeros: at most as many as --poles (" + std::to_string(arguments.options.poles) + "), found " +
                      std::to_string(arguments.options.zeros));
   const std::string& path = arguments.path;
@@ -133,15 +173,35 @@ int identify(IdentifyArguments arguments) {
   const double rate = arguments.rate;
   FitOptions& options = arguments.options;
   const CommandLog log = read_command_log(path, command_column, displacement_column, rate);
-  const FitResult fit = fit_transfer_function(log.command, log.displacement, log.sample_rate_hz, options);
+  if (!band_given) {
+    band_with_energy(log.command, log.sample_rate_hz, options.band_low_hz, options.band_high_hz);
+    std::printf("band from the log: %.3g-%.3g Hz (the command's spectrum within 30 dB of its peak)\n", options.band_low_hz,
+                options.band_high_hz);
+  }
+  FitResult fit;
+  if (poles_given) {
+    fit = fit_transfer_function(log.command, log.displacement, log.sample_rate_hz, options);
+  } else {
+    const OrderSelection selection =
+        select_model_order(log.command, log.displacement, log.sample_rate_hz, options, min_poles, max_poles);
+    std::printf("model order by validation error (fit on every other frequency, judged on the rest; the smallest stable "
+                "order within 5 %% of the best):\n");
+    for (std::size_t i = 0; i < selection.candidates.size(); ++i)
+      std::printf("  %d poles: validation error %.3e%s%s\n", selection.candidate_poles[i], selection.candidates[i].validation_error,
+                  selection.candidates[i].stable ? "" : " (UNSTABLE fit, excluded)",
+                  selection.candidate_poles[i] == selection.chosen_poles ? "  <- chosen" : "");
+    fit = selection.chosen;
+    options.poles = selection.chosen_poles;
+  }
   std::printf("identified from %s (%zu samples at %.4g Hz, band %.3g-%.3g Hz): %d poles, %d zeros\n", path.c_str(),
               log.command.size(), log.sample_rate_hz, options.band_low_hz, options.band_high_hz, options.poles, options.zeros);
-  std::printf("numerator:  ");
-  for (double c : fit.numerator) std::printf(" %.6g", c);
-  std::printf("\ndenominator:");
-  for (double c : fit.denominator) std::printf(" %.6g", c);
-  std::printf("\nDC gain %.4f, relative fit error %.3e over the band, %d iterations\n",
-              fit.numerator.back() / fit.denominator.back(), fit.relative_error, fit.iterations);
+  print_fit(fit);
+  if (!fit.stable) {
+    std::fprintf(stderr, "rths identify: %s: refused: the %d-pole fit is UNSTABLE (a pole on or right of the imaginary axis); "
+                         "nothing written. Try another order (--orders MIN MAX picks one by validation error) or band.\n",
+                 path.c_str(), options.poles);
+    return 3;
+  }
   if (!out.empty()) {
     std::ofstream stream(out);
     if (!stream) throw std::runtime_error(out + ": cannot write");
@@ -151,4 +211,5 @@ int identify(IdentifyArguments arguments) {
 }
 
 }  // namespace
+
 }  // namespace rths::host

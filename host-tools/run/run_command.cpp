@@ -58,6 +58,7 @@ int run(const RunArguments& arguments) {
   const TestSetup setup = read_test_file(test_file);
   TestRunOptions options;
   options.show_progress = true;
+  options.noise_free_companion = true;
   // Real-time pacing (docs/hydraulics.md): SCHED_FIFO and locked memory, or a clear refusal.
   pacing.tick_rate_hz = setup.rate_hz();
   RealtimePacer pacer(pacing);

@@ -50,7 +50,7 @@ namespace {
 int run(const RunArguments& arguments) {
   const std::string& test_file = arguments.test_file;
   const bool plots = arguments.plots, realtime = arguments.realtime;
-  const RealtimePacingSettings& pacing = arguments.pacing;
+  RealtimePacingSettings pacing = arguments.pacing;  // the rate is the rig's (below)
   std::string out_directory = arguments.out_directory;
   if (out_directory.empty()) out_directory = "out/" + std::filesystem::path(test_file).stem().string();
 

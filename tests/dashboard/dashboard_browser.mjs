@@ -5,17 +5,12 @@
 // bad test file to see the field named beside it. Screenshots go to the output folder.
 //
 // usage: node dashboard_browser.mjs --rths RTHS --source REPO --out DIR
-import {spawn} from "node:child_process";
-import {createRequire} from "node:module";
 import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
+import {launchChromium, parseArguments, startDashboard} from "./browser_session.mjs";
 
-const args = Object.fromEntries(process.argv.slice(2).reduce((pairs, value, i, all) =>
-  (i % 2 === 0 ? pairs.concat([[value.replace(/^--/, ""), all[i + 1]]]) : pairs), []));
-const require = createRequire(path.join(args.source, "host-tools/dashboard/package.json"));
-const puppeteer = require("puppeteer-core");
-
+const args = parseArguments(process.argv.slice(2));
 const out = path.resolve(args.out);
 fs.rmSync(out, {recursive: true, force: true});
 fs.mkdirSync(out, {recursive: true});
@@ -40,32 +35,9 @@ fs.writeFileSync(path.join(mine, "bad-frequency.json"), JSON.stringify({
   rig: "nowhere.json",
 }));
 
-function startServer() {
-  return new Promise((resolve, reject) => {
-    const server = spawn(path.resolve(args.rths), ["dashboard", "--port", "0", "--allow", mine, "--out", path.join(out, "results")],
-                         {cwd: args.source, stdio: ["ignore", "pipe", "inherit"]});
-    let text = "";
-    server.stdout.on("data", (chunk) => {
-      text += chunk;
-      const found = text.match(/serving (http:\/\/127\.0\.0\.1:(\d+)\/)/);
-      if (found) resolve({server, url: found[1]});
-    });
-    server.on("exit", (code) => reject(new Error(`rths dashboard exited (${code}) before serving: ${text}`)));
-    setTimeout(() => reject(new Error("rths dashboard did not say where it serves within 30 s")), 30000);
-  });
-}
-
-const {server, url} = await startServer();
-const profile = fs.mkdtempSync(path.join(os.tmpdir(), "rths-chromium-"));
-const browser = await puppeteer.launch({
-  executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
-  headless: true,
-  userDataDir: profile,
-  args: ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync",
-         "--window-size=1500,1100"],
-  defaultViewport: {width: 1500, height: 1100},
-});
+const {server, url} = await startDashboard(args.rths, args.source, ["--allow", mine, "--out", path.join(out, "results")]);
+const chromium = await launchChromium(args.source, {width: 1500, height: 1100});
+const browser = chromium.browser;
 const shot = (page, name) => page.screenshot({path: path.join(out, name), fullPage: true});
 let exitCode = 1;
 try {
@@ -168,12 +140,11 @@ try {
   console.log(`FAILED: ${error.stack || error}`);
   results.failed += 1;
 } finally {
-  await browser.close();
+  await chromium.close();
   server.kill("SIGTERM");
   const code = await new Promise((resolve) => server.on("exit", (c) => resolve(c)));
   check(code === 0, `the server stops cleanly on SIGTERM (exit ${code})`);
   if (code !== 0) exitCode = 1;
-  fs.rmSync(profile, {recursive: true, force: true});
   fs.rmSync(mine, {recursive: true, force: true});
 }
 console.log(`screenshots: ${out}`);

@@ -4,18 +4,14 @@
 // Not a test (it asserts nothing); docs/dashboard.md quotes its output.
 //
 // usage: node tests/dashboard/measure_stream.mjs --rths build/bin/rths --source . [--seconds 8]
-import {spawn} from "node:child_process";
-import {createRequire} from "node:module";
 import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
+import {launchChromium, parseArguments, startDashboard} from "./browser_session.mjs";
 
-const args = Object.fromEntries(process.argv.slice(2).reduce((pairs, value, i, all) =>
-  (i % 2 === 0 ? pairs.concat([[value.replace(/^--/, ""), all[i + 1]]]) : pairs), []));
+const args = parseArguments(process.argv.slice(2));
 const source = path.resolve(args.source || ".");
 const seconds = Number(args.seconds || 8);
-const require = createRequire(path.join(source, "host-tools/dashboard/package.json"));
-const puppeteer = require("puppeteer-core");
 const clockTicks = 100;  // USER_HZ: /proc/PID/stat's unit on Linux
 
 function cpuSeconds(pid) {
@@ -39,23 +35,9 @@ function treeCpuSeconds(root) {
   return total;
 }
 
-const server = spawn(path.resolve(args.rths), ["dashboard", "--port", "0", "--out", path.join(os.tmpdir(), "rths-measure")],
-                     {cwd: source, stdio: ["ignore", "pipe", "inherit"]});
-const url = await new Promise((resolve) => {
-  let text = "";
-  server.stdout.on("data", (chunk) => {
-    text += chunk;
-    const found = text.match(/serving (http:\/\/[^ ]+\/)/);
-    if (found) resolve(found[1]);
-  });
-});
-const profile = fs.mkdtempSync(path.join(os.tmpdir(), "rths-chromium-"));
-const browser = await puppeteer.launch({
-  executablePath: process.env.CHROMIUM || "/usr/bin/chromium", headless: true, userDataDir: profile,
-  args: ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync"],
-  defaultViewport: {width: 1500, height: 1100},
-});
+const {server, url} = await startDashboard(args.rths, source, ["--out", path.join(os.tmpdir(), "rths-measure")]);
+const chromium = await launchChromium(source, {width: 1500, height: 1100});
+const browser = chromium.browser;
 const page = await browser.newPage();
 await page.goto(url, {waitUntil: "load"});
 await page.waitForFunction(() => document.getElementById("choice-summary").textContent.includes("Thesis worst case"));
@@ -86,6 +68,5 @@ for (const speed of [1, 10, 50, 100, 200, 0]) {
   console.log(`| ${label} | ${elapsed.toFixed(2)} s | ${status.tick} | ${now.received} | ${(now.received / elapsed).toFixed(0)} | ` +
               `${status.tick - now.received} | ${((now.redraws - redraws0) / elapsed).toFixed(1)} | ${(100 * serverCpu).toFixed(1)} % | ${(100 * browserCpu).toFixed(1)} % |`);
 }
-await browser.close();
+await chromium.close();
 server.kill("SIGTERM");
-fs.rmSync(profile, {recursive: true, force: true});

@@ -1,0 +1,53 @@
+// What the dashboard's browser test and its stream measurement share: their arguments, the
+// server started on a free port of 127.0.0.1, and Debian's chromium started headless with the
+// flags that work on this kind of machine (no network beyond loopback) and a fresh profile.
+import {spawn} from "node:child_process";
+import {createRequire} from "node:module";
+import fs from "node:fs";
+import os from "node:os";
+import path from "node:path";
+
+// "--key value" pairs into an object.
+export function parseArguments(argv) {
+  const args = {};
+  for (let i = 0; i + 1 < argv.length; i += 2) args[argv[i].replace(/^--/, "")] = argv[i + 1];
+  return args;
+}
+
+// `rths dashboard --port 0 ...` from the repository; resolves with the process and its URL.
+export function startDashboard(rths, source, extraArguments) {
+  return new Promise((resolve, reject) => {
+    const server = spawn(path.resolve(rths), ["dashboard", "--port", "0", ...extraArguments],
+                         {cwd: source, stdio: ["ignore", "pipe", "inherit"]});
+    let text = "";
+    server.stdout.on("data", (chunk) => {
+      text += chunk;
+      const found = text.match(/serving (http:\/\/127\.0\.0\.1:\d+\/)/);
+      if (found) resolve({server, url: found[1]});
+    });
+    server.on("error", reject);
+    server.on("exit", (code) => reject(new Error(`rths dashboard exited (${code}) before serving: ${text}`)));
+    setTimeout(() => reject(new Error("rths dashboard did not say where it serves within 30 s")), 30000);
+  });
+}
+
+// Headless chromium through puppeteer-core from host-tools/dashboard/node_modules.
+export async function launchChromium(source, viewport) {
+  const require = createRequire(path.join(source, "host-tools/dashboard/package.json"));
+  const puppeteer = require("puppeteer-core");
+  const profile = fs.mkdtempSync(path.join(os.tmpdir(), "rths-chromium-"));
+  const browser = await puppeteer.launch({
+    executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
+    headless: true,
+    userDataDir: profile,
+    args: ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+           "--disable-background-networking", "--disable-component-update", "--disable-sync",
+           `--window-size=${viewport.width},${viewport.height}`],
+    defaultViewport: viewport,
+  });
+  const close = async () => {
+    await browser.close();
+    fs.rmSync(profile, {recursive: true, force: true});
+  };
+  return {browser, close};
+}

@@ -125,10 +125,25 @@ void DashboardRun::publish() {
   published_.store(count, std::memory_order_release);
 }
 
+void DashboardRun::store_status() {
+  nlohmann::json status = make_status();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (status != status_) {
+      status_ = std::move(status);
+      ++status_version_;
+    }
+  }
+  news_.notify_all();
+}
+
 void DashboardRun::end_run() {
+  // Every tick and "finished" first: the plots take gnuplot a while.
+  lag_ticks_ = 0;
+  publish();
+  store_status();
   const TestOutcome outcome = run_.finish();
   try {
-    plots_.clear();
     for (const std::string& path : write_test_outputs(*setup_, outcome, out_directory_, true))
       plots_.push_back(std::filesystem::path(path).filename().string());
     std::ifstream summary(out_directory_ + "/summary.json");
@@ -136,20 +151,25 @@ void DashboardRun::end_run() {
   } catch (const std::exception& error) {
     output_error_ = error.what();
   }
+  outputs_written_ = true;
+  // The status with the outputs is stored before outputs_done() says so, so that a stream
+  // that sees the end has this status to send before it.
+  store_status();
   outputs_done_.store(true, std::memory_order_release);
+  news_.notify_all();
 }
 
 void DashboardRun::loop() {
-  std::unique_lock<std::mutex> lock(mutex_);
-  while (!quit_) {
-    const bool running = paced_ && !run_.finished();
-    wake_.wait_for(lock, running ? std::chrono::duration_cast<Clock::duration>(kPiece) : std::chrono::seconds(1),
-                   [this] { return quit_ || !requests_.empty(); });
-    if (quit_) break;
+  for (;;) {
     std::vector<Request> requests;
-    requests.swap(requests_);
-    lock.unlock();
-
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      const bool running = paced_ && !run_.finished();
+      wake_.wait_for(lock, running ? std::chrono::duration_cast<Clock::duration>(kPiece) : std::chrono::seconds(1),
+                     [this] { return quit_ || !requests_.empty(); });
+      if (quit_) break;
+      requests.swap(requests_);
+    }
     for (const Request& request : requests) apply(request);
     if (paced_ && !run_.finished()) {
       if (start_after_arm_) {
@@ -171,18 +191,8 @@ void DashboardRun::loop() {
       }
       publish();
     }
-    if (run_.finished() && !outputs_done()) {
-      lag_ticks_ = 0;
-      publish();
-      end_run();
-    }
-    nlohmann::json status = make_status();
-    lock.lock();
-    if (status != status_) {
-      status_ = std::move(status);
-      ++status_version_;
-    }
-    news_.notify_all();
+    if (run_.finished() && !outputs_written_) end_run();
+    store_status();
   }
   news_.notify_all();
 }
@@ -212,7 +222,7 @@ nlohmann::json DashboardRun::make_status() const {
         {"hydraulics_off", outputs.hydraulics_off},
         {"emergency_stop", run_.emergency_stop()}}},
   };
-  if (outputs_done()) {
+  if (outputs_written_) {
     status["outputs"] = {{"plots", plots_}, {"summary", summary_}, {"error", output_error_}};
   }
   return status;

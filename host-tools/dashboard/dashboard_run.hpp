@@ -77,6 +77,7 @@ class DashboardRun {
   void apply(const Request& request);
   void publish();
   void end_run();
+  void store_status();
   nlohmann::json make_status() const;
 
   std::unique_ptr<TestSetup> setup_;
@@ -97,6 +98,7 @@ class DashboardRun {
   std::vector<std::string> plots_;
   nlohmann::json summary_;
   std::string output_error_;
+  bool outputs_written_ = false;
 
   mutable std::mutex mutex_;
   mutable std::condition_variable wake_;   // the run thread: a request or quit

@@ -17,4 +17,5 @@ find_program(RTHS_NODE node)
 add_test(NAME dashboard_in_the_browser
   COMMAND ${RTHS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_browser.mjs --rths $<TARGET_FILE:rths>
           --source ${PROJECT_SOURCE_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/browser)
-set_tests_properties(dashboard_in_the_browser PROPERTIES LABELS dashboard TIMEOUT 300)
+# About 40 s on an idle machine; the timeout leaves room for one shared with parallel builds.
+set_tests_properties(dashboard_in_the_browser PROPERTIES LABELS dashboard TIMEOUT 600)

@@ -35,6 +35,18 @@ fs.writeFileSync(path.join(mine, "bad-frequency.json"), JSON.stringify({
   rig: "nowhere.json",
 }));
 
+// The thesis worst case as in examples/tests, with a longer free-vibration tail (120 s in all):
+// paced at 2x it runs for a minute, so the E-stop below comes before its end however slow the
+// machine (a loaded CI machine took longer than the 24 s of the example's 48 s at 2x).
+const example = JSON.parse(fs.readFileSync(path.join(args.source, "examples/tests/thesis-worst-case-5hz.json"), "utf8"));
+const examples = path.join(args.source, "examples/tests");
+example.name += " (120 s)";
+example.controller.design = path.resolve(examples, example.controller.design);
+example.rig = path.resolve(examples, example.rig);
+example.ground_motion.file = path.resolve(examples, example.ground_motion.file);
+example.duration_s = 120;
+fs.writeFileSync(path.join(mine, "thesis-worst-case-5hz-120s.json"), JSON.stringify(example));
+
 const {server, url} = await startDashboard(args.rths, args.source, ["--allow", mine, "--out", path.join(out, "results")]);
 const chromium = await launchChromium(args.source, {width: 1500, height: 1100});
 const browser = chromium.browser;
@@ -58,8 +70,9 @@ try {
         "the thesis worst case is chosen by default");
   check(await page.$eval("#structure\\.frequency_hz", (i) => Number(i.value)) === 5, "w is filled in from the file (5 Hz)");
 
-  // Load at 2x real time (24 s for the whole test: the E-stop below comes well before its end
-  // even on a loaded machine) and start.
+  // The long copy, at 2x real time.
+  await page.select("#test", path.join(mine, "thesis-worst-case-5hz-120s.json"));
+  await page.waitForFunction(() => document.getElementById("choice-summary").textContent.includes("(120 s)"));
   await page.select("#speed", "2");
   await page.click("#load");
   await page.waitForFunction(() => window.rths.run !== null && !document.getElementById("start").disabled);
@@ -110,7 +123,8 @@ try {
   await shot(page, "dashboard-emergency-stop.png");
 
   // The run ends 2 s after the trip; the report's plots and the CSV follow.
-  await page.waitForFunction(() => window.rths.ended && !document.getElementById("report").hidden, {timeout: 60000});
+  // (gnuplot draws four plots of every tick first: slow on a loaded machine)
+  await page.waitForFunction(() => window.rths.ended && !document.getElementById("report").hidden, {timeout: 240000});
   await page.waitForFunction(() => [...document.querySelectorAll("#report-plots img")].every((i) => i.complete && i.naturalWidth > 0));
   const report = await page.evaluate(async () => {
     const csv = await (await fetch(document.getElementById("csv-download").href)).text();

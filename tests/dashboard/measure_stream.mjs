@@ -3,7 +3,7 @@
 // run, the JSON of the stream and the HTTP) and of the browser, per second of wall time.
 // Not a test (it asserts nothing); docs/dashboard.md quotes its output.
 //
-// usage: node tests/dashboard/measure_stream.mjs --rths build/bin/rths --source . [--seconds 8]
+// usage: node tests/dashboard/measure_stream.mjs --rths build/bin/rths --source . [--seconds 8] [--paces 1,10,50,100,200,0]
 import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
@@ -44,7 +44,7 @@ await page.waitForFunction(() => document.getElementById("choice-summary").textC
 
 console.log(`| pace | measured for | ticks run | records received by the page | records/s received | behind at the end (records) | plot redraws/s | server CPU | browser CPU |`);
 console.log(`|---|---|---|---|---|---|---|---|---|`);
-for (const speed of [1, 10, 50, 100, 200, 0]) {
+for (const speed of (args.paces || "1,10,50,100,200,0").split(",").map(Number)) {
   await page.select("#speed", String(speed));
   await page.click("#load");
   await page.waitForFunction(() => window.rths.run !== null && window.rths.received === 0 && !document.getElementById("start").disabled);

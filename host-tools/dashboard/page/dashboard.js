@@ -121,7 +121,7 @@ function plotOptions(title, series, width, extra = {}) {
     cursor: {show: false},
     series: [{label: "t (s)"}].concat(series),
     // Numbers drawn with an ASCII minus and three significant digits.
-    axes: [{}, {size: 64, values: (u, splits) => splits.map((v) => (Math.abs(v) < 1e-12 ? "0" : Number(v.toPrecision(3)).toString()))}],
+    axes: [{}, {size: 64, space: 16, values: (u, splits) => splits.map((v) => (Math.abs(v) < 1e-12 ? "0" : Number(v.toPrecision(3)).toString()))}],
   }, extra);
 }
 

@@ -5,17 +5,12 @@
 // bad test file to see the field named beside it. Screenshots go to the output folder.
 //
 // usage: node dashboard_browser.mjs --rths RTHS --source REPO --out DIR
-import {spawn} from "node:child_process";
-import {createRequire} from "node:module";
 import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
+import {launchChromium, parseArguments, startDashboard} from "./browser_session.mjs";
 
-const args = Object.fromEntries(process.argv.slice(2).reduce((pairs, value, i, all) =>
-  (i % 2 === 0 ? pairs.concat([[value.replace(/^--/, ""), all[i + 1]]]) : pairs), []));
-const require = createRequire(path.join(args.source, "host-tools/dashboard/package.json"));
-const puppeteer = require("puppeteer-core");
-
+const args = parseArguments(process.argv.slice(2));
 const out = path.resolve(args.out);
 fs.rmSync(out, {recursive: true, force: true});
 fs.mkdirSync(out, {recursive: true});
@@ -40,32 +35,21 @@ fs.writeFileSync(path.join(mine, "bad-frequency.json"), JSON.stringify({
   rig: "nowhere.json",
 }));
 
-function startServer() {
-  return new Promise((resolve, reject) => {
-    const server = spawn(path.resolve(args.rths), ["dashboard", "--port", "0", "--allow", mine, "--out", path.join(out, "results")],
-                         {cwd: args.source, stdio: ["ignore", "pipe", "inherit"]});
-    let text = "";
-    server.stdout.on("data", (chunk) => {
-      text += chunk;
-      const found = text.match(/serving (http:\/\/127\.0\.0\.1:(\d+)\/)/);
-      if (found) resolve({server, url: found[1]});
-    });
-    server.on("exit", (code) => reject(new Error(`rths dashboard exited (${code}) before serving: ${text}`)));
-    setTimeout(() => reject(new Error("rths dashboard did not say where it serves within 30 s")), 30000);
-  });
-}
+// The thesis worst case as in examples/tests, with a longer free-vibration tail (120 s in all):
+// paced at 2x it runs for a minute, so the E-stop below comes before its end however slow the
+// machine (a loaded CI machine took longer than the 24 s of the example's 48 s at 2x).
+const example = JSON.parse(fs.readFileSync(path.join(args.source, "examples/tests/thesis-worst-case-5hz.json"), "utf8"));
+const examples = path.join(args.source, "examples/tests");
+example.name += " (120 s)";
+example.controller.design = path.resolve(examples, example.controller.design);
+example.rig = path.resolve(examples, example.rig);
+example.ground_motion.file = path.resolve(examples, example.ground_motion.file);
+example.duration_s = 120;
+fs.writeFileSync(path.join(mine, "thesis-worst-case-5hz-120s.json"), JSON.stringify(example));
 
-const {server, url} = await startServer();
-const profile = fs.mkdtempSync(path.join(os.tmpdir(), "rths-chromium-"));
-const browser = await puppeteer.launch({
-  executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
-  headless: true,
-  userDataDir: profile,
-  args: ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync",
-         "--window-size=1500,1100"],
-  defaultViewport: {width: 1500, height: 1100},
-});
+const {server, url} = await startDashboard(args.rths, args.source, ["--allow", mine, "--out", path.join(out, "results")]);
+const chromium = await launchChromium(args.source, {width: 1500, height: 1100});
+const browser = chromium.browser;
 const shot = (page, name) => page.screenshot({path: path.join(out, name), fullPage: true});
 let exitCode = 1;
 try {
@@ -86,8 +70,9 @@ try {
         "the thesis worst case is chosen by default");
   check(await page.$eval("#structure\\.frequency_hz", (i) => Number(i.value)) === 5, "w is filled in from the file (5 Hz)");
 
-  // Load at 2x real time (24 s for the whole test: the E-stop below comes well before its end
-  // even on a loaded machine) and start.
+  // The long copy, at 2x real time.
+  await page.select("#test", path.join(mine, "thesis-worst-case-5hz-120s.json"));
+  await page.waitForFunction(() => document.getElementById("choice-summary").textContent.includes("(120 s)"));
   await page.select("#speed", "2");
   await page.click("#load");
   await page.waitForFunction(() => window.rths.run !== null && !document.getElementById("start").disabled);
@@ -138,7 +123,8 @@ try {
   await shot(page, "dashboard-emergency-stop.png");
 
   // The run ends 2 s after the trip; the report's plots and the CSV follow.
-  await page.waitForFunction(() => window.rths.ended && !document.getElementById("report").hidden, {timeout: 60000});
+  // (gnuplot draws four plots of every tick first: slow on a loaded machine)
+  await page.waitForFunction(() => window.rths.ended && !document.getElementById("report").hidden, {timeout: 240000});
   await page.waitForFunction(() => [...document.querySelectorAll("#report-plots img")].every((i) => i.complete && i.naturalWidth > 0));
   const report = await page.evaluate(async () => {
     const csv = await (await fetch(document.getElementById("csv-download").href)).text();
@@ -168,12 +154,11 @@ try {
   console.log(`FAILED: ${error.stack || error}`);
   results.failed += 1;
 } finally {
-  await browser.close();
+  await chromium.close();
   server.kill("SIGTERM");
   const code = await new Promise((resolve) => server.on("exit", (c) => resolve(c)));
   check(code === 0, `the server stops cleanly on SIGTERM (exit ${code})`);
   if (code !== 0) exitCode = 1;
-  fs.rmSync(profile, {recursive: true, force: true});
   fs.rmSync(mine, {recursive: true, force: true});
 }
 console.log(`screenshots: ${out}`);

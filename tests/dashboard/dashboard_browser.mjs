@@ -31,8 +31,9 @@ fs.writeFileSync(path.join(mine, "bad-frequency.json"), JSON.stringify({
   name: "bad: negative w",
   structure: {recipe: "thesis_table1", frequency_hz: -5},
   controller: {strategy: "inner_loop_only"},
-  ground_motion: {file: "nowhere.AT2", scale: 0.1},
-  rig: "nowhere.json",
+  // Everything else valid (the reader reads the rig first, for its rate): w is the one bad field.
+  ground_motion: {file: path.resolve(args.source, "../shared/data/ground-motions/I-ELC180.AT2"), scale: 0.1, units: "in/s^2"},
+  rig: path.resolve(args.source, "examples/rigs/thesis-rig.json"),
 }));
 
 // The thesis worst case as in examples/tests, with a longer free-vibration tail (120 s in all):

@@ -21,6 +21,11 @@ set(RTHS_TARGET_Q31_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-
 set(RTHS_TARGET_4096_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case-5hz-4096.json
     CACHE FILEPATH "The RTHS test compiled into the 4096 Hz image (the tick rate comes from its rig file)")
 
+set(RTHS_TARGET_FRAME_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/frame-3storey-si-4096.json
+    CACHE FILEPATH "The example lab test (3-storey SI frame, CSI actuator, 4096 Hz) compiled into its images")
+set(RTHS_TARGET_FRAME10_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/frame-10storey-si-4096.json
+    CACHE FILEPATH "The 10-DOF benchmark test (10-storey SI frame, CSI actuator, 4096 Hz)")
+
 # `rths export-target TEST.json OUT.cpp`: a test as C++ data for an image.
 set(RTHS_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 file(GLOB RTHS_EXAMPLE_RIGS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/rigs/*.json)
@@ -38,6 +43,10 @@ set(RTHS_TARGET_TEST_SOURCE ${RTHS_GENERATED_DIR}/target_test_data.cpp)
 rths_export_test(${RTHS_TARGET_TEST_FILE} ${RTHS_TARGET_TEST_SOURCE})
 set(RTHS_TARGET_Q31_TEST_SOURCE ${RTHS_GENERATED_DIR}/target_test_data_q31.cpp)
 rths_export_test(${RTHS_TARGET_Q31_TEST_FILE} ${RTHS_TARGET_Q31_TEST_SOURCE})
+set(RTHS_TARGET_FRAME_TEST_SOURCE ${RTHS_GENERATED_DIR}/target_test_data_frame.cpp)
+rths_export_test(${RTHS_TARGET_FRAME_TEST_FILE} ${RTHS_TARGET_FRAME_TEST_SOURCE})
+set(RTHS_TARGET_FRAME10_TEST_SOURCE ${RTHS_GENERATED_DIR}/target_test_data_frame10.cpp)
+rths_export_test(${RTHS_TARGET_FRAME10_TEST_FILE} ${RTHS_TARGET_FRAME10_TEST_SOURCE})
 set(RTHS_TARGET_4096_TEST_SOURCE ${RTHS_GENERATED_DIR}/target_test_data_4096.cpp)
 rths_export_test(${RTHS_TARGET_4096_TEST_FILE} ${RTHS_TARGET_4096_TEST_SOURCE})
 
@@ -83,6 +92,11 @@ rths_finish_image(rths_mps2_an386 rths-mps2-an386)
 add_executable(rths_mps2_an386_4096 ${RTHS_IMAGE_CODE} ${RTHS_TARGET_4096_TEST_SOURCE})
 target_link_libraries(rths_mps2_an386_4096 PRIVATE rths_specimen rths_firmware rths_drivers)
 rths_finish_image(rths_mps2_an386_4096 rths-mps2-an386-4096)
+# The example lab test (examples/tests/frame-3storey-si-4096.json) on the M4F: bit for bit
+# against the host.
+add_executable(rths_mps2_an386_frame ${RTHS_IMAGE_CODE} ${RTHS_TARGET_FRAME_TEST_SOURCE})
+target_link_libraries(rths_mps2_an386_frame PRIVATE rths_specimen rths_firmware rths_drivers)
+rths_finish_image(rths_mps2_an386_frame rths-mps2-an386-frame)
 
 # Variants (issue 8), each compiled from the same sources with its own flags (so the firmware
 # and specimen are rebuilt for it, not taken from the libraries above):
@@ -112,6 +126,19 @@ rths_add_image_variant(rths_mps2_an386_float rths-mps2-an386-float DEFINITIONS R
 rths_add_image_variant(rths_mps2_an500 rths-mps2-an500 FLAGS -mcpu=cortex-m7 -mfpu=fpv5-d16)
 rths_add_image_variant(rths_mps2_an386_q31 rths-mps2-an386-q31 DEFINITIONS RTHS_CONTROLLER_IS_Q31
                        TEST_SOURCE ${RTHS_TARGET_Q31_TEST_SOURCE})
+
+# Instructions per tick at 4096 Hz on the Cortex-M7 (double FPU) for 3 and 10 DOF (README,
+# "Measured numbers"): the firmware and specimen compiled once for the M7, two images.
+add_library(rths_m7_code STATIC ${RTHS_FIRMWARE_SOURCE_LIST} ${RTHS_SPECIMEN_SOURCE_LIST})
+target_include_directories(rths_m7_code PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(rths_m7_code PUBLIC -mcpu=cortex-m7 -mfpu=fpv5-d16)
+foreach(frame frame frame10)
+  string(TOUPPER ${frame} FRAME)
+  add_executable(rths_mps2_an500_${frame} ${RTHS_IMAGE_CODE} ${RTHS_TARGET_${FRAME}_TEST_SOURCE})
+  target_link_libraries(rths_mps2_an500_${frame} PRIVATE rths_m7_code)
+  target_link_options(rths_mps2_an500_${frame} PRIVATE -mcpu=cortex-m7 -mfpu=fpv5-d16)
+  rths_finish_image(rths_mps2_an500_${frame} rths-mps2-an500-${frame})
+endforeach()
 
 # `cmake --build --preset mps2-an386 --target flash`: programs a board through a GDB server
 # (OpenOCD for a real probe: `openocd -f board/...cfg` listens on 3333), verifies every section

@@ -14,6 +14,7 @@ Status EmulatedRig::configure(const EmulatedRigConfiguration& configuration) {
   // Only the chosen model is configured; the other stays as it was and is never stepped.
   TransferFunctionActuator candidate = actuator_;
   ServoHydraulicActuator physical_candidate = servo_hydraulic_;
+  CsiActuator csi_candidate = csi_;
   Status status = Status::bad_structure;
   switch (configuration.actuator_model) {
     case ActuatorModel::transfer_function:
@@ -23,11 +24,15 @@ Status EmulatedRig::configure(const EmulatedRigConfiguration& configuration) {
       status = physical_candidate.configure(configuration.servo_hydraulic, configuration.specimen,
                                             configuration.period);
       break;
+    case ActuatorModel::csi:
+      status = csi_candidate.configure(configuration.csi, configuration.specimen, configuration.period);
+      break;
   }
   if (status != Status::ok) return status;
   configuration_ = configuration;
   actuator_ = candidate;
   servo_hydraulic_ = physical_candidate;
+  csi_ = csi_candidate;
   reset();
   return Status::ok;
 }
@@ -35,6 +40,7 @@ Status EmulatedRig::configure(const EmulatedRigConfiguration& configuration) {
 void EmulatedRig::reset() {
   actuator_.reset();
   servo_hydraulic_.reset();
+  csi_.reset();
   noise_.reseed(configuration_.sensors.noise_seed);
   dac_counts_ = 0;
   for (double& value : latency_line_) value = 0.0;
@@ -47,6 +53,7 @@ void EmulatedRig::reset() {
 double EmulatedRig::displacement() const {
   switch (configuration_.actuator_model) {
     case ActuatorModel::servo_hydraulic: return servo_hydraulic_.displacement();
+    case ActuatorModel::csi: return csi_.displacement();
     case ActuatorModel::transfer_function: break;
   }
   return actuator_.displacement();
@@ -58,6 +65,7 @@ double EmulatedRig::displacement() const {
 double EmulatedRig::force() const {
   switch (configuration_.actuator_model) {
     case ActuatorModel::servo_hydraulic: return servo_hydraulic_.load_cell_force();
+    case ActuatorModel::csi: return csi_.load_cell_force();
     case ActuatorModel::transfer_function: break;
   }
   const SpecimenProperties& specimen = configuration_.specimen;
@@ -91,6 +99,7 @@ void EmulatedRig::advance() {
   switch (configuration_.actuator_model) {
     case ActuatorModel::transfer_function: actuator_.advance(applied); break;
     case ActuatorModel::servo_hydraulic: servo_hydraulic_.advance(applied); break;
+    case ActuatorModel::csi: csi_.advance(applied); break;
   }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 #include <cstdint>
 
+#include "bsp/specimen/csi_actuator.hpp"
 #include "bsp/specimen/seeded_noise.hpp"
 #include "bsp/specimen/servo_hydraulic_actuator.hpp"
 #include "bsp/specimen/specimen_properties.hpp"
@@ -34,6 +35,7 @@ inline constexpr int kMaxIoLatencyTicks = 8;
 enum class ActuatorModel : unsigned char {
   transfer_function,  // the identified G(s): `actuator` below
   servo_hydraulic,    // the physical model: `servo_hydraulic` below, carrying `specimen`
+  csi,                // the linear model with control-structure interaction: `csi` below, carrying `specimen`
 };
 
 struct EmulatedRigConfiguration {
@@ -43,6 +45,7 @@ struct EmulatedRigConfiguration {
   double period;  // s
   ActuatorModel actuator_model;                // zero-initialised: transfer_function
   ServoHydraulicParameters servo_hydraulic;   // used when actuator_model is servo_hydraulic
+  CsiActuatorParameters csi;                   // used when actuator_model is csi
 };
 
 class EmulatedRig {
@@ -66,6 +69,7 @@ class EmulatedRig {
   EmulatedRigConfiguration configuration_{};
   TransferFunctionActuator actuator_;
   ServoHydraulicActuator servo_hydraulic_;
+  CsiActuator csi_;
   SeededNoise noise_;
   std::int32_t dac_counts_ = 0;
   double latency_line_[kMaxIoLatencyTicks + 1]{};

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "host-tools/analysis/gnuplot_figure.hpp"
+#include "host-tools/analysis/mdof_analysis_report.hpp"
 #include "host-tools/design/design_file.hpp"
 
 namespace rths::host {
@@ -200,6 +201,7 @@ int analysis_command(const std::vector<std::string>& arguments) {
   }
   const AnalysisSetup setup = read_analysis_file(path);
   if (out.empty()) out = "analysis-" + std::filesystem::path(path).stem().string();
+  if (setup.mdof) return mdof_analysis_report(setup, out);
   std::filesystem::create_directories(out);
   const std::vector<StrategySweep> sweeps = run_analysis(setup);
 

@@ -66,6 +66,10 @@ AnalysisStrategy parse_strategy(const JsonFields& f, const AnalysisSetup& setup)
 
 }  // namespace
 
+MdofPartition AnalysisSetup::mdof_at(double value) const {
+  return sweep_parameter == "frequency_scale" ? scaled_partition(*mdof, value, 1.0) : scaled_partition(*mdof, 1.0, value);
+}
+
 PartitionedStructure AnalysisSetup::structure_at(double hz) const {
   return sweep ? thesis_table1(hz, physical_damping) : explicit_structure;
 }
@@ -78,8 +82,8 @@ AnalysisSetup read_analysis_file(const std::string& path) {
     throw ConfigError(path, "(file)", e.what());
   }
   const JsonFields fields(json, path, "");
-  fields.only({"name", "comment", "sample_rate_hz", "plant", "structure", "io_latency_ticks", "strategies", "transfer_plot_hz",
-               "plots"});
+  fields.only({"name", "comment", "sample_rate_hz", "plant", "structure", "sweep", "io_latency_ticks", "strategies",
+               "transfer_plot_hz", "plots"});
   AnalysisSetup setup;
   setup.file = path;
   setup.name = fields.text_or("name", std::filesystem::path(path).stem().string());
@@ -111,6 +115,20 @@ AnalysisSetup read_analysis_file(const std::string& path) {
     const PartitionedStructure last = thesis_table1(to, setup.physical_damping);
     if (!(last.numerical_mass > 0))
       sweep.fail(sweep.field_path("to"), "at " + std::to_string(to) + " Hz the numerical mass K/w^2 - Me is not positive");
+  } else if (recipe == "mdof") {
+    const long rate = std::lround(setup.sample_rate_hz);
+    setup.mdof = parse_mdof_partition(structure, static_cast<std::uint32_t>(rate));
+    const JsonFields sweep = fields.object("sweep");
+    sweep.only({"parameter", "from", "to", "points"});
+    setup.sweep_parameter = sweep.text("parameter");
+    if (setup.sweep_parameter != "frequency_scale" && setup.sweep_parameter != "specimen_stiffness_ratio")
+      sweep.fail(sweep.field_path("parameter"), "unknown parameter '" + setup.sweep_parameter +
+                                                    "' (known: frequency_scale, specimen_stiffness_ratio)");
+    const double from = sweep.positive("from"), to = sweep.positive("to");
+    const long points = sweep.integer("points");
+    if (!(to > from)) sweep.fail(sweep.field_path("to"), "must exceed from");
+    if (points < 2 || points > 500) sweep.fail(sweep.field_path("points"), "must be 2..500");
+    for (long i = 0; i < points; ++i) setup.sweep_values.push_back(from + (to - from) * double(i) / double(points - 1));
   } else if (recipe == "explicit") {
     structure.only({"recipe", "numerical_mass", "numerical_damping", "numerical_stiffness", "physical_mass", "physical_damping",
                     "physical_stiffness"});
@@ -125,8 +143,9 @@ AnalysisSetup read_analysis_file(const std::string& path) {
     s.reference_frequency_hz = std::sqrt(s.stiffness() / s.mass()) / (2 * M_PI);
     setup.sweep_hz = {s.reference_frequency_hz};
   } else {
-    structure.fail(structure.field_path("recipe"), "unknown recipe '" + recipe + "' (known: thesis_table1, explicit)");
+    structure.fail(structure.field_path("recipe"), "unknown recipe '" + recipe + "' (known: thesis_table1, explicit, mdof)");
   }
+  if (!setup.mdof && fields.has("sweep")) fields.fail("sweep", "only for \"recipe\": \"mdof\" (thesis_table1 sweeps with sweep_hz)");
   const long latency = fields.integer_or("io_latency_ticks", 0);
   if (latency < 0 || latency > 8) fields.fail("io_latency_ticks", "must be 0..8");
   setup.io_latency_ticks = static_cast<int>(latency);

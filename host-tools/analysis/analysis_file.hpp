@@ -31,8 +31,14 @@ struct AnalysisSetup {
   double transfer_plot_hz = 8;        // w of the thesis's Figure 9
   bool plots = true;
   std::vector<AnalysisStrategy> strategies;
+  // "recipe": "mdof": the partition and the swept parameter ("frequency_scale" or
+  // "specimen_stiffness_ratio", see scaled_partition) with its values.
+  std::optional<MdofPartition> mdof;
+  std::string sweep_parameter;
+  std::vector<double> sweep_values;
 
   PartitionedStructure structure_at(double hz) const;
+  MdofPartition mdof_at(double value) const;
 };
 
 AnalysisSetup read_analysis_file(const std::string& path);

@@ -184,6 +184,36 @@ AnalysisPoint analyse_point(const PartitionedStructure& structure, const StateSp
   return r;
 }
 
+MdofAnalysisPoint analyse_mdof_point(const MdofPartition& p, const StateSpace& plant, const StrategyModel& strategy,
+                                     const AnalysisSettings& settings) {
+  MdofAnalysisPoint r;
+  r.first_mode_hz = p.mode_frequencies_hz.front();
+  const double period = settings.period;
+  const StateSpace discrete = discrete_rths_loop(p, plant, strategy.image, period, settings.io_latency_ticks);
+  r.spectral_radius = spectral_radius(discrete.a);
+  r.stable = r.spectral_radius < 1.0;
+  const double f_low = 0.5 * r.first_mode_hz;
+  const double between = p.mode_frequencies_hz.size() > 1 ? std::sqrt(p.mode_frequencies_hz[0] * p.mode_frequencies_hz[1])
+                                                         : 2 * r.first_mode_hz;
+  const double f_high = std::min(0.98 * 0.5 / period, between);
+  const Eigen::VectorXcd load = (-(p.mass * p.influence)).cast<std::complex<double>>();
+  transfer_peak(
+      [&](double hz) {
+        const std::complex<double> s(0, 2 * M_PI * hz);
+        const Eigen::MatrixXcd dynamic = p.mass.cast<std::complex<double>>() * s * s +
+                                         p.damping.cast<std::complex<double>>() * s + p.stiffness.cast<std::complex<double>>();
+        return std::abs(dynamic.partialPivLu().solve(load)(p.actuated_dof));
+      },
+      f_low, f_high, r.peak_reference_hz, r.peak_reference);
+  if (r.stable) {
+    const ResponseEvaluator h(discrete, 0);
+    transfer_peak([&](double hz) { return std::abs(h(std::polar(1.0, 2 * M_PI * hz * period))); }, f_low, f_high,
+                  r.peak_rths_hz, r.peak_rths);
+    r.es = es_of(r.peak_rths, r.peak_rths_hz, r.peak_reference, r.peak_reference_hz);
+  }
+  return r;
+}
+
 StabilityLimit stability_limit(const std::vector<double>& sweep, const std::vector<bool>& stable,
                                const std::function<bool(double)>& is_stable, int bisections) {
   StabilityLimit l;

@@ -39,6 +39,20 @@ struct AnalysisSettings {
 AnalysisPoint analyse_point(const PartitionedStructure& structure, const StateSpace& plant, const StrategyModel& strategy,
                             const AnalysisSettings& settings);
 
+// An MDOF partition with one strategy: the tick-exact loop's stability, and Es from the peaks
+// of the RTHS and reference transfer functions (ground acceleration -> the actuated DOF's
+// displacement) around the whole structure's first mode.
+struct MdofAnalysisPoint {
+  double parameter = 0;           // the swept value
+  double first_mode_hz = 0;       // whole structure, initial stiffness
+  double spectral_radius = 0;
+  bool stable = false;
+  double es = NAN;
+  double peak_rths_hz = NAN, peak_rths = NAN, peak_reference_hz = NAN, peak_reference = NAN;
+};
+MdofAnalysisPoint analyse_mdof_point(const MdofPartition& partition, const StateSpace& plant, const StrategyModel& strategy,
+                                     const AnalysisSettings& settings);
+
 // Exact tolerable pure delay (s) for amplitude 1; +inf when no delay destabilises.
 double exact_delay_bound(const PartitionedStructure& structure);
 double linearised_delay_bound(const PartitionedStructure& structure);

@@ -152,6 +152,68 @@ StateSpace discrete_rths_loop(const PartitionedStructure& s, const StateSpace& p
   return loop_from_rows(next, displacement, measured);
 }
 
+StateSpace discrete_rths_loop(const MdofPartition& p, const StateSpace& plant_continuous, const CoefficientImage& image,
+                              double period, int latency) {
+  check_plant(plant_continuous);
+  if (latency < 0) throw std::invalid_argument("latency must not be negative");
+  const int dofs = p.dofs, a_dof = p.actuated_dof;
+  const StateSpace plant = zero_order_hold(plant_continuous, period);
+  const StateSpace filter = image_filter(image);
+  const StateSpace controller = image_controller(image);
+  Layout l;
+  l.plant = 0;
+  l.filter = plant.states();
+  l.structure = l.filter + filter.states();
+  l.controller = l.structure + 2 * dofs;
+  l.latency = l.controller + controller.states();
+  l.n = l.latency + latency;
+  const int n = l.n, ag = n;
+  const auto zero = [&] { return Row::Zero(n + 1); };
+  Row measured = zero();
+  measured.segment(l.plant, plant.states()) = plant_continuous.c;
+  Row force = zero();
+  force.segment(l.plant, plant.states()) = p.specimen_stiffness * plant_continuous.c +
+                                           p.specimen_damping * plant_continuous.c * plant_continuous.a +
+                                           p.specimen_mass * plant_continuous.c * plant_continuous.a * plant_continuous.a;
+  Row filtered = filter.d(0, 0) * measured;
+  filtered.segment(l.filter, filter.states()) += filter.c;
+  // The numerical part: the whole structure less the specimen at the actuated DOF.
+  Eigen::MatrixXd mass = p.mass, damping = p.damping, stiffness = p.stiffness;
+  mass(a_dof, a_dof) -= p.specimen_mass;
+  damping(a_dof, a_dof) -= p.specimen_damping;
+  stiffness(a_dof, a_dof) -= p.specimen_stiffness;
+  Eigen::MatrixXd integration = 4 * mass + 2 * period * p.damping + period * period * p.stiffness;
+  const Eigen::MatrixXd alpha = integration.partialPivLu().solve(4 * mass);
+  const Eigen::MatrixXd mass_inverse = mass.inverse();
+  // Rows of d (displacements) and v (velocities) over the loop state.
+  Eigen::MatrixXd displacement = Eigen::MatrixXd::Zero(dofs, n + 1), velocity = Eigen::MatrixXd::Zero(dofs, n + 1);
+  for (int i = 0; i < dofs; ++i) {
+    displacement(i, l.structure + i) = 1;
+    velocity(i, l.structure + dofs + i) = 1;
+  }
+  Eigen::MatrixXd load = -(p.mass * p.influence) * Row::Unit(n + 1, ag);
+  load.row(a_dof) -= force;
+  const Eigen::MatrixXd acceleration = mass_inverse * (load - damping * velocity - stiffness * displacement);
+  const Eigen::MatrixXd next_displacement = displacement + period * velocity + period * period * alpha * acceleration;
+  const Eigen::MatrixXd next_velocity = velocity + period * alpha * acceleration;
+  const Row desired = next_displacement.row(a_dof);
+  Row command = controller.d(0, 0) * desired + controller.d(0, 1) * filtered;
+  for (int i = 0; i < controller.states(); ++i) command(l.controller + i) += controller.c(0, i);
+
+  Eigen::MatrixXd next = Eigen::MatrixXd::Zero(n, n + 1);  // [A | B]
+  Row applied = command;
+  if (latency > 0) {
+    applied = zero();
+    applied(l.latency + latency - 1) = 1;
+    next.row(l.latency) = command;
+    for (int i = 1; i < latency; ++i) next(l.latency + i, l.latency + i - 1) = 1;
+  }
+  assemble_blocks(l, plant, filter, controller, applied, measured, desired, filtered, next);
+  next.middleRows(l.structure, dofs) = next_displacement;
+  next.middleRows(l.structure + dofs, dofs) = next_velocity;
+  return loop_from_rows(next, displacement.row(a_dof), measured);
+}
+
 StateSpace continuous_rths_loop(const PartitionedStructure& s, const StateSpace& plant, const StateSpace& controller,
                                 const StateSpace& filter) {
   check_plant(plant);

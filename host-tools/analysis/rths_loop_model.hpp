@@ -2,6 +2,7 @@
 #include <string>
 
 #include "firmware/coefficients/coefficient_image.hpp"
+#include "host-tools/config/mdof_partition.hpp"
 #include "host-tools/config/thesis_table1.hpp"
 #include "host-tools/design/linear_system.hpp"
 // The whole RTHS loop as one linear system, ground acceleration in, displacements out, in the
@@ -34,6 +35,12 @@ struct StrategyModel {
 };
 
 StateSpace discrete_rths_loop(const PartitionedStructure& structure, const StateSpace& plant_continuous,
+                              const CoefficientImage& image, double period, int io_latency_ticks);
+// The same tick-exact loop for an MDOF partition: the numerical part's Chen-Ricles step in
+// matrix form (alpha = (4 Mn + 2 T (Cn + Ce) + T^2 (Kn + Ke))^-1 4 Mn, Ce and Ke at the actuated
+// DOF, Kn with P-Delta and the springs' initial stiffness: a linearisation for hysteretic
+// springs), the specimen's force on the actuated DOF. Row 0: the actuated DOF's displacement.
+StateSpace discrete_rths_loop(const MdofPartition& partition, const StateSpace& plant_continuous,
                               const CoefficientImage& image, double period, int io_latency_ticks);
 StateSpace continuous_rths_loop(const PartitionedStructure& structure, const StateSpace& plant_continuous,
                                 const StateSpace& controller, const StateSpace& filter);

@@ -1,5 +1,6 @@
 #include "host-tools/config/rig_file.hpp"
 
+#include "host-tools/config/csi_actuator_fields.hpp"
 #include "host-tools/config/servo_hydraulic_fields.hpp"
 
 #include <cmath>
@@ -145,10 +146,21 @@ void parse_limits(const JsonFields& limits, std::uint32_t rate_hz, CommandLimits
   out = parsed;
 }
 
+// "units": one of the consistent sets (F = m a holds in it without a factor).
+RigUnits parse_units(const JsonFields& units) {
+  units.only({"length", "force", "mass", "time"});
+  const RigUnits u{units.text("length"), units.text("force"), units.text("mass"), units.text_or("time", "s")};
+  const RigUnits known[] = {{"m", "N", "kg", "s"}, {"in", "lbf", "lbf s^2/in", "s"}};
+  for (const RigUnits& k : known)
+    if (u.length == k.length && u.force == k.force && u.mass == k.mass && u.time == k.time) return u;
+  units.fail(units.field_path("length"), "'" + u.length + "', '" + u.force + "', '" + u.mass + "', '" + u.time +
+                                             "' is not a consistent set (known: m N kg s; in lbf lbf s^2/in s)");
+}
+
 }  // namespace
 
 Rig parse_rig(const JsonFields& fields) {
-  fields.only({"name", "sample_rate_hz", "actuator", "specimen", "sensors", "limits"});
+  fields.only({"name", "units", "sample_rate_hz", "actuator", "specimen", "sensors", "limits"});
   Rig rig{};
   // The tick rate is the rig's; a rig file that names none runs at the thesis's 1024 Hz.
   const long rate = fields.integer_or("sample_rate_hz", kThesisTickRateHz);
@@ -157,6 +169,7 @@ Rig parse_rig(const JsonFields& fields) {
                                                          std::to_string(kMaxTickRateHz) + " Hz, found " +
                                                          std::to_string(rate));
   rig.firmware.tick_rate_hz = static_cast<std::uint32_t>(rate);
+  if (fields.has("units")) rig.units = parse_units(fields.object("units"));
   const JsonFields actuator = fields.object("actuator");
   const std::string model = actuator.text("model");
   if (model == "transfer_function") {
@@ -165,9 +178,12 @@ Rig parse_rig(const JsonFields& fields) {
   } else if (model == "servo_hydraulic") {
     rig.emulated.actuator_model = ActuatorModel::servo_hydraulic;
     parse_servo_hydraulic(actuator, rig.emulated.servo_hydraulic);
+  } else if (model == "csi") {
+    rig.emulated.actuator_model = ActuatorModel::csi;
+    parse_csi_actuator(actuator, rig.emulated.csi);
   } else {
     actuator.fail(actuator.field_path("model"),
-                  "unknown actuator model '" + model + "' (known: transfer_function, servo_hydraulic)");
+                  "unknown actuator model '" + model + "' (known: transfer_function, servo_hydraulic, csi)");
   }
 
   const JsonFields specimen = fields.object("specimen");

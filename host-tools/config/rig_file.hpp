@@ -10,9 +10,17 @@
 // calibrations unless the file sets "true_calibration" to model a miscalibrated sensor.
 namespace rths::host {
 
+// The rig's units ("units" in the rig file): one consistent set, which every value of the rig,
+// structure and test files is in. Empty when the file does not say (the thesis's files: in,
+// lbf, lbf s^2/in, s).
+struct RigUnits {
+  std::string length, force, mass, time;
+};
+
 struct Rig {
   RigConfiguration firmware;
   EmulatedRigConfiguration emulated;
+  RigUnits units;
 };
 
 Rig parse_rig(const JsonFields& fields);

@@ -24,7 +24,7 @@ PartitionedStructure parse_structure(const JsonFields& fields) {
     return thesis_table1(frequency, fields.number_or("physical_damping", kThesisPhysicalDamping));
   }
   if (recipe != "explicit")
-    fields.fail(fields.field_path("recipe"), "unknown recipe '" + recipe + "' (known: thesis_table1, explicit)");
+    fields.fail(fields.field_path("recipe"), "unknown recipe '" + recipe + "' (known: thesis_table1, explicit, mdof)");
   fields.only({"recipe", "numerical_mass", "numerical_damping", "numerical_stiffness", "physical_mass",
                "physical_damping", "physical_stiffness", "integrator", "time_step"});
   PartitionedStructure s{};
@@ -163,8 +163,23 @@ TestSetup parse_test(const nlohmann::json& json, const std::string& path) {
   const std::uint32_t rate_hz = setup.rig.firmware.tick_rate_hz;
 
   const JsonFields structure = fields.object("structure");
-  setup.partition = parse_structure(structure);
-  setup.structure = to_structure_configuration(setup.partition, structure, rate_hz);
+  if (structure.text_or("recipe", "explicit") == "mdof") {
+    check_time_step(structure, rate_hz);
+    setup.mdof = parse_mdof_partition(structure, rate_hz);
+    setup.structure = setup.mdof->structure;
+    const int a = setup.mdof->actuated_dof;
+    PartitionedStructure& view = setup.partition;
+    view.reference_frequency_hz = setup.mdof->mode_frequencies_hz.front();
+    view.numerical_mass = setup.structure.mass[a][a];
+    view.numerical_damping = setup.structure.damping[a][a];
+    view.numerical_stiffness = setup.structure.stiffness[a][a];
+    view.physical_mass = setup.mdof->specimen_mass;
+    view.physical_damping = setup.mdof->specimen_damping;
+    view.physical_stiffness = setup.mdof->specimen_stiffness;
+  } else {
+    setup.partition = parse_structure(structure);
+    setup.structure = to_structure_configuration(setup.partition, structure, rate_hz);
+  }
 
   setup.coefficients = parse_controller(fields.object("controller"), path, rate_hz, setup.controller_description);
   if (setup.coefficients.sample_rate_hz != rate_hz)
@@ -206,6 +221,10 @@ TestSetup parse_test(const nlohmann::json& json, const std::string& path) {
   } else {
     motion.fail(motion.field_path("units"), "unknown units '" + units + "' (known: in/s^2, m/s^2)");
   }
+  // A rig that states its units takes the ground motion in its own length unit.
+  const std::string& length = setup.rig.units.length;
+  if (!length.empty() && units != length + "/s^2")
+    motion.fail(motion.field_path("units"), "is " + units + ", the rig's length unit is " + length + " (give " + length + "/s^2)");
   setup.ground_acceleration =
       scaled_samples(resample_linear(record, 1.0 / double(rate_hz)), units_per_g, setup.ground_motion_scale);
 

@@ -1,10 +1,12 @@
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "firmware/coefficients/coefficient_image.hpp"
 #include "firmware/signal/tracking_arithmetic.hpp"
 #include "firmware/substructure/structure_configuration.hpp"
+#include "host-tools/config/mdof_partition.hpp"
 #include "host-tools/config/rig_file.hpp"
 #include "host-tools/config/thesis_table1.hpp"
 // A test file (examples/tests/*.json): one RTHS test. The structure and its partition, the
@@ -15,7 +17,10 @@ namespace rths::host {
 struct TestSetup {
   std::string file;
   std::string name;
-  PartitionedStructure partition;  // 1-DOF view of the structure (reference and parts)
+  PartitionedStructure partition;  // 1-DOF view of the structure (reference and parts); for an
+                                   // MDOF partition: its first mode, the numerical part's
+                                   // diagonal at the actuated DOF and the specimen
+  std::optional<MdofPartition> mdof;  // "recipe": "mdof"
   StructureConfiguration structure;
   CoefficientImage coefficients;
   ControllerArithmetic controller_arithmetic = ControllerArithmetic::floating_point;

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "host-tools/report/gnuplot_plot.hpp"
+#include "host-tools/run/mdof_reference_solution.hpp"
 #include "host-tools/run/reference_solution.hpp"
 
 namespace rths::host {
@@ -44,10 +45,16 @@ EmulationInputs emulation_inputs(const TestSetup& setup) {
   return inputs;
 }
 
+std::vector<double> reference_of(const TestSetup& setup) {
+  const double period = 1.0 / double(setup.rate_hz());
+  return setup.mdof ? reference_displacement(*setup.mdof, setup.ground_acceleration, period, setup.ticks)
+                    : reference_displacement(setup.partition, setup.ground_acceleration, period, setup.ticks);
+}
+
 TestOutcome run_test(const TestSetup& setup, const TestRunOptions& options) {
   TestOutcome outcome;
   const double period = 1.0 / double(setup.rate_hz());
-  outcome.reference = reference_displacement(setup.partition, setup.ground_acceleration, period, setup.ticks);
+  outcome.reference = reference_of(setup);
   double reference_peak = 0;
   for (double value : outcome.reference) reference_peak = std::max(reference_peak, std::fabs(value));
 

@@ -36,6 +36,11 @@ struct TestOutcome {
 // setup must outlive the inputs (they point into its record).
 EmulationInputs emulation_inputs(const TestSetup& setup);
 
+// The independent reference solution of a test's structure (1-DOF or MDOF, see
+// reference_solution.hpp and mdof_reference_solution.hpp): the displacement that the RTHS
+// result x(k) is compared with, over the test's ticks.
+std::vector<double> reference_of(const TestSetup& setup);
+
 // Runs a test whose configuration has been read (and so checked). Throws std::runtime_error
 // when the firmware refuses the configuration: nothing ran.
 TestOutcome run_test(const TestSetup& setup, const TestRunOptions& options = {});

@@ -30,7 +30,7 @@ struct CaseResult {
 void apply_intensity(const SweepPlan& plan, TestSetup& setup) {
   if (plan.reference_peak_force <= 0) return;
   const std::vector<double> reference =
-      reference_displacement(setup.partition, setup.ground_acceleration, 1.0 / double(setup.rate_hz()), setup.ticks);
+      reference_of(setup);
   double peak = 0;
   for (double value : reference) peak = std::max(peak, std::fabs(value));
   const double peak_force = peak * setup.partition.physical_stiffness;

@@ -3,6 +3,9 @@
 // the shared CI machines make wall-clock time noisy).
 #include <benchmark/benchmark.h>
 
+#include <map>
+#include <string>
+
 #include "bsp/host-emu/lockstep_emulation.hpp"
 #include "host-tools/config/test_file.hpp"
 #include "host-tools/run/rths_test_run.hpp"
@@ -38,7 +41,7 @@ void run_and_count(benchmark::State& state, const rths::EmulationInputs& inputs)
     }
     benchmark::DoNotOptimize(result.summary.checksum);
   }
-  const double simulated_seconds = double(inputs.ticks) / rths::kThesisTickRateHz;
+  const double simulated_seconds = double(inputs.ticks) / double(inputs.rig.tick_rate_hz);
   state.counters["x_real_time"] =
       benchmark::Counter(simulated_seconds * state.iterations(), benchmark::Counter::kIsRate);
 }
@@ -57,8 +60,21 @@ void BM_TenStoryBuilding(benchmark::State& state) {
   run_and_count(state, inputs);
 }
 
+// The example lab tests at 4096 Hz with the CSI actuator (SI): 3 DOF and 10 DOF, 15 s each.
+void run_example(benchmark::State& state, const char* test) {
+  static std::map<std::string, rths::host::TestSetup> setups;
+  auto found = setups.find(test);
+  if (found == setups.end())
+    found = setups.emplace(test, rths::host::read_test_file(std::string(RTHS_SOURCE_DIR) + "/examples/tests/" + test)).first;
+  run_and_count(state, rths::host::emulation_inputs(found->second));
+}
+void BM_Frame3StoreyCsi4096(benchmark::State& state) { run_example(state, "frame-3storey-si-4096.json"); }
+void BM_Frame10StoreyCsi4096(benchmark::State& state) { run_example(state, "frame-10storey-si-4096.json"); }
+
 }  // namespace
 
+BENCHMARK(BM_Frame3StoreyCsi4096)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Frame10StoreyCsi4096)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ThesisOneDof)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TenStoryBuilding)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -126,6 +126,35 @@ add_test(NAME target_4096_timer_driven
 set_tests_properties(target_4096_agrees_with_host target_4096_timer_driven PROPERTIES LABELS target
                      FIXTURES_REQUIRED rths_target_run_4096)
 
+# The example lab test (3-storey SI frame, first storey physical, CSI actuator, 4096 Hz): the M4F
+# image agrees with the host bit for bit. The M7 images of it and of the 10-DOF frame give the
+# instructions per tick of the README (the M7 at 216 MHz: check_timer_driven prints the share).
+set(RTHS_TARGET_FRAME_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/frame-3storey-si-4096.json)
+set(RTHS_TARGET_FRAME10_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/frame-10storey-si-4096.json)
+foreach(case frame an500-frame an500-frame10)
+  if(case STREQUAL frame)
+    set(image rths-mps2-an386-frame.elf)
+    set(machine mps2-an386)
+    set(test_file ${RTHS_TARGET_FRAME_TEST_FILE})
+  else()
+    set(image rths-mps2-${case}.elf)
+    set(machine mps2-an500)
+    set(test_file ${RTHS_TARGET_FRAME_TEST_FILE})
+    if(case STREQUAL an500-frame10)
+      set(test_file ${RTHS_TARGET_FRAME10_TEST_FILE})
+    endif()
+  endif()
+  add_test(NAME target_${case}_qemu_run
+           COMMAND ${RTHS_TARGET_SCRIPTS}/run_target_image.sh ${RTHS_TARGET_IMAGE_DIR}/${image} $<TARGET_FILE:rths>
+                   ${test_file} ${RTHS_TARGET_RUN_DIR}-${case} ${machine})
+  set_tests_properties(target_${case}_qemu_run PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image
+                       FIXTURES_SETUP rths_target_run_${case} TIMEOUT 180)
+  add_test(NAME target_${case}_agrees_with_host COMMAND ${RTHS_TARGET_SCRIPTS}/check_host_agreement.sh ${RTHS_TARGET_RUN_DIR}-${case})
+  add_test(NAME target_${case}_timer_driven COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR}-${case} none)
+  set_tests_properties(target_${case}_agrees_with_host target_${case}_timer_driven PROPERTIES LABELS target
+                       FIXTURES_REQUIRED rths_target_run_${case})
+endforeach()
+
 # The image's portable pieces, on the host: the printf-free decimal formatting that the
 # summary comparison relies on, and the fractional tick period.
 add_executable(target_unit_tests

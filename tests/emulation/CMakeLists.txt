@@ -7,7 +7,9 @@ target_compile_definitions(rths_emulation_tests PRIVATE
   RTHS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   RTHS_GROUND_MOTION_DIR="${PROJECT_SOURCE_DIR}/../shared/data/ground-motions")
 include(GoogleTest)
-gtest_discover_tests(rths_emulation_tests PROPERTIES LABELS emulation)
+# A hung reader or run fails its test instead of holding the suite (the bad-input tests refuse
+# before anything runs, in milliseconds).
+gtest_discover_tests(rths_emulation_tests PROPERTIES LABELS emulation TIMEOUT 300)
 
 # The README's main job, end to end (its plots need gnuplot).
 add_test(NAME main_job_runs_and_writes_results

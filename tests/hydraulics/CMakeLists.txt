@@ -7,7 +7,7 @@ target_link_libraries(rths_hydraulics_tests PRIVATE rths_host_tools rths_host_em
 target_compile_definitions(rths_hydraulics_tests PRIVATE RTHS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(rths_hydraulics_tests PRIVATE ${PROJECT_SOURCE_DIR})
 include(GoogleTest)
-gtest_discover_tests(rths_hydraulics_tests PROPERTIES LABELS hydraulics)
+gtest_discover_tests(rths_hydraulics_tests PROPERTIES LABELS hydraulics TIMEOUT 300)
 
 # Speed of each actuator model per tick; built, not run as a test (no timed assertions).
 find_package(benchmark REQUIRED)

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "host-tools/report/gnuplot_plot.hpp"
+#include "host-tools/run/mdof_reference_solution.hpp"
 #include "host-tools/run/reference_solution.hpp"
 
 namespace rths::host {
@@ -44,10 +45,15 @@ EmulationInputs emulation_inputs(const TestSetup& setup) {
   return inputs;
 }
 
+std::vector<double> reference_of(const TestSetup& setup) {
+  const double period = 1.0 / double(setup.rate_hz());
+  return setup.mdof ? reference_displacement(*setup.mdof, setup.ground_acceleration, period, setup.ticks)
+                    : reference_displacement(setup.partition, setup.ground_acceleration, period, setup.ticks);
+}
+
 SteppableTestRun::SteppableTestRun(const TestSetup& setup, const TestRunOptions& options)
     : setup_(setup), options_(options), inputs_(emulation_inputs(setup)) {
-  const double period = 1.0 / double(setup.rate_hz());
-  reference_ = reference_displacement(setup.partition, setup.ground_acceleration, period, setup.ticks);
+  reference_ = reference_of(setup);
   double reference_peak = 0;
   for (double value : reference_) reference_peak = std::max(reference_peak, std::fabs(value));
 

@@ -42,6 +42,11 @@ struct TestOutcome {
 // setup must outlive the inputs (they point into its record).
 EmulationInputs emulation_inputs(const TestSetup& setup);
 
+// The independent reference solution of a test's structure (1-DOF or MDOF, see
+// reference_solution.hpp and mdof_reference_solution.hpp): the displacement that the RTHS
+// result x(k) is compared with, over the test's ticks.
+std::vector<double> reference_of(const TestSetup& setup);
+
 // A test run that can be stepped: the reference solution first, then the lockstep emulation
 // in as many pieces as the caller likes, with operator commands between them (the dashboard),
 // then the metrics and the verdict. run_test() is this run in one piece.

@@ -12,6 +12,16 @@ namespace rths {
 
 class RealtimePacer;  // bsp/host-emu/realtime_pacer.hpp
 
+// Test hook: timing faults for the board's tick watchdog to see. Lockstep: in virtual time (the
+// run stays a pure function of its inputs); paced: real sleeps. None by default.
+struct TimingFaults {
+  static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+  std::uint32_t long_tick = kNone;        // this tick's work lasts long_tick_percent % of a period
+  std::uint32_t long_tick_percent = 0;
+  std::uint32_t stalled_tick = kNone;     // the timer's event for this tick comes stall_periods late
+  std::uint32_t stall_periods = 0;
+};
+
 struct EmulationInputs {
   RigConfiguration rig;
   EmulatedRigConfiguration emulated_rig;
@@ -36,6 +46,7 @@ struct EmulationInputs {
   // Called every 1024 ticks (progress bars); may be null.
   void (*progress)(std::uint32_t tick, std::uint32_t ticks, void* context) = nullptr;
   void* progress_context = nullptr;
+  TimingFaults timing_faults;
 };
 
 struct EmulationResult {
@@ -45,6 +56,12 @@ struct EmulationResult {
   std::vector<double> true_displacement;
   std::uint32_t ticks_run = 0;
   bool aborted = false;  // stopped by abort_displacement
+  // The supervisor at the end: the cause that tripped it first (none: never tripped), every
+  // latched cause (cause_bit mask), and what the tick watchdog counted.
+  TripCause trip_cause = TripCause::none;
+  std::uint32_t latched_causes = 0;
+  std::uint32_t watchdog_overruns = 0;
+  std::uint64_t watchdog_missed_ticks = 0;
 };
 
 EmulationResult run_lockstep_emulation(const EmulationInputs& inputs);

@@ -44,6 +44,8 @@ std::int64_t RealtimePacer::schedule_offset_ns(std::uint64_t tick, std::uint32_t
          std::int64_t(remainder * std::uint64_t(kNanosecondsPerSecond) / tick_rate_hz);
 }
 
+std::int64_t RealtimePacer::now_ns() { return monotonic_now_ns(); }
+
 PacerStartReport RealtimePacer::start() {
   report_ = {};
   if (settings_.tick_rate_hz == 0) {

@@ -74,6 +74,9 @@ class RealtimePacer {
   const PacingStatistics& statistics() const { return statistics_; }
   // Tick k's start, nanoseconds after t0: floor(k * 1e9 / rate), exact for any k.
   static std::int64_t schedule_offset_ns(std::uint64_t tick, std::uint32_t tick_rate_hz);
+  // CLOCK_MONOTONIC in nanoseconds: the clock the schedule and the board's tick watchdog use.
+  static std::int64_t now_ns();
+  std::uint32_t tick_rate_hz() const { return settings_.tick_rate_hz; }
   // A few lines for a console: what start() got, overruns and jitter.
   std::string describe() const;
 

@@ -5,16 +5,17 @@
 // replay rig advances one period with the command just written, exactly as the host's lockstep
 // loop does (bsp/host-emu/lockstep_emulation.cpp). After the test's ticks the interrupt stops
 // the timer, and main prints the same summary as `rths run` plus the target's own counters.
-#include <cmath>
 #include <cstdint>
 #include <cstring>
 
 #include "bsp/mps2-an386/mps2_board.hpp"
+#include "bsp/mps2-an386/run_report.hpp"
 #include "bsp/mps2-an386/semihosting.hpp"
 #include "bsp/mps2-an386/stack_paint.hpp"
 #include "bsp/mps2-an386/target_test_data.hpp"
 #include "bsp/mps2-an386/text_line.hpp"
 #include "bsp/mps2-an386/tick_timer.hpp"
+#include "bsp/mps2-an386/timing_fault_injection.hpp"
 #include "firmware/tick/control_tick.hpp"
 
 namespace {
@@ -26,24 +27,10 @@ Mps2Board board(rig);
 rths::ControlTick<Mps2Board> tick(board);  // holds the 512 KiB ground-motion buffer: in .bss
 rths::target::TickTimer tick_timer;
 rths::target::FreeRunningClock clock;
+rths::target::TimingFaultInjection injection;  // from the semihosting command line; none normally
 
-// Evidence that the timer drives the run, and what each tick costs. Virtual time in 25 MHz
-// counts of the free-running clock; under `-icount shift=0` one count is 40 instructions.
-struct RunCounters {
-  std::uint32_t isr_entries = 0;
-  std::uint32_t wakeups = 0;
-  std::uint32_t first_stamp = 0;
-  std::uint32_t last_stamp = 0;
-  // Start of tick k against the ideal grid k * 25e6 / 1024 counts (from tick 0), in 1/1024 count.
-  std::int64_t earliest_start = 0;
-  std::int64_t latest_start = 0;
-  std::uint32_t tick_counts_min = 0xFFFFFFFFu, tick_counts_max = 0;
-  std::uint64_t tick_counts_sum = 0;
-  std::uint32_t rig_counts_min = 0xFFFFFFFFu, rig_counts_max = 0;
-  std::uint64_t rig_counts_sum = 0;
-};
-
-RunCounters counters;
+rths::target::TickTimingCounters counters;
+std::uint32_t wakeups = 0;  // WFI wake-ups of the main loop
 std::uint32_t ticks_to_run = 0;
 volatile bool run_finished = false;
 std::uint32_t fpgaio_centiseconds = 0;
@@ -54,60 +41,30 @@ std::uint32_t calibration_counts = 0;
 std::uint32_t configuration_stack_bytes = 0;  // start-up and configuration, deepest
 std::uint32_t run_stack_bytes = 0;            // main loop plus the tick interrupt, deepest
 
-void print(rths::target::TextLine& line) { rths::target::console_write(line.text("\n").c_str()); }
-
 template <class T>
 void copy_configuration(T& destination, const unsigned char (&bytes)[sizeof(T)]) {
   std::memcpy(&destination, bytes, sizeof(T));
 }
 
 void print_summary() {
-  using rths::target::TextLine;
-  for (int i = 0; i < rths::target::kSummaryHeaderLineCount; ++i) {
-    TextLine line;
-    print(line.text(rths::target::kSummaryHeaderLines[i]));
-  }
-  const rths::RunSummary& s = board.summary;
-  // The same fields and formats as host-tools/export_target/target_summary_lines.cpp (the
-  // target tests diff the two).
-  { TextLine l; print(l.text("ticks: ").unsigned_decimal(s.ticks).text(" (").fixed(s.ticks / double(rths::kTickRateHz), 3).text(" s at ").unsigned_decimal(rths::kTickRateHz).text(" Hz)")); }
-  { TextLine l; print(l.text("peak desired displacement: ").fixed(s.peak_desired_displacement, 6)); }
-  { TextLine l; print(l.text("peak measured displacement: ").fixed(s.peak_measured_displacement, 6)); }
-  { TextLine l; print(l.text("peak measured force: ").fixed(s.peak_measured_force, 3)); }
-  { TextLine l; print(l.text("peak command: ").fixed(s.peak_command, 6)); }
-  const double rms = s.ticks > 1 ? std::sqrt(s.tracking_error_sum_squares / (s.ticks - 1)) : 0.0;
-  { TextLine l; print(l.text("rms tracking error: ").general(rms, 6)); }
-  { TextLine l; print(l.text("peak tracking error: ").general(s.peak_tracking_error, 6)); }
-  { TextLine l; print(l.text("safety: ").text(s.final_safety_state == rths::SafetyState::running ? "running" : "tripped")); }
-  { TextLine l; print(l.text("history checksum: ").hex(s.checksum, 16)); }
-
+  using namespace rths::target;
+  print_run_summary(board.summary, rths::kTickRateHz);
   // The target's own lines, "target: name=value", for tests/target/.
-  const RunCounters& c = counters;
-  const std::uint32_t n = c.isr_entries ? c.isr_entries : 1;
-  { TextLine l; print(l.text("target: isr_entries=").unsigned_decimal(c.isr_entries)); }
-  { TextLine l; print(l.text("target: wfi_wakeups=").unsigned_decimal(c.wakeups)); }
-  { TextLine l; print(l.text("target: clock_hz=").unsigned_decimal(rths::target::kBoardClockHz)); }
-  { TextLine l; print(l.text("target: first_to_last_tick_counts=").unsigned_decimal(c.last_stamp - c.first_stamp)); }
-  { TextLine l; print(l.text("target: tick_start_error_min_counts_x1024=").signed_decimal(c.earliest_start)); }
-  { TextLine l; print(l.text("target: tick_start_error_max_counts_x1024=").signed_decimal(c.latest_start)); }
-  { TextLine l; print(l.text("target: fpgaio_centiseconds=").unsigned_decimal(fpgaio_centiseconds)); }
-  { TextLine l; print(l.text("target: calibration_instructions=").unsigned_decimal(2 * kCalibrationIterations)); }
-  { TextLine l; print(l.text("target: calibration_counts=").unsigned_decimal(calibration_counts)); }
-  { TextLine l; print(l.text("target: stack_size_bytes=").unsigned_decimal(rths::target::stack_size_bytes())); }
-  { TextLine l; print(l.text("target: stack_used_configuration_bytes=").unsigned_decimal(configuration_stack_bytes)); }
-  { TextLine l; print(l.text("target: stack_used_run_bytes=").unsigned_decimal(run_stack_bytes)); }
-  { TextLine l; print(l.text("target: tick_counts_min=").unsigned_decimal(c.tick_counts_min)); }
-  { TextLine l; print(l.text("target: tick_counts_max=").unsigned_decimal(c.tick_counts_max)); }
-  { TextLine l; print(l.text("target: tick_counts_mean=").fixed(double(c.tick_counts_sum) / n, 2)); }
-  { TextLine l; print(l.text("target: rig_counts_min=").unsigned_decimal(c.rig_counts_min)); }
-  { TextLine l; print(l.text("target: rig_counts_max=").unsigned_decimal(c.rig_counts_max)); }
-  { TextLine l; print(l.text("target: rig_counts_mean=").fixed(double(c.rig_counts_sum) / n, 2)); }
+  print_tick_timing(counters, rths::kTickRateHz);
+  print_counter("wfi_wakeups", wakeups);
+  print_counter("fpgaio_centiseconds", fpgaio_centiseconds);
+  print_counter("calibration_instructions", 2 * kCalibrationIterations);
+  print_counter("calibration_counts", calibration_counts);
+  print_counter("stack_size_bytes", stack_size_bytes());
+  print_counter("stack_used_configuration_bytes", configuration_stack_bytes);
+  print_counter("stack_used_run_bytes", run_stack_bytes);
+  print_watchdog(board.watchdog, tick.safety().cause(), board.trip);
 }
 
 bool refuse(const char* what, rths::Status status) {
   if (status == rths::Status::ok) return false;
   rths::target::TextLine line;
-  print(line.text("target: the firmware refused the ").text(what).text(": ").text(rths::describe(status)));
+  rths::target::print_line(line.text("target: the firmware refused the ").text(what).text(": ").text(rths::describe(status)).c_str());
   return true;
 }
 
@@ -117,11 +74,24 @@ bool refuse(const char* what, rths::Status status) {
 [[gnu::noinline]] bool refuse_other_arithmetic() {
   if (rths::target::kControllerArithmetic == rths::BuildArithmetic::kind) return false;
   rths::target::TextLine line;
-  print(line.text("target: the test was exported for ")
+  rths::target::print_line(line.text("target: the test was exported for ")
             .text(rths::arithmetic_name(rths::target::kControllerArithmetic))
             .text(" controller arithmetic, this image computes in ")
             .text(rths::arithmetic_name(rths::BuildArithmetic::kind))
-            .text(": set controller_arithmetic in the test file"));
+            .text(": set controller_arithmetic in the test file")
+                               .c_str());
+  return true;
+}
+
+// Timing faults asked for on the semihosting command line (timing_fault_injection.hpp).
+[[gnu::noinline]] bool refuse_command_line() {
+  static char line[160];
+  if (!rths::target::command_line(line, sizeof line)) return false;  // none: nothing injected
+  const char* problem = nullptr;
+  if (rths::target::parse_timing_faults(line, injection, problem)) return false;
+  rths::target::TextLine out;
+  rths::target::print_line(
+      out.text("target: unknown or malformed argument '").text(problem).text("' (long-tick=K:P, stall=K:S, ticks=N)").c_str());
   return true;
 }
 
@@ -129,16 +99,9 @@ bool refuse(const char* what, rths::Status status) {
 
 extern "C" void systick_handler() {
   const std::uint32_t start = clock.elapsed();
-  RunCounters& c = counters;
-  const std::uint32_t index = c.isr_entries++;
-  if (index == 0) c.first_stamp = start;
-  c.last_stamp = start;
-  const std::int64_t error = std::int64_t(start - c.first_stamp) * rths::kTickRateHz -
-                             std::int64_t(index) * rths::target::kBoardClockHz;
-  if (error < c.earliest_start) c.earliest_start = error;
-  if (error > c.latest_start) c.latest_start = error;
-
-  tick_timer.program_next_period();
+  const std::uint32_t index = counters.tick_started(start, rths::target::kBoardClockHz, rths::kTickRateHz);
+  board.watchdog.tick_started(start);
+  tick_timer.program_next_period(injection.extra_periods_programmed_at(index));
   tick.run_once();
   const std::uint32_t after_tick = clock.elapsed();
   // Not the firmware (mps2_board.hpp): the replay rig holds the new command for one period,
@@ -147,15 +110,14 @@ extern "C" void systick_handler() {
   board.sample_sensors();
   board.publish_record();
   const std::uint32_t after_rig = clock.elapsed();
+  counters.add_durations(after_tick - start, after_rig - after_tick);
 
-  const std::uint32_t tick_counts = after_tick - start;
-  const std::uint32_t rig_counts = after_rig - after_tick;
-  if (tick_counts < c.tick_counts_min) c.tick_counts_min = tick_counts;
-  if (tick_counts > c.tick_counts_max) c.tick_counts_max = tick_counts;
-  c.tick_counts_sum += tick_counts;
-  if (rig_counts < c.rig_counts_min) c.rig_counts_min = rig_counts;
-  if (rig_counts > c.rig_counts_max) c.rig_counts_max = rig_counts;
-  c.rig_counts_sum += rig_counts;
+  if (index == injection.long_tick) {  // test hook: a tick that outlasts its period
+    const std::uint32_t until = std::uint32_t(std::uint64_t(tick_timer.period_counts()) * injection.long_tick_percent / 100);
+    while (clock.elapsed() - start < until) {
+    }
+  }
+  board.watchdog.tick_finished(clock.elapsed());
 
   if (tick.tick() >= ticks_to_run) {
     tick_timer.stop();
@@ -175,10 +137,11 @@ int main() {
   copy_configuration(coefficients, kCoefficientImageBytes);
 
   if (refuse_other_arithmetic()) return 1;
+  if (refuse_command_line()) return 1;
   if (refuse("rig", rig.configure(emulated_rig_configuration))) return 1;
   if (refuse("configuration", tick.configure(rig_configuration, structure, coefficients))) return 1;
   if (refuse("ground motion", tick.ground_motion().load(kGroundAcceleration, kGroundAccelerationSamples))) return 1;
-  ticks_to_run = kTestTicks;
+  ticks_to_run = injection.ticks < kTestTicks ? injection.ticks : kTestTicks;
   if (ticks_to_run == 0) {
     print_summary();
     return 0;
@@ -197,7 +160,8 @@ int main() {
     calibration_counts = clock.elapsed() - before;
   }
   const std::uint32_t centiseconds_at_start = register_at(kFpgaioCentiseconds);
-  tick_timer.start();
+  board.watchdog.configure(kBoardClockHz, rths::kTickRateHz);
+  tick_timer.start(rths::kTickRateHz);
   // Sleep until the run is over. Interrupts are masked around the check so that the last
   // tick cannot slip in between the test and the WFI (which would then sleep forever); WFI
   // still wakes on the pending interrupt, which is taken when they are unmasked again.
@@ -205,7 +169,7 @@ int main() {
     asm volatile("cpsid i" ::: "memory");
     if (run_finished) break;
     asm volatile("wfi" ::: "memory");
-    ++counters.wakeups;
+    ++wakeups;
     asm volatile("cpsie i" ::: "memory");
   }
   asm volatile("cpsie i" ::: "memory");

@@ -7,6 +7,7 @@ namespace {
 
 constexpr std::uint32_t kSysWrite0 = 0x04;
 constexpr std::uint32_t kSysExit = 0x18;
+constexpr std::uint32_t kSysGetCmdline = 0x15;
 // Reasons for SYS_EXIT (Arm semihosting specification, "ADP_Stopped_*").
 constexpr std::uint32_t kApplicationExit = 0x20026;
 constexpr std::uint32_t kRunTimeErrorUnknown = 0x20023;
@@ -22,6 +23,19 @@ std::uint32_t semihosting_call(std::uint32_t operation, const void* argument) {
 }  // namespace
 
 void console_write(const char* text) { semihosting_call(kSysWrite0, text); }
+
+bool command_line(char* buffer, unsigned size) {
+  if (size == 0) return false;
+  struct {
+    char* buffer;
+    std::uint32_t length;
+  } block = {buffer, size};
+  buffer[0] = '\0';
+  // 0 on success, with the length updated to the string's (without its NUL).
+  if (semihosting_call(kSysGetCmdline, &block) != 0 || block.length >= size) return false;
+  buffer[block.length] = '\0';
+  return true;
+}
 
 void semihosting_exit(bool success) {
   // On AArch32 the reason is passed in r1 itself, not through a parameter block.

@@ -20,6 +20,15 @@ extern Constructor __init_array_start[], __init_array_end[];
 void fault_handler();
 void unexpected_interrupt_handler();
 void systick_handler();  // the tick (main.cpp)
+
+// The FreeRTOS image's kernel entries (bsp/mps2-an386/rtos/): the kernel's SVC and PendSV
+// handlers and the kernel tick's timer interrupt. Weak aliases of the unexpected-interrupt
+// handler, so that the bare-metal images (no kernel) report them as unexpected, and the
+// vector table holds the kernel's own handlers directly when it is linked (its port checks
+// that they are installed so: configCHECK_HANDLER_INSTALLATION).
+void vPortSVCHandler() __attribute__((weak, alias("unexpected_interrupt_handler")));
+void xPortPendSVHandler() __attribute__((weak, alias("unexpected_interrupt_handler")));
+void kernel_timer_handler() __attribute__((weak, alias("unexpected_interrupt_handler")));
 }
 
 int main();
@@ -146,14 +155,15 @@ __attribute__((section(".isr_vector"), used)) const Handler kVectorTable[16 + 32
     fault_handler,  // BusFault
     fault_handler,  // UsageFault
     nullptr, nullptr, nullptr, nullptr,
-    unexpected_interrupt_handler,  // SVCall
+    vPortSVCHandler,               // SVCall
     unexpected_interrupt_handler,  // DebugMonitor
     nullptr,
-    unexpected_interrupt_handler,  // PendSV
+    xPortPendSVHandler,            // PendSV
     systick_handler,
     unexpected_interrupt_handler, unexpected_interrupt_handler, unexpected_interrupt_handler,
     unexpected_interrupt_handler, unexpected_interrupt_handler, unexpected_interrupt_handler,
-    unexpected_interrupt_handler, unexpected_interrupt_handler, unexpected_interrupt_handler,
+    unexpected_interrupt_handler, unexpected_interrupt_handler,
+    kernel_timer_handler,  // IRQ 8: CMSDK timer 0
     unexpected_interrupt_handler, unexpected_interrupt_handler, unexpected_interrupt_handler,
     unexpected_interrupt_handler, unexpected_interrupt_handler, unexpected_interrupt_handler,
     unexpected_interrupt_handler, unexpected_interrupt_handler, unexpected_interrupt_handler,

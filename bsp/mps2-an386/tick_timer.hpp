@@ -3,10 +3,9 @@
 
 #include "bsp/mps2-an386/fractional_period.hpp"
 #include "bsp/mps2-an386/mps2_registers.hpp"
-#include "firmware/tick/rig_configuration.hpp"
 // The tick's interrupt: SysTick on the 25 MHz core clock, one interrupt per tick, with the
 // period alternating between 24414 and 24415 counts so that the average rate is exactly
-// kTickRateHz (see fractional_period.hpp). SysTick takes a new reload value at its next wrap,
+// the tick rate (see fractional_period.hpp). SysTick takes a new reload value at its next wrap,
 // so each interrupt programs the period after the one that has just begun.
 //
 // QEMU work-around (7.2, `-icount shift=0,sleep=off`, the deterministic mode the tests use):
@@ -21,11 +20,13 @@ namespace rths::target {
 
 class TickTimer {
  public:
-  void start() {
-    register_at(kTimer0Control) = 0;
-    register_at(kTimer0Reload) = periods_.whole() / 2;
-    register_at(kTimer0Value) = periods_.whole() / 2;
-    register_at(kTimer0Control) = kTimerEnable;  // no interrupt: only its events matter to QEMU
+  // tick_rate_hz: the rig's tick rate (a parameter, not a constant of the board). With
+  // `companion` false the CMSDK timer 0 is left alone (the FreeRTOS image runs the kernel's
+  // tick on it, and its core never sleeps in WFI, so the QEMU work-around is not needed).
+  void start(std::uint32_t tick_rate_hz, bool companion = true) {
+    periods_ = FractionalPeriod(kBoardClockHz, tick_rate_hz);
+    companion_ = companion;
+    if (companion_) start_companion();
     register_at(kSysTickControl) = 0;
     register_at(kSysTickReload) = periods_.next() - 1;  // the first period
     register_at(kSysTickCurrent) = 0;                   // any write clears the counter
@@ -33,19 +34,36 @@ class TickTimer {
     register_at(kSysTickReload) = periods_.next() - 1;  // taken at the first wrap
   }
 
-  // From the interrupt: the period after the current one.
-  void program_next_period() { register_at(kSysTickReload) = periods_.next() - 1; }
+  // From the interrupt: the period after the current one. `extra_periods` > 0 makes it that
+  // many periods longer (a stalled timer, for the watchdog tests: timing_fault_injection.hpp),
+  // the sum of the next periods so that the grid after it is still exact.
+  void program_next_period(std::uint32_t extra_periods = 0) {
+    std::uint32_t counts = periods_.next();
+    for (std::uint32_t i = 0; i < extra_periods; ++i) counts += periods_.next();
+    register_at(kSysTickReload) = counts - 1;
+  }
+
+  // One period in counts, rounded down (the fractional part is kept by the reload pattern).
+  std::uint32_t period_counts() const { return periods_.whole(); }
 
   void stop() {
     register_at(kSysTickControl) = 0;
-    register_at(kTimer0Control) = 0;
+    if (companion_) register_at(kTimer0Control) = 0;
     register_at(kInterruptControlState) = kPendSysTickClear;
   }
 
  private:
+  void start_companion() {
+    register_at(kTimer0Control) = 0;
+    register_at(kTimer0Reload) = periods_.whole() / 2;
+    register_at(kTimer0Value) = periods_.whole() / 2;
+    register_at(kTimer0Control) = kTimerEnable;  // no interrupt: only its events matter to QEMU
+  }
+
   static constexpr std::uintptr_t kInterruptControlState = 0xE000ED04;  // ICSR
   static constexpr std::uint32_t kPendSysTickClear = 1u << 25;
-  FractionalPeriod periods_{kBoardClockHz, kTickRateHz};
+  FractionalPeriod periods_{kBoardClockHz, 1};
+  bool companion_ = true;
 };
 
 // CMSDK timer 1, free-running from 2^32 - 1 downwards at 25 MHz: counts elapsed since start()

@@ -87,10 +87,15 @@ void sleep_through_three_periods(std::uint64_t tick, void* context) {
 
 // The thesis's worst case at 5 Hz on the physical actuator model, 0.5 s (512 ticks), paced and
 // unpaced. SCHED_FIFO and mlockall are asked for; where they are refused (unprivileged CI) the
-// test runs degraded and says so.
+// test runs degraded and says so. The board's tick watchdog sees the late ticks
+// (tests/safety/tick_watchdog_test.cpp shows them trip the run); here its two causes only
+// indicate, so that the history must stay identical however late the shared machine is, and
+// the injected stall must leave its warning latched.
 TEST(RealtimePacer, PacedRunGivesTheIdenticalHistoryAndCountsAnInjectedOverrun) {
   host::TestSetup setup = host::read_test_file(RTHS_SOURCE_DIR "/examples/tests/thesis-worst-case-5hz.json");
   setup.rig = host::read_rig_file(RTHS_SOURCE_DIR "/examples/rigs/thesis-rig-physical.json");
+  setup.rig.firmware.limits.action[int(TripCause::tick_overrun)] = LimitAction::indicate;
+  setup.rig.firmware.limits.action[int(TripCause::missed_ticks)] = LimitAction::indicate;
   const std::uint32_t ticks = 512;
 
   const EmulationResult unpaced = run_lockstep_emulation(short_run_inputs(setup, ticks));
@@ -123,6 +128,10 @@ TEST(RealtimePacer, PacedRunGivesTheIdenticalHistoryAndCountsAnInjectedOverrun) 
   std::uint64_t counted = 0;
   for (std::uint64_t count : statistics.histogram) counted += count;
   EXPECT_EQ(counted, ticks);
+  // The 3 ms stall before tick 300 is at least two missed periods: latched, not tripped.
+  EXPECT_NE(paced.latched_causes & cause_bit(TripCause::missed_ticks), 0u);
+  EXPECT_GE(paced.watchdog_missed_ticks, 2u);
+  EXPECT_EQ(paced.trip_cause, TripCause::none);
 }
 
 TEST(RealtimePacer, WithoutASlowTickOverrunsAreOnlyWhatTheMachineCaused) {

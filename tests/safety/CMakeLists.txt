@@ -8,6 +8,7 @@ add_executable(safety_tests
   unstable_rths_test.cpp
   random_fault_sequences_test.cpp
   rig_limits_file_test.cpp
+  tick_watchdog_test.cpp
   anti_windup_test.cpp
   q31_fault_injection_test.cpp)
 target_link_libraries(safety_tests PRIVATE rths_host_tools GTest::gtest_main)

@@ -112,9 +112,12 @@ set_tests_properties(target_q31_timer_driven PROPERTIES LABELS target FIXTURES_R
 add_executable(target_unit_tests
   decimal_format_test.cpp
   fractional_period_test.cpp
+  spsc_ring_test.cpp
+  timing_fault_injection_test.cpp
   ${PROJECT_SOURCE_DIR}/bsp/mps2-an386/decimal_format.cpp)
 target_include_directories(target_unit_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(target_unit_tests PRIVATE rths_firmware GTest::gtest_main)
+find_package(Threads REQUIRED)
+target_link_libraries(target_unit_tests PRIVATE rths_firmware GTest::gtest_main Threads::Threads)
 gtest_discover_tests(target_unit_tests TEST_PREFIX "target." PROPERTIES LABELS target)
 
 add_test(NAME target_checks_can_fail

@@ -113,3 +113,50 @@ add_custom_target(flash
   VERBATIM)
 add_subdirectory(safety-scenarios)
 add_subdirectory(step-benchmark)
+
+# The FreeRTOS images (issue 15; bsp/mps2-an386/rtos/, docs/target.md "FreeRTOS images"): the
+# same test, the control tick in SysTick above the kernel, the node's other work in tasks. The
+# kernel (FreeRTOS V11.3.0, MIT) is used in place from ../shared/third_party, never copied.
+# Its sources are compiled into each image with that image's flags, as the firmware is for the
+# variants above: the kernel's own CMake builds one port per build tree, and these images need
+# two (GCC_ARM_CM4F for the M4F, GCC_ARM_CM7 r0p1 for the M7) with different -mcpu/-mfpu.
+# No heap_N.c: configSUPPORT_DYNAMIC_ALLOCATION 0, and check_image_symbols.sh refuses malloc.
+set(RTHS_FREERTOS_KERNEL_DIR ${PROJECT_SOURCE_DIR}/../shared/third_party/FreeRTOS-Kernel
+    CACHE PATH "The FreeRTOS kernel's source tree, used in place (V11.3.0)")
+if(NOT EXISTS ${RTHS_FREERTOS_KERNEL_DIR}/tasks.c)
+  message(FATAL_ERROR "RTHS_FREERTOS_KERNEL_DIR=${RTHS_FREERTOS_KERNEL_DIR} holds no FreeRTOS kernel (tasks.c): "
+                      "set it to a FreeRTOS-Kernel checkout (../shared/third_party/README.md)")
+endif()
+set(RTHS_RTOS_CODE
+  ${CMAKE_CURRENT_SOURCE_DIR}/startup.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/rtos/rtos_main.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/run_report.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/semihosting.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/decimal_format.cpp
+  ${PROJECT_SOURCE_DIR}/bsp/rtos/scripted_xcp_master.cpp)
+set(RTHS_FREERTOS_SOURCES
+  ${RTHS_FREERTOS_KERNEL_DIR}/tasks.c
+  ${RTHS_FREERTOS_KERNEL_DIR}/queue.c
+  ${RTHS_FREERTOS_KERNEL_DIR}/list.c)
+function(rths_add_rtos_image target output_name port_dir)
+  cmake_parse_arguments(PARSE_ARGV 3 VARIANT "" "TEST_SOURCE" "FLAGS;DEFINITIONS")
+  if(NOT VARIANT_TEST_SOURCE)
+    set(VARIANT_TEST_SOURCE ${RTHS_TARGET_TEST_SOURCE})
+  endif()
+  set(kernel_port ${RTHS_FREERTOS_KERNEL_DIR}/portable/GCC/${port_dir})
+  add_executable(${target} ${RTHS_RTOS_CODE} ${VARIANT_TEST_SOURCE} ${RTHS_FIRMWARE_SOURCE_LIST} ${RTHS_SPECIMEN_SOURCE_LIST}
+                 ${RTHS_FREERTOS_SOURCES} ${kernel_port}/port.c)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/rtos)
+  target_include_directories(${target} SYSTEM PRIVATE ${RTHS_FREERTOS_KERNEL_DIR}/include ${kernel_port})
+  target_compile_options(${target} PRIVATE ${VARIANT_FLAGS})
+  target_compile_definitions(${target} PRIVATE ${VARIANT_DEFINITIONS})
+  target_link_options(${target} PRIVATE ${VARIANT_FLAGS})
+  # The kernel is third-party C: its own warnings are not this project's to fix.
+  set_source_files_properties(${RTHS_FREERTOS_SOURCES} ${kernel_port}/port.c TARGET_DIRECTORY ${target}
+                              PROPERTIES COMPILE_OPTIONS "-w")
+  rths_finish_image(${target} ${output_name})
+endfunction()
+rths_add_rtos_image(rths_mps2_an386_rtos_q31 rths-mps2-an386-rtos-q31 ARM_CM4F DEFINITIONS RTHS_CONTROLLER_IS_Q31
+                    TEST_SOURCE ${RTHS_TARGET_Q31_TEST_SOURCE})
+rths_add_rtos_image(rths_mps2_an386_rtos_float rths-mps2-an386-rtos-float ARM_CM4F DEFINITIONS RTHS_REAL_IS_FLOAT)
+rths_add_rtos_image(rths_mps2_an500_rtos rths-mps2-an500-rtos ARM_CM7/r0p1 FLAGS -mcpu=cortex-m7 -mfpu=fpv5-d16)

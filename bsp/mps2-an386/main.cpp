@@ -15,7 +15,7 @@
 #include "bsp/mps2-an386/target_test_data.hpp"
 #include "bsp/mps2-an386/text_line.hpp"
 #include "bsp/mps2-an386/tick_timer.hpp"
-#include "bsp/mps2-an386/timing_fault_injection.hpp"
+#include "bsp/mps2-an386/image_arguments.hpp"
 #include "firmware/tick/control_tick.hpp"
 
 namespace {
@@ -27,7 +27,7 @@ Mps2Board board(rig);
 rths::ControlTick<Mps2Board> tick(board);  // holds the 512 KiB ground-motion buffer: in .bss
 rths::target::TickTimer tick_timer;
 rths::target::FreeRunningClock clock;
-rths::target::TimingFaultInjection injection;  // from the semihosting command line; none normally
+rths::target::ImageArguments injection;  // from the semihosting command line; none normally
 
 rths::target::TickTimingCounters counters;
 std::uint32_t wakeups = 0;  // WFI wake-ups of the main loop
@@ -83,12 +83,12 @@ bool refuse(const char* what, rths::Status status) {
   return true;
 }
 
-// Timing faults asked for on the semihosting command line (timing_fault_injection.hpp).
+// Timing faults asked for on the semihosting command line (image_arguments.hpp).
 [[gnu::noinline]] bool refuse_command_line() {
   static char line[160];
   if (!rths::target::command_line(line, sizeof line)) return false;  // none: nothing injected
   const char* problem = nullptr;
-  if (rths::target::parse_timing_faults(line, injection, problem)) return false;
+  if (rths::target::parse_image_arguments(line, injection, problem)) return false;
   rths::target::TextLine out;
   rths::target::print_line(
       out.text("target: unknown or malformed argument '").text(problem).text("' (long-tick=K:P, stall=K:S, ticks=N)").c_str());

@@ -24,10 +24,18 @@ inline constexpr std::uint32_t kSysTickEnable = 1u << 0;
 inline constexpr std::uint32_t kSysTickInterrupt = 1u << 1;
 inline constexpr std::uint32_t kSysTickProcessorClock = 1u << 2;
 
-// CMSDK APB timer 0: the companion of the tick timer under QEMU (see tick_timer.hpp).
+// CMSDK APB timer 0: the companion of the tick timer under QEMU (see tick_timer.hpp); the
+// kernel's tick on the FreeRTOS images (IRQ 8).
 inline constexpr std::uintptr_t kTimer0Control = 0x40000000;
 inline constexpr std::uintptr_t kTimer0Value = 0x40000004;
 inline constexpr std::uintptr_t kTimer0Reload = 0x40000008;
+inline constexpr std::uintptr_t kTimer0InterruptClear = 0x4000000C;
+inline constexpr std::uint32_t kTimer0Irq = 8;
+inline constexpr std::uint32_t kTimerInterruptEnable = 1u << 3;
+
+// NVIC: interrupt set-enable (IRQ 0-31) and the priority bytes (one per IRQ).
+inline constexpr std::uintptr_t kNvicEnable0 = 0xE000E100;
+inline constexpr std::uintptr_t kNvicPriority0 = 0xE000E400;
 
 // CMSDK APB timer 1: a 32-bit down counter on the 25 MHz APB clock, used free-running as an
 // independent clock to time-stamp the ticks.

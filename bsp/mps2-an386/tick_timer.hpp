@@ -35,7 +35,7 @@ class TickTimer {
   }
 
   // From the interrupt: the period after the current one. `extra_periods` > 0 makes it that
-  // many periods longer (a stalled timer, for the watchdog tests: timing_fault_injection.hpp),
+  // many periods longer (a stalled timer, for the watchdog tests: image_arguments.hpp),
   // the sum of the next periods so that the grid after it is still exact.
   void program_next_period(std::uint32_t extra_periods = 0) {
     std::uint32_t counts = periods_.next();

@@ -107,17 +107,35 @@ add_test(NAME target_q31_timer_driven
          COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR}-q31 50)
 set_tests_properties(target_q31_timer_driven PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run_q31)
 
+# The board's tick watchdog in the image (the same faults as tests/safety/tick_watchdog_test.cpp
+# on the host): a tick that outlasts its period trips tick_overrun at the next tick, a timer
+# stalled for 3 periods trips missed_ticks, a tick at 90 % of the period trips nothing; the DAC
+# holds from the trip on. Short runs (2 200 to 2 700 ticks) of the shipped image.
+foreach(fault IN ITEMS "overrun;tick_overrun;2001;long-tick=2000:120;ticks=2200"
+                       "stall;missed_ticks;2500;stall=2500:3;ticks=2700"
+                       "inside;none;0;long-tick=2000:90;ticks=2200")
+  list(POP_FRONT fault name)
+  add_test(NAME target_watchdog_${name}
+           COMMAND ${RTHS_TARGET_SCRIPTS}/check_watchdog_trip.sh ${RTHS_TARGET_IMAGE}
+                   ${CMAKE_CURRENT_BINARY_DIR}/watchdog-${name} mps2-an386 ${fault})
+  set_tests_properties(target_watchdog_${name} PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image TIMEOUT 150)
+endforeach()
+
 # The image's portable pieces, on the host: the printf-free decimal formatting that the
 # summary comparison relies on, and the fractional tick period.
 add_executable(target_unit_tests
   decimal_format_test.cpp
   fractional_period_test.cpp
   spsc_ring_test.cpp
-  timing_fault_injection_test.cpp
+  image_arguments_test.cpp
+  scripted_xcp_master_test.cpp
+  crc32_table_test.cpp
+  ${PROJECT_SOURCE_DIR}/bsp/rtos/scripted_xcp_master.cpp
   ${PROJECT_SOURCE_DIR}/bsp/mps2-an386/decimal_format.cpp)
 target_include_directories(target_unit_tests PRIVATE ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)
-target_link_libraries(target_unit_tests PRIVATE rths_firmware GTest::gtest_main Threads::Threads)
+target_link_libraries(target_unit_tests PRIVATE rths_host_tools GTest::gtest_main Threads::Threads)
+target_compile_definitions(target_unit_tests PRIVATE RTHS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(target_unit_tests TEST_PREFIX "target." PROPERTIES LABELS target)
 
 add_test(NAME target_checks_can_fail
@@ -166,3 +184,72 @@ add_test(NAME target_q31_tick_profile
          COMMAND ${RTHS_TARGET_SCRIPTS}/check_tick_profile.sh ${PROJECT_SOURCE_DIR}/bsp/mps2-an386/profile_tick.sh
                  ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-q31.elf ${RTHS_TARGET_RUN_DIR}-q31 ${CMAKE_CURRENT_BINARY_DIR}/profile-q31)
 set_tests_properties(target_q31_tick_profile PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run_q31 TIMEOUT 300)
+
+# The FreeRTOS images (issue 15; docs/target.md, "FreeRTOS images"). Their cores never sleep
+# (the tasks keep every cycle busy), so QEMU must execute every instruction of the run's
+# virtual time: they run at -icount shift=4 (16 ns an instruction, a 62.5 MIPS core, about
+# 2.5 instructions per 25 MHz count) instead of shift=0 (1 GIPS), which keeps the 48 s test at
+# 3 G instructions. The history does not depend on the shift (the tick's work fits its period
+# either way; the watchdog would trip otherwise, and the check requires it did not).
+set(RTHS_RTOS_ICOUNT_SHIFT 4)
+# Tick start jitter bound, in 25 MHz counts (40 ns): the tick's interrupt is never masked, so
+# only the core's entry into it delays it (docs/target.md gives the measured values).
+set(RTHS_RTOS_JITTER_BOUND_COUNTS 2)
+foreach(variant IN ITEMS "q31;rths-mps2-an386-rtos-q31;mps2-an386;${RTHS_TARGET_Q31_TEST_FILE}"
+                         "float;rths-mps2-an386-rtos-float;mps2-an386;${RTHS_TARGET_TEST_FILE}"
+                         "an500;rths-mps2-an500-rtos;mps2-an500;${RTHS_TARGET_TEST_FILE}")
+  list(GET variant 0 name)
+  list(GET variant 1 image_name)
+  list(GET variant 2 machine)
+  list(GET variant 3 test_file)
+  set(image ${RTHS_TARGET_IMAGE_DIR}/${image_name}.elf)
+  set(run_dir ${RTHS_TARGET_RUN_DIR}-rtos-${name})
+  add_test(NAME target_rtos_${name}_qemu_run
+           COMMAND ${RTHS_TARGET_SCRIPTS}/run_target_image.sh ${image} $<TARGET_FILE:rths> ${test_file} ${run_dir} ${machine})
+  set_tests_properties(target_rtos_${name}_qemu_run PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image
+                       FIXTURES_SETUP rths_target_run_rtos_${name} TIMEOUT 180
+                       ENVIRONMENT RTHS_QEMU_ICOUNT_SHIFT=${RTHS_RTOS_ICOUNT_SHIFT})
+  add_test(NAME target_rtos_${name}_run
+           COMMAND ${RTHS_TARGET_SCRIPTS}/check_rtos_run.sh ${run_dir} ${RTHS_RTOS_ICOUNT_SHIFT} ${RTHS_RTOS_JITTER_BOUND_COUNTS}
+                   ${RTHS_TARGET_IMAGE_DIR}/${image_name}.map)
+  set_tests_properties(target_rtos_${name}_run PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run_rtos_${name})
+  add_test(NAME target_rtos_${name}_no_heap_and_size
+           COMMAND ${RTHS_TARGET_SCRIPTS}/check_image_symbols.sh ${image} 131072 98304)
+  add_test(NAME target_rtos_${name}_tick_never_calls_the_kernel
+           COMMAND python3 ${RTHS_TARGET_SCRIPTS}/rtos_image_facts.py isr-calls ${image} systick_handler)
+  set_tests_properties(target_rtos_${name}_no_heap_and_size target_rtos_${name}_tick_never_calls_the_kernel
+                       PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image)
+endforeach()
+# Same history as the host (Q31: the host's Q31 emulation; M7: the host's double) and as the
+# bare-metal image of the same arithmetic.
+add_test(NAME target_rtos_q31_agrees_with_host COMMAND ${RTHS_TARGET_SCRIPTS}/check_host_agreement.sh ${RTHS_TARGET_RUN_DIR}-rtos-q31)
+add_test(NAME target_rtos_an500_agrees_with_host COMMAND ${RTHS_TARGET_SCRIPTS}/check_host_agreement.sh ${RTHS_TARGET_RUN_DIR}-rtos-an500)
+set_tests_properties(target_rtos_q31_agrees_with_host PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run_rtos_q31)
+set_tests_properties(target_rtos_an500_agrees_with_host PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run_rtos_an500)
+foreach(pair IN ITEMS "q31;-q31" "float;-float" "an500;-an500")
+  list(GET pair 0 name)
+  list(GET pair 1 bare_suffix)
+  add_test(NAME target_rtos_${name}_same_history_as_bare_metal
+           COMMAND ${RTHS_TARGET_SCRIPTS}/check_same_history.sh ${RTHS_TARGET_RUN_DIR}-rtos-${name}/target.txt
+                   ${RTHS_TARGET_RUN_DIR}${bare_suffix}/target.txt)
+  set_tests_properties(target_rtos_${name}_same_history_as_bare_metal PROPERTIES LABELS target
+                       FIXTURES_REQUIRED "rths_target_run_rtos_${name};rths_target_run_${name}")
+endforeach()
+# The stress test: the communication task activates sets over and over while the tick runs
+# (3 072 ticks), malformed and oversized frames between; and the watchdog on the RTOS image.
+set(RTHS_RTOS_Q31_IMAGE ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-rtos-q31.elf)
+add_test(NAME target_rtos_q31_stress
+         COMMAND sh -c "\"$0\" \"$1\" \"$2\" mps2-an386 stress ticks=3072 && \"$3\" \"$2\" ${RTHS_RTOS_ICOUNT_SHIFT} ${RTHS_RTOS_JITTER_BOUND_COUNTS} \"$4\" stress"
+                 ${RTHS_TARGET_SCRIPTS}/run_qemu.sh ${RTHS_RTOS_Q31_IMAGE} ${CMAKE_CURRENT_BINARY_DIR}/rtos-q31-stress
+                 ${RTHS_TARGET_SCRIPTS}/check_rtos_run.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-rtos-q31.map)
+set_tests_properties(target_rtos_q31_stress PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image TIMEOUT 180
+                     ENVIRONMENT RTHS_QEMU_ICOUNT_SHIFT=${RTHS_RTOS_ICOUNT_SHIFT})
+foreach(fault IN ITEMS "overrun;tick_overrun;2001;long-tick=2000:120;ticks=2200"
+                       "stall;missed_ticks;2500;stall=2500:3;ticks=2700")
+  list(POP_FRONT fault name)
+  add_test(NAME target_rtos_q31_watchdog_${name}
+           COMMAND ${RTHS_TARGET_SCRIPTS}/check_watchdog_trip.sh ${RTHS_RTOS_Q31_IMAGE}
+                   ${CMAKE_CURRENT_BINARY_DIR}/rtos-watchdog-${name} mps2-an386 ${fault})
+  set_tests_properties(target_rtos_q31_watchdog_${name} PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image
+                       TIMEOUT 150 ENVIRONMENT RTHS_QEMU_ICOUNT_SHIFT=${RTHS_RTOS_ICOUNT_SHIFT})
+endforeach()

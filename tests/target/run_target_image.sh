@@ -8,6 +8,9 @@
 # -icount shift=0: virtual time advances 1 ns per instruction, so the run's timing is a pure
 # function of the image (deterministic). sleep=off: while the core sleeps in WFI, virtual
 # time jumps to the next timer event instead of following the wall clock.
+# Environment: RTHS_QEMU_ICOUNT_SHIFT (default 0: 1 ns per instruction) for the FreeRTOS images,
+# whose cores never sleep (see docs/target.md, "FreeRTOS images"); RTHS_IMAGE_ARGUMENTS, words
+# for the image's semihosting command line (bsp/mps2-an386/image_arguments.hpp).
 set -eu
 image=$1
 rths=$2
@@ -21,7 +24,8 @@ status=0
 # that a QEMU warning can never be mistaken for a line of the summary.
 timeout 150 qemu-system-arm -M "$machine" -nographic -monitor none -serial none \
     -chardev file,id=console,path="$out/target.txt" \
-    -semihosting-config enable=on,target=native,chardev=console -icount shift=0,sleep=off \
+    -semihosting-config "enable=on,target=native,chardev=console$(for a in ${RTHS_IMAGE_ARGUMENTS:-}; do printf ',arg=%s' "$a"; done)" \
+    -icount shift="${RTHS_QEMU_ICOUNT_SHIFT:-0}",sleep=off \
     -kernel "$image" >"$out/qemu.log" 2>&1 || status=$?
 if [ -s "$out/qemu.log" ]; then echo "--- QEMU's messages"; cat "$out/qemu.log"; echo "---"; fi
 cat "$out/target.txt" 2>/dev/null || echo "run_target_image: the image printed nothing"

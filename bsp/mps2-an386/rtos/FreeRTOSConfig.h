@@ -8,6 +8,17 @@
 
 #include <stdint.h>
 
+/* Hooks the image defines (rtos_main.cpp), callable from the kernel's C. */
+#ifdef __cplusplus
+extern "C" {
+#endif
+void rths_rtos_start_run_time_clock(void);
+uint32_t rths_rtos_run_time_counter(void);
+void rths_rtos_assert_failed(const char* file, int line);
+#ifdef __cplusplus
+}
+#endif
+
 /* 25 MHz: the MPS2's SYSCLK (core, SysTick and the APB timers). */
 #define configCPU_CLOCK_HZ                      25000000UL
 #define configTICK_RATE_HZ                      1000
@@ -46,8 +57,6 @@
 #define configRUN_TIME_COUNTER_TYPE             uint32_t
 #define configUSE_TRACE_FACILITY                1
 #define configUSE_STATS_FORMATTING_FUNCTIONS    0
-extern void rths_rtos_start_run_time_clock(void);
-extern uint32_t rths_rtos_run_time_counter(void);
 #define portCONFIGURE_TIMER_FOR_RUN_TIME_STATS() rths_rtos_start_run_time_clock()
 #define portGET_RUN_TIME_COUNTER_VALUE()         rths_rtos_run_time_counter()
 
@@ -55,17 +64,15 @@ extern uint32_t rths_rtos_run_time_counter(void);
 #define configUSE_TIMERS                        0
 #define configUSE_CO_ROUTINES                   0
 
-/* Interrupt priorities: the M4/M7 implement 3 bits here (QEMU's NVIC as the parts), so the
- * 8-bit priority values are multiples of 0x20. The kernel (PendSV, its tick) runs at the
+/* Interrupt priorities (8-bit values; a part implements the top 3 or 4 bits, so multiples of
+ * 0x20 mean the same on every M4/M7). The kernel (PendSV, its tick) runs at the
  * lowest, 0xE0; kernel-aware interrupts may use 0xA0..0xE0 (they may call ...FromISR); the
  * control tick runs at 0x00, which BASEPRI = 0xA0 never masks. */
-#define configPRIO_BITS                         3
 #define configKERNEL_INTERRUPT_PRIORITY         0xE0
 #define configMAX_SYSCALL_INTERRUPT_PRIORITY    0xA0
 #define RTHS_CONTROL_TICK_PRIORITY              0x00
 
 /* A failed assertion reports where and stops the image (bsp/mps2-an386/rtos/rtos_main.cpp). */
-extern void rths_rtos_assert_failed(const char* file, int line);
 #define configASSERT(condition) \
   do { if (!(condition)) rths_rtos_assert_failed(__FILE__, __LINE__); } while (0)
 

@@ -1,6 +1,6 @@
-// The QEMU images' fault-injection arguments (bsp/mps2-an386/timing_fault_injection.hpp): what
+// The QEMU images' arguments (test hooks and run mode) (bsp/mps2-an386/image_arguments.hpp): what
 // they mean, and that anything else is refused with the word named.
-#include "bsp/mps2-an386/timing_fault_injection.hpp"
+#include "bsp/mps2-an386/image_arguments.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,21 +9,23 @@
 namespace rths::target {
 namespace {
 
-TEST(TimingFaultInjection, NoArgumentsInjectNothing) {
-  TimingFaultInjection faults;
+TEST(ImageArguments, NoArgumentsInjectNothing) {
+  ImageArguments faults;
   const char* problem = "x";
-  ASSERT_TRUE(parse_timing_faults("", faults, problem));
+  ASSERT_TRUE(parse_image_arguments("", faults, problem));
   EXPECT_EQ(problem, nullptr);
-  EXPECT_EQ(faults.long_tick, TimingFaultInjection::kNone);
-  EXPECT_EQ(faults.stalled_tick, TimingFaultInjection::kNone);
-  EXPECT_EQ(faults.ticks, TimingFaultInjection::kNone);
+  EXPECT_EQ(faults.long_tick, ImageArguments::kNone);
+  EXPECT_EQ(faults.stalled_tick, ImageArguments::kNone);
+  EXPECT_EQ(faults.ticks, ImageArguments::kNone);
+  EXPECT_FALSE(faults.stress);
   for (std::uint32_t k = 0; k < 100; ++k) EXPECT_EQ(faults.extra_periods_programmed_at(k), 0u);
 }
 
-TEST(TimingFaultInjection, ParsesEachFaultAndProgramsTheStallTwoInterruptsAhead) {
-  TimingFaultInjection faults;
+TEST(ImageArguments, ParsesEachFaultAndProgramsTheStallTwoInterruptsAhead) {
+  ImageArguments faults;
   const char* problem = nullptr;
-  ASSERT_TRUE(parse_timing_faults("long-tick=2000:120  stall=2500:3 ticks=3000", faults, problem));
+  ASSERT_TRUE(parse_image_arguments("long-tick=2000:120  stall=2500:3 ticks=3000 stress", faults, problem));
+  EXPECT_TRUE(faults.stress);
   EXPECT_EQ(faults.long_tick, 2000u);
   EXPECT_EQ(faults.long_tick_percent, 120u);
   EXPECT_EQ(faults.stalled_tick, 2500u);
@@ -35,19 +37,19 @@ TEST(TimingFaultInjection, ParsesEachFaultAndProgramsTheStallTwoInterruptsAhead)
   EXPECT_EQ(faults.extra_periods_programmed_at(2499), 0u);
 }
 
-TEST(TimingFaultInjection, RefusesUnknownAndMalformedWordsNamingThem) {
+TEST(ImageArguments, RefusesUnknownAndMalformedWordsNamingThem) {
   const char* bad[] = {"long-tick=5", "long-tick=a:1", "stall=10:601", "stall=1:2", "ticks=", "tick=5",
-                       "ticks=5x", "ticks=99999999999"};
+                       "ticks=5x", "ticks=99999999999", "stressed"};
   for (const char* line : bad) {
-    TimingFaultInjection faults;
+    ImageArguments faults;
     const char* problem = nullptr;
-    EXPECT_FALSE(parse_timing_faults(line, faults, problem)) << line;
+    EXPECT_FALSE(parse_image_arguments(line, faults, problem)) << line;
     ASSERT_NE(problem, nullptr) << line;
     EXPECT_EQ(std::string(problem), std::string(line)) << line;
   }
-  TimingFaultInjection faults;
+  ImageArguments faults;
   const char* problem = nullptr;
-  EXPECT_FALSE(parse_timing_faults("ticks=10 bogus", faults, problem));
+  EXPECT_FALSE(parse_image_arguments("ticks=10 bogus", faults, problem));
   EXPECT_EQ(std::string(problem), "bogus");
 }
 

@@ -1,23 +1,29 @@
 #pragma once
 #include <cstdint>
-// Test hook of the QEMU images: timing faults for the board's tick watchdog, asked for on the
-// semihosting command line (QEMU: -semihosting-config ...,arg=long-tick=2000:120), so that the
-// image under test is the image that is shipped. Without arguments nothing is injected.
+// The QEMU images' arguments, given on the semihosting command line (QEMU:
+// -semihosting-config ...,arg=long-tick=2000:120), so that the image under test is the image
+// that is shipped: test hooks (timing faults for the board's tick watchdog, a shorter run) and
+// the FreeRTOS image's run mode. Without arguments the image runs its exported test unchanged.
 //   long-tick=K:P   tick K's interrupt lasts P % of a period (busy-waits on the free-running
 //                   clock after its work): the timer fires again while it still runs
 //   stall=K:S       the timer's event for tick K comes S periods late (the period before it
 //                   is programmed S + 1 periods long; SysTick's 24 bits allow S <= 600)
 //   ticks=N         run only the first N ticks of the exported test (a shorter run)
+//   stress          FreeRTOS image: the communication task activates coefficient sets over and
+//                   over through its transport, with malformed and oversized frames between
+//                   (bsp/rtos/scripted_xcp_master.hpp); without it, the transport carries
+//                   status polls only and the test's coefficients never change
 // The same faults as the host emulation's TimingFaults (bsp/host-emu/lockstep_emulation.hpp).
 namespace rths::target {
 
-struct TimingFaultInjection {
+struct ImageArguments {
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
   std::uint32_t long_tick = kNone;
   std::uint32_t long_tick_percent = 0;
   std::uint32_t stalled_tick = kNone;
   std::uint32_t stall_periods = 0;
   std::uint32_t ticks = kNone;  // kNone: the test's own count
+  bool stress = false;
 
   // Extra periods to program in the interrupt of tick `index` (which sets the period two ticks
   // ahead: see TickTimer::program_next_period).
@@ -46,9 +52,9 @@ inline bool number(const char*& text, std::uint32_t& value) {
 }  // namespace injection_detail
 
 // Parses the command line; false (and `problem` says which word) for anything it does not know.
-inline bool parse_timing_faults(const char* line, TimingFaultInjection& out, const char*& problem) {
+inline bool parse_image_arguments(const char* line, ImageArguments& out, const char*& problem) {
   using namespace injection_detail;
-  out = TimingFaultInjection{};
+  out = ImageArguments{};
   problem = nullptr;
   const char* p = line;
   while (*p != '\0') {
@@ -64,6 +70,8 @@ inline bool parse_timing_faults(const char* line, TimingFaultInjection& out, con
            out.stall_periods <= 600 && out.stalled_tick >= 2;
     } else if (starts_with(p, "ticks=", rest)) {
       ok = number(rest, out.ticks);
+    } else if (starts_with(p, "stress", rest)) {
+      ok = out.stress = true;
     }
     if (!ok || (*rest != ' ' && *rest != '\0')) {
       problem = word;

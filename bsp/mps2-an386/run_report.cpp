@@ -57,6 +57,9 @@ void print_tick_timing(const TickTimingCounters& c, std::uint32_t tick_rate_hz) 
   print_signed_counter("tick_start_error_min_counts_x1024", c.earliest_start);
   print_signed_counter("tick_start_error_max_counts_x1024", c.latest_start);
   print_fixed_counter("tick_start_error_mean_magnitude_counts_x1024", double(c.start_error_magnitude_sum) / n, 2);
+  print_signed_counter("tick_latency_min_counts", c.latency_min);
+  print_signed_counter("tick_latency_max_counts", c.latency_max);
+  print_fixed_counter("tick_latency_mean_counts", double(c.latency_sum) / n, 3);
   print_counter("tick_counts_min", c.tick_counts_min);
   print_counter("tick_counts_max", c.tick_counts_max);
   print_fixed_counter("tick_counts_mean", double(c.tick_counts_sum) / n, 2);

@@ -1,6 +1,7 @@
 #pragma once
 #include <cstdint>
 
+#include "bsp/mps2-an386/fractional_period.hpp"
 #include "bsp/specimen/run_summary.hpp"
 #include "firmware/safety/safety_causes.hpp"
 #include "firmware/tick/tick_watchdog.hpp"
@@ -25,11 +26,29 @@ struct TickTimingCounters {
   std::uint64_t tick_counts_sum = 0;
   std::uint32_t rig_counts_min = 0xFFFFFFFFu, rig_counts_max = 0;
   std::uint64_t rig_counts_sum = 0;
+  // Latency of tick k's time stamp after the instant its timer period ended, less tick 0's:
+  // against the grid of the periods the timer was actually given (whole counts, the same
+  // FractionalPeriod sequence as TickTimer's), so the 24414/24415 pattern is not counted as
+  // jitter. In counts; max - min is the tick's start jitter at one-count resolution.
+  std::int32_t latency_min = 0x7FFFFFFF, latency_max = -0x7FFFFFFF;
+  std::int64_t latency_sum = 0;
+  std::uint32_t programmed_ = 0;  // counts from tick 0 to tick k on the programmed grid
+  FractionalPeriod grid_{1, 1};
 
   // At the interrupt's entry; returns the tick's index.
   std::uint32_t tick_started(std::uint32_t start, std::uint32_t clock_hz, std::uint32_t tick_rate_hz) {
     const std::uint32_t index = isr_entries++;
-    if (index == 0) first_stamp = start;
+    if (index == 0) {
+      first_stamp = start;
+      grid_ = FractionalPeriod(clock_hz, tick_rate_hz);
+      grid_.next();  // the period before tick 0 (TickTimer::start's first)
+    } else {
+      programmed_ += grid_.next();
+    }
+    const std::int32_t latency = std::int32_t(start - first_stamp - programmed_);
+    if (latency < latency_min) latency_min = latency;
+    if (latency > latency_max) latency_max = latency;
+    latency_sum += latency;
     last_stamp = start;
     const std::int64_t error = std::int64_t(start - first_stamp) * tick_rate_hz - std::int64_t(index) * clock_hz;
     if (error < earliest_start) earliest_start = error;

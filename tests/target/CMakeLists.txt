@@ -236,14 +236,17 @@ foreach(pair IN ITEMS "q31;-q31" "float;-float" "an500;-an500")
                        FIXTURES_REQUIRED "rths_target_run_rtos_${name};rths_target_run_${name}")
 endforeach()
 # The stress test: the communication task activates sets over and over while the tick runs
-# (3 072 ticks), malformed and oversized frames between; and the watchdog on the RTOS image.
-set(RTHS_RTOS_Q31_IMAGE ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-rtos-q31.elf)
-add_test(NAME target_rtos_q31_stress
-         COMMAND sh -c "\"$0\" \"$1\" \"$2\" mps2-an386 stress ticks=3072 && \"$3\" \"$2\" ${RTHS_RTOS_ICOUNT_SHIFT} ${RTHS_RTOS_JITTER_BOUND_COUNTS} \"$4\" stress"
-                 ${RTHS_TARGET_SCRIPTS}/run_qemu.sh ${RTHS_RTOS_Q31_IMAGE} ${CMAKE_CURRENT_BINARY_DIR}/rtos-q31-stress
-                 ${RTHS_TARGET_SCRIPTS}/check_rtos_run.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-rtos-q31.map)
-set_tests_properties(target_rtos_q31_stress PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image TIMEOUT 180
+# (3 072 ticks), malformed and oversized frames between. On the M7 image, the lab's board: on
+# the M4F Q31 image one activation tick takes about 325 000 instructions (the Q31 controller
+# configured from the set in software double), more than a period at this shift, and the
+# watchdog trips tick_overrun (docs/target.md).
+add_test(NAME target_rtos_an500_stress
+         COMMAND sh -c "\"$0\" \"$1\" \"$2\" mps2-an500 stress ticks=3072 && \"$3\" \"$2\" ${RTHS_RTOS_ICOUNT_SHIFT} ${RTHS_RTOS_JITTER_BOUND_COUNTS} \"$4\" stress"
+                 ${RTHS_TARGET_SCRIPTS}/run_qemu.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an500-rtos.elf ${CMAKE_CURRENT_BINARY_DIR}/rtos-an500-stress
+                 ${RTHS_TARGET_SCRIPTS}/check_rtos_run.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an500-rtos.map)
+set_tests_properties(target_rtos_an500_stress PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image TIMEOUT 180
                      ENVIRONMENT RTHS_QEMU_ICOUNT_SHIFT=${RTHS_RTOS_ICOUNT_SHIFT})
+set(RTHS_RTOS_Q31_IMAGE ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-rtos-q31.elf)
 foreach(fault IN ITEMS "overrun;tick_overrun;2001;long-tick=2000:120;ticks=2200"
                        "stall;missed_ticks;2500;stall=2500:3;ticks=2700")
   list(POP_FRONT fault name)

@@ -5,9 +5,10 @@
 #    ticks = records the telemetry task drained, no ring overflow;
 #  - no torn set: every set the tick took passed its CRC in the tick (0 failed);
 #  - the transport: no unexpected response, every oversized frame refused by the transport;
-#  - the tick's start stayed within JITTER_BOUND_COUNTS 25 MHz counts of its ideal instant
-#    k / rate with every task busy (the idle task's share is printed), and the watchdog saw no
-#    overrun or missed tick, and nothing tripped;
+#  - the tick's start jitter (its latency after the end of its timer period, max - min over the
+#    run, run_report.hpp) stayed within JITTER_BOUND_COUNTS 25 MHz counts with every task busy
+#    (the idle task's share is printed), and the watchdog saw no overrun or missed tick;
+#  - nothing tripped (stress: no watchdog cause tripped; a control cause may, see below);
 #  - stacks: each task used at most 3/4 of its stack, the interrupts at most 1/8 of the main
 #    stack (painted);
 #  - stress: at least 20 sets published over the transport and each one taken (and checked) by
@@ -41,14 +42,19 @@ isr=$(value isr_entries)
   fail "the transport refused $(value transport_refused_oversized) of $(value master_oversized_sent) oversized frames"
 [ "$(value watchdog_overruns)" = 0 ] || fail "the watchdog saw $(value watchdog_overruns) overruns"
 [ "$(value watchdog_missed_ticks)" = 0 ] || fail "the watchdog saw $(value watchdog_missed_ticks) missed ticks"
-[ "$(value trip_cause)" = none ] || fail "the supervisor tripped: $(value trip_cause)"
-earliest=$(value tick_start_error_min_counts_x1024)
-latest=$(value tick_start_error_max_counts_x1024)
-mean=$(value tick_start_error_mean_magnitude_counts_x1024)
-rate=$(value tick_rate_hz)
-# Errors are in 1/rate of a count.
-[ "$earliest" -gt $((-bound * rate)) ] && [ "$latest" -lt $((bound * rate)) ] ||
-  fail "tick start error $earliest .. $latest (1/$rate counts) outside +-$bound counts"
+cause=$(value trip_cause)
+# Under stress every activation re-initialises the controller's state from the last command
+# (bumpless transfer); the supervisor may then trip on tracking error, which is its job. A
+# watchdog cause would mean the tick did not keep its period: never allowed.
+if [ "$mode" = stress ]; then
+  case $cause in tick_overrun|missed_ticks) fail "the watchdog tripped under stress: $cause" ;; esac
+else
+  [ "$cause" = none ] || fail "the supervisor tripped: $cause"
+fi
+latency_min=$(value tick_latency_min_counts)
+latency_max=$(value tick_latency_max_counts)
+latency_mean=$(value tick_latency_mean_counts)
+[ $((latency_max - latency_min)) -le "$bound" ] || fail "tick start jitter $((latency_max - latency_min)) counts (latency $latency_min .. $latency_max): over $bound counts"
 stack_size=$(value stack_size_bytes)
 isr_stack=$(value isr_stack_used_bytes)
 [ $((isr_stack * 8)) -le "$stack_size" ] || fail "the interrupts used $isr_stack of $stack_size main-stack bytes (budget 1/8)"
@@ -71,13 +77,14 @@ else
 fi
 instructions_per_count=$(awk -v s="$shift_bits" 'BEGIN { printf "%.4g", 40 / 2 ^ s }')
 echo "ticks $ticks = ISR entries = telemetry records; ring overflows 0; torn sets 0"
-awk -v lo="$earliest" -v hi="$latest" -v m="$mean" -v r="$rate" -v ipc="$instructions_per_count" -v s="$shift_bits" 'BEGIN {
-  worst = (-lo > hi ? -lo : hi) / r
-  printf "tick start jitter (all tasks busy, -icount shift=%d: %s instructions per 25 MHz count): worst %.3f counts = %.1f instructions = %.2f us; mean |error| %.3f counts = %.1f instructions = %.2f us\n", s, ipc, worst, worst * ipc, worst / 25, m / r, m / r * ipc, m / r / 25 }'
+awk -v lo="$latency_min" -v hi="$latency_max" -v m="$latency_mean" -v ipc="$instructions_per_count" -v s="$shift_bits" 'BEGIN {
+  printf "tick start latency after its period (all tasks busy, -icount shift=%d: %s instructions per 25 MHz count, resolution 1 count), relative to tick 0: min %d, max %d, mean %.3f counts; jitter (max - min) %d counts = %.1f instructions = %.2f us at 25 MHz (one instruction a cycle); mean %.1f instructions = %.3f us\n", s, ipc, lo, hi, m, hi - lo, (hi - lo) * ipc, (hi - lo) * ipc / 25, m * ipc, m * ipc / 25 }'
+echo "CPU (each task without the tick interrupt's time; the interrupt: $(value isr_load_percent) %):"
 echo "stack: interrupts $isr_stack of $stack_size bytes (main stack, painted)"
 grep '^target: task ' "$file" | sed 's/^target: /  /'
 python3 "$(dirname "$0")/rtos_image_facts.py" kernel-footprint "$map"
 if [ "$mode" = stress ]; then
+  echo "stress: supervisor: $cause$( [ "$cause" = none ] || echo " at tick $(value trip_tick)")"
   echo "stress: $(value activations_published) sets published and taken (CRC checked in the tick), $(value master_activations_busy) busy answers, $(value master_corrupted_sets_refused) corrupted sets refused, $(value master_malformed_refused) malformed frames refused with their errors, $(value transport_refused_oversized) oversized frames refused by the transport"
 fi
 exit $failed

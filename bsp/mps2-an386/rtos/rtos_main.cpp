@@ -98,6 +98,30 @@ volatile bool run_finished = false;
 volatile std::uint32_t sets_checked = 0;  // sets taken by the tick whose CRC held
 volatile std::uint32_t torn_sets = 0;     // sets whose CRC did not (must stay 0)
 
+// The tick interrupt's time by the task it interrupted, so that each task's load can be given
+// without the interrupt's time (FreeRTOS's run-time counter includes it). Indexed like kTaskNames.
+constexpr int kTaskCount = 5;
+const char* const kTaskNames[kTaskCount] = {"supervisor", "telemetry", "communication", "peer", "idle"};
+TaskHandle_t task_handles[kTaskCount] = {};
+std::uint32_t isr_counts_in_task[kTaskCount] = {};
+std::uint32_t isr_counts_elsewhere = 0;  // before the tasks ran, or in the kernel's switch
+
+}  // namespace
+// The kernel's current task (tasks.c); read, one word, by the tick interrupt for the split above.
+extern "C" void* volatile pxCurrentTCB;
+namespace {
+
+void attribute_interrupt(std::uint32_t counts) {
+  void* const current = pxCurrentTCB;
+  for (int i = 0; i < kTaskCount; ++i) {
+    if (task_handles[i] == current) {
+      isr_counts_in_task[i] += counts;
+      return;
+    }
+  }
+  isr_counts_elsewhere += counts;
+}
+
 // Written by the tasks, read by the report.
 volatile std::uint32_t telemetry_records = 0;
 std::uint32_t configuration_stack_bytes = 0;
@@ -135,16 +159,18 @@ void copy_configuration(T& destination, const unsigned char (&bytes)[sizeof(T)])
   std::memcpy(&destination, bytes, sizeof(T));
 }
 
-void print_task(const char* name, TaskHandle_t task, std::uint32_t stack_bytes, std::uint32_t total_counts) {
+void print_task(int index, std::uint32_t stack_bytes, std::uint32_t total_counts) {
   using rths::target::TextLine;
+  TaskHandle_t task = task_handles[index];
   const std::uint32_t unused_bytes = uxTaskGetStackHighWaterMark(task) * sizeof(StackType_t);
   const std::uint32_t run = ulTaskGetRunTimeCounter(task);
+  const std::uint32_t own = run - isr_counts_in_task[index];
   TextLine l;
-  rths::target::print_line(l.text("target: task ").text(name)
+  rths::target::print_line(l.text("target: task ").text(kTaskNames[index])
                                .text(" stack_used_bytes=").unsigned_decimal(stack_bytes - unused_bytes)
                                .text(" stack_bytes=").unsigned_decimal(stack_bytes)
-                               .text(" run_counts=").unsigned_decimal(run)
-                               .text(" load_percent=").fixed(total_counts ? 100.0 * run / total_counts : 0.0, 2)
+                               .text(" run_counts=").unsigned_decimal(own)
+                               .text(" load_percent=").fixed(total_counts ? 100.0 * own / total_counts : 0.0, 2)
                                .c_str());
 }
 
@@ -157,12 +183,16 @@ void print_report(std::uint32_t run_counts, std::uint32_t isr_stack_bytes) {
   print_counter("stack_size_bytes", stack_size_bytes());
   print_counter("stack_used_configuration_bytes", configuration_stack_bytes);
   print_counter("isr_stack_used_bytes", isr_stack_bytes);
-  print_task("supervisor", supervisor_task.handle(), supervisor_task.stack_bytes(), run_counts);
-  print_task("telemetry", telemetry_task.handle(), telemetry_task.stack_bytes(), run_counts);
-  print_task("communication", communication_task.handle(), communication_task.stack_bytes(), run_counts);
-  print_task("peer", peer_task.handle(), peer_task.stack_bytes(), run_counts);
-  print_task("idle", xTaskGetIdleTaskHandle(), sizeof idle_task_stack, run_counts);
-  print_counter("isr_counts", counters.tick_counts_sum + counters.rig_counts_sum);
+  // Each task's run time without the tick interrupt's, then the interrupt's own.
+  print_task(0, supervisor_task.stack_bytes(), run_counts);
+  print_task(1, telemetry_task.stack_bytes(), run_counts);
+  print_task(2, communication_task.stack_bytes(), run_counts);
+  print_task(3, peer_task.stack_bytes(), run_counts);
+  print_task(4, sizeof idle_task_stack, run_counts);
+  std::uint32_t isr_counts = isr_counts_elsewhere;
+  for (std::uint32_t counts : isr_counts_in_task) isr_counts += counts;
+  print_counter("isr_counts", isr_counts);
+  print_fixed_counter("isr_load_percent", run_counts ? 100.0 * isr_counts / run_counts : 0.0, 2);
   print_counter("telemetry_records", telemetry_records);
   print_counter("telemetry_overflows", telemetry_ring.overflows());
   print_counter("sets_checked_by_tick", sets_checked);
@@ -231,6 +261,7 @@ void supervisor_body(void*) {
   for (volatile std::uint32_t* word = __stack_limit__; word < __stack_top__; ++word) *word = kStackPaint;
   asm volatile("cpsie i" ::: "memory");
 
+  task_handles[4] = xTaskGetIdleTaskHandle();
   board.watchdog.configure(kBoardClockHz, rths::kTickRateHz);
   const std::uint32_t run_start = clock.elapsed();
   tick_timer.start(rths::kTickRateHz, false);
@@ -272,7 +303,9 @@ extern "C" void systick_handler() {
     while (clock.elapsed() - start < until) {
     }
   }
-  board.watchdog.tick_finished(clock.elapsed());
+  const std::uint32_t end = clock.elapsed();
+  board.watchdog.tick_finished(end);
+  attribute_interrupt(end - start);
   if (tick.tick() >= ticks_to_run) {
     tick_timer.stop();
     run_finished = true;
@@ -361,6 +394,10 @@ int main() {
   telemetry_task.create(telemetry_body, "telemetry", kTelemetry);
   communication_task.create(communication_body, "comm", kCommunication);
   peer_task.create(peer_body, "peer", kPeer);
+  task_handles[0] = supervisor_task.handle();
+  task_handles[1] = telemetry_task.handle();
+  task_handles[2] = communication_task.handle();
+  task_handles[3] = peer_task.handle();
   vTaskStartScheduler();  // does not return
   print_line("target: the scheduler did not start");
   return 1;

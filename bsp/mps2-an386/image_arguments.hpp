@@ -4,6 +4,8 @@
 // -semihosting-config ...,arg=long-tick=2000:120), so that the image under test is the image
 // that is shipped: test hooks (timing faults for the board's tick watchdog, a shorter run) and
 // the FreeRTOS image's run mode. Without arguments the image runs its exported test unchanged.
+// The first word is the program's name, as in C's argv (QEMU gives the -kernel path when no
+// arg= is set, so the test scripts give the image's name first): it is skipped.
 //   long-tick=K:P   tick K's interrupt lasts P % of a period (busy-waits on the free-running
 //                   clock after its work): the timer fires again while it still runs
 //   stall=K:S       the timer's event for tick K comes S periods late (the period before it
@@ -57,6 +59,8 @@ inline bool parse_image_arguments(const char* line, ImageArguments& out, const c
   out = ImageArguments{};
   problem = nullptr;
   const char* p = line;
+  while (*p == ' ') ++p;
+  while (*p != ' ' && *p != '\0') ++p;  // the program's name
   while (*p != '\0') {
     while (*p == ' ') ++p;
     if (*p == '\0') break;

@@ -14,6 +14,8 @@ TEST(ImageArguments, NoArgumentsInjectNothing) {
   const char* problem = "x";
   ASSERT_TRUE(parse_image_arguments("", faults, problem));
   EXPECT_EQ(problem, nullptr);
+  // QEMU's command line without arg=: the -kernel path alone, the program's name.
+  ASSERT_TRUE(parse_image_arguments("/build/rths-mps2-an386.elf", faults, problem));
   EXPECT_EQ(faults.long_tick, ImageArguments::kNone);
   EXPECT_EQ(faults.stalled_tick, ImageArguments::kNone);
   EXPECT_EQ(faults.ticks, ImageArguments::kNone);
@@ -24,7 +26,7 @@ TEST(ImageArguments, NoArgumentsInjectNothing) {
 TEST(ImageArguments, ParsesEachFaultAndProgramsTheStallTwoInterruptsAhead) {
   ImageArguments faults;
   const char* problem = nullptr;
-  ASSERT_TRUE(parse_image_arguments("long-tick=2000:120  stall=2500:3 ticks=3000 stress", faults, problem));
+  ASSERT_TRUE(parse_image_arguments("image.elf long-tick=2000:120  stall=2500:3 ticks=3000 stress", faults, problem));
   EXPECT_TRUE(faults.stress);
   EXPECT_EQ(faults.long_tick, 2000u);
   EXPECT_EQ(faults.long_tick_percent, 120u);
@@ -43,13 +45,14 @@ TEST(ImageArguments, RefusesUnknownAndMalformedWordsNamingThem) {
   for (const char* line : bad) {
     ImageArguments faults;
     const char* problem = nullptr;
-    EXPECT_FALSE(parse_image_arguments(line, faults, problem)) << line;
+    const std::string command_line = std::string("image.elf ") + line;  // outlives `problem`
+    EXPECT_FALSE(parse_image_arguments(command_line.c_str(), faults, problem)) << line;
     ASSERT_NE(problem, nullptr) << line;
     EXPECT_EQ(std::string(problem), std::string(line)) << line;
   }
   ImageArguments faults;
   const char* problem = nullptr;
-  EXPECT_FALSE(parse_image_arguments("ticks=10 bogus", faults, problem));
+  EXPECT_FALSE(parse_image_arguments("image.elf ticks=10 bogus", faults, problem));
   EXPECT_EQ(std::string(problem), "bogus");
 }
 

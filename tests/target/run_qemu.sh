@@ -11,7 +11,7 @@ machine=$3
 shift 3
 mkdir -p "$out"
 rm -f "$out/target.txt"
-arguments=""
+arguments=",arg=$(basename "$image")"  # argv[0]: the program's name
 for a in "$@"; do arguments="$arguments,arg=$a"; done
 status=0
 timeout 150 qemu-system-arm -M "$machine" -nographic -monitor none -serial none \

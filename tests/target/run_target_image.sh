@@ -24,7 +24,7 @@ status=0
 # that a QEMU warning can never be mistaken for a line of the summary.
 timeout 150 qemu-system-arm -M "$machine" -nographic -monitor none -serial none \
     -chardev file,id=console,path="$out/target.txt" \
-    -semihosting-config "enable=on,target=native,chardev=console$(for a in ${RTHS_IMAGE_ARGUMENTS:-}; do printf ',arg=%s' "$a"; done)" \
+    -semihosting-config "enable=on,target=native,chardev=console,arg=$(basename "$image")$(for a in ${RTHS_IMAGE_ARGUMENTS:-}; do printf ',arg=%s' "$a"; done)" \
     -icount shift="${RTHS_QEMU_ICOUNT_SHIFT:-0}",sleep=off \
     -kernel "$image" >"$out/qemu.log" 2>&1 || status=$?
 if [ -s "$out/qemu.log" ]; then echo "--- QEMU's messages"; cat "$out/qemu.log"; echo "---"; fi

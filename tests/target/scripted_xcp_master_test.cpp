@@ -68,22 +68,24 @@ TEST(ScriptedXcpMaster, StressActivatesBothSetsInTurnAndEveryBadFrameIsRefused) 
   auto bench = std::make_unique<Bench>();
   ScriptedXcpMaster master(bench->set_a, bench->set_b);
   master.start(MasterScript::stress);
-  bench->run(master, 20000, 50);
+  // The tick stand-in takes a set every 600 frames, more than one cycle's 460 or so (444
+  // downloads, the rest): activations then find the previous set not yet taken (busy) and are
+  // asked again.
+  bench->run(master, 20000, 600);
   const MasterCounters& c = master.counters();
   EXPECT_EQ(c.unexpected_responses, 0u);
-  // 20 000 frames: about 450 per cycle (444 downloads, the rest), so at least 40 cycles.
-  EXPECT_GE(c.activations_accepted, 30u);
-  EXPECT_GE(c.corrupted_sets_refused, 10u);
+  EXPECT_GE(c.activations_accepted, 20u);
+  EXPECT_GE(c.corrupted_sets_refused, 5u);
   EXPECT_EQ(bench->pages.activations(), c.activations_accepted);  // a refused set is never published
   EXPECT_GT(c.activations_busy, 0u);  // the tick stand-in is slower than the master: busy answers happen
   // Per batch: 8 malformed frames answered with their errors, 3 oversized, 1 empty.
-  EXPECT_GE(c.malformed_refused, 8u * 30);
+  EXPECT_GE(c.malformed_refused, 8u * 20);
   EXPECT_EQ(c.malformed_refused % 8, 0u);
   EXPECT_EQ(c.oversized_sent, std::uint32_t(bench->dropped_oversized));
   EXPECT_EQ(c.oversized_sent, c.malformed_refused / 8 * 3);
   // The sets the tick took alternate A, B, A, ... (the corrupted ones never arrive).
-  ASSERT_GE(bench->taken, 20);
-  for (int i = 0; i < 20; ++i)
+  ASSERT_GE(bench->taken, 15);
+  for (int i = 0; i < 15; ++i)
     EXPECT_EQ(bench->taken_design_ids[i], i % 2 == 0 ? 0xA5E7000Au : 0xA5E7000Bu) << i;
 }
 

@@ -101,6 +101,8 @@ bool refuse(const char* what, rths::Status status) {
 extern "C" void systick_handler() {
   const std::uint32_t start = clock.elapsed();
   const std::uint32_t index = counters.tick_started(start, rths::target::kBoardClockHz, rths::kTickRateHz);
+  // The firmware's window starts here: the counters above are the test's instrumentation.
+  const std::uint32_t window_start = clock.elapsed();
   board.watchdog.tick_started(start);
   tick_timer.program_next_period(injection.extra_periods_programmed_at(index));
   tick.run_once();
@@ -111,7 +113,7 @@ extern "C" void systick_handler() {
   board.sample_sensors();
   board.publish_record();
   const std::uint32_t after_rig = clock.elapsed();
-  counters.add_durations(after_tick - start, after_rig - after_tick);
+  counters.add_durations(after_tick - window_start, after_rig - after_tick);
 
   if (index == injection.long_tick) {  // test hook: a tick that outlasts its period
     const std::uint32_t until = std::uint32_t(std::uint64_t(tick_timer.period_counts()) * injection.long_tick_percent / 100);

@@ -213,8 +213,16 @@ foreach(variant IN ITEMS "q31;rths-mps2-an386-rtos-q31;mps2-an386;${RTHS_TARGET_
            COMMAND ${RTHS_TARGET_SCRIPTS}/check_rtos_run.sh ${run_dir} ${RTHS_RTOS_ICOUNT_SHIFT} ${RTHS_RTOS_JITTER_BOUND_COUNTS}
                    ${RTHS_TARGET_IMAGE_DIR}/${image_name}.map)
   set_tests_properties(target_rtos_${name}_run PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run_rtos_${name})
+  # RAM budget 96 KiB: the tasks' stacks (16.5 KiB), the ring (3.5 KiB), the coefficient store's
+  # two flash slots (8 KiB, RAM on this board) and the stress script's sets (8 KiB) come on top
+  # of the bare-metal image's 35 KiB. The float image's ground-motion buffer is float.
+  if(name STREQUAL "float")
+    set(buffer_bytes 262144)
+  else()
+    set(buffer_bytes 524288)
+  endif()
   add_test(NAME target_rtos_${name}_no_heap_and_size
-           COMMAND ${RTHS_TARGET_SCRIPTS}/check_image_symbols.sh ${image} 131072 98304)
+           COMMAND ${RTHS_TARGET_SCRIPTS}/check_image_symbols.sh ${image} 131072 98304 ${buffer_bytes})
   add_test(NAME target_rtos_${name}_tick_never_calls_the_kernel
            COMMAND python3 ${RTHS_TARGET_SCRIPTS}/rtos_image_facts.py isr-calls ${image} systick_handler)
   set_tests_properties(target_rtos_${name}_no_heap_and_size target_rtos_${name}_tick_never_calls_the_kernel

@@ -2,7 +2,7 @@
 # The image links no heap and no exception machinery: no malloc/free/realloc/calloc (or their
 # newlib _r forms), no operator new/delete, no __cxa_* (exceptions, guards, atexit), no _sbrk,
 # no unwinder personality. Prints flash and RAM use and holds them to budgets:
-#   check_image_symbols.sh IMAGE.elf [FIRMWARE_FLASH_BUDGET [FIRMWARE_RAM_BUDGET]]   (bytes)
+#   check_image_symbols.sh IMAGE.elf [FIRMWARE_FLASH_BUDGET [FIRMWARE_RAM_BUDGET [GROUND_MOTION_BUFFER]]]   (bytes)
 # The budgets are for what a lab's part must hold besides the test's record: flash without the
 # exported ground-motion samples (kGroundAcceleration), RAM without the ground-motion buffer
 # and the stack (the stack has its own budget, check_timer_driven.sh). Defaults 128 KiB and
@@ -12,6 +12,8 @@ set -eu
 image=$1
 flash_budget=${2:-131072}
 ram_budget=${3:-65536}
+# RTHS_MAX_GROUND_MOTION_SAMPLES (65 536) of rths::real: 524 288 bytes in double, 262 144 in float.
+buffer_bytes=${4:-524288}
 symbols=$(arm-none-eabi-nm "$image" | awk '{ print $NF }')
 # The check must see the image's own symbols, or it proves nothing.
 for expected in reset_handler systick_handler main; do
@@ -37,15 +39,15 @@ echo "libm: only $(echo "$symbols" | grep -E '^(__ieee754_)?sqrtf?$' | tr '\n' '
 record_hex=$(arm-none-eabi-nm -S "$image" | awk '$NF == "_ZN4rths6target19kGroundAccelerationE" { print $2 }')
 [ -n "$record_hex" ] || { echo "check_image_symbols: no kGroundAcceleration in $image" >&2; exit 1; }
 record_bytes=$((0x$record_hex))
-arm-none-eabi-size -A "$image" | awk -v record="$record_bytes" -v flash_budget="$flash_budget" -v ram_budget="$ram_budget" '
+arm-none-eabi-size -A "$image" | awk -v record="$record_bytes" -v flash_budget="$flash_budget" -v ram_budget="$ram_budget" -v buffer="$buffer_bytes" '
   $1 == ".isr_vector" || $1 == ".text" || $1 == ".ARM.exidx" || $1 == ".ARM.extab" || $1 == ".init_array" { flash += $2 }
   $1 == ".data" { flash += $2; ram += $2 }
   $1 == ".bss" { ram += $2; bss = $2 }
   $1 == ".stack" { ram += $2; stack = $2 }
   END {
     printf "flash: %d bytes (%.1f KiB of 4096 KiB), of which the exported ground motion %d\n", flash, flash / 1024, record
-    printf "RAM: %d bytes (%.1f KiB of 4096 KiB), of which .bss %d (ground-motion buffer 524288), stack %d\n", ram, ram / 1024, bss, stack
-    firmware_flash = flash - record; firmware_ram = ram - 524288 - stack
+    printf "RAM: %d bytes (%.1f KiB of 4096 KiB), of which .bss %d (ground-motion buffer %d), stack %d\n", ram, ram / 1024, bss, buffer, stack
+    firmware_flash = flash - record; firmware_ram = ram - buffer - stack
     printf "firmware: flash %d of a %d budget, RAM %d of a %d budget\n", firmware_flash, flash_budget, firmware_ram, ram_budget
     if (firmware_flash > flash_budget || firmware_ram > ram_budget) { print "FAIL: over the flash or RAM budget"; exit 1 }
   }'

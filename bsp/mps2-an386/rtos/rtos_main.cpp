@@ -286,6 +286,8 @@ void supervisor_body(void*) {
 extern "C" void systick_handler() {
   const std::uint32_t start = clock.elapsed();
   const std::uint32_t index = counters.tick_started(start, rths::target::kBoardClockHz, rths::kTickRateHz);
+  // The firmware's window starts here: the counters above are the test's instrumentation.
+  const std::uint32_t window_start = clock.elapsed();
   board.watchdog.tick_started(start);
   tick_timer.program_next_period(arguments.extra_periods_programmed_at(index));
   check_pending_set();
@@ -297,7 +299,7 @@ extern "C" void systick_handler() {
   board.sample_sensors();
   telemetry_ring.push(board.last_record());
   const std::uint32_t after_rig = clock.elapsed();
-  counters.add_durations(after_tick - start, after_rig - after_tick);
+  counters.add_durations(after_tick - window_start, after_rig - after_tick);
   if (index == arguments.long_tick) {  // test hook: a tick that outlasts its period
     const std::uint32_t until = std::uint32_t(std::uint64_t(tick_timer.period_counts()) * arguments.long_tick_percent / 100);
     while (clock.elapsed() - start < until) {

@@ -11,6 +11,8 @@
 //   stall=K:S       the timer's event for tick K comes S periods late (the period before it
 //                   is programmed S + 1 periods long; SysTick's 24 bits allow S <= 600)
 //   ticks=N         run only the first N ticks of the exported test (a shorter run)
+//   hold=K          FreeRTOS image: once tick K has run, the transport's far end asks for an
+//                   operator hold (through the supervisor task's operator queue)
 //   stress          FreeRTOS image: the communication task activates coefficient sets over and
 //                   over through its transport, with malformed and oversized frames between
 //                   (bsp/rtos/scripted_xcp_master.hpp); without it, the transport carries
@@ -26,6 +28,7 @@ struct ImageArguments {
   std::uint32_t stall_periods = 0;
   std::uint32_t ticks = kNone;  // kNone: the test's own count
   bool stress = false;
+  std::uint32_t hold_tick = kNone;
 
   // Extra periods to program in the interrupt of tick `index` (which sets the period two ticks
   // ahead: see TickTimer::program_next_period).
@@ -74,6 +77,8 @@ inline bool parse_image_arguments(const char* line, ImageArguments& out, const c
            out.stall_periods <= 600 && out.stalled_tick >= 2;
     } else if (starts_with(p, "ticks=", rest)) {
       ok = number(rest, out.ticks);
+    } else if (starts_with(p, "hold=", rest)) {
+      ok = number(rest, out.hold_tick);
     } else if (starts_with(p, "stress", rest)) {
       ok = out.stress = true;
     }

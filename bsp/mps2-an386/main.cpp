@@ -88,8 +88,10 @@ bool refuse(const char* what, rths::Status status) {
   static char line[160];
   if (!rths::target::command_line(line, sizeof line)) return false;  // none: nothing injected
   const char* problem = nullptr;
-  if (rths::target::parse_image_arguments(line, injection, problem) && !injection.stress) return false;
-  if (injection.stress) problem = "stress (the FreeRTOS images' run mode; this image has no tasks)";
+  const bool parsed = rths::target::parse_image_arguments(line, injection, problem);
+  const bool rtos_only = injection.stress || injection.hold_tick != injection.kNone;
+  if (parsed && !rtos_only) return false;
+  if (parsed) problem = "stress or hold (the FreeRTOS images' arguments; this image has no tasks)";
   rths::target::TextLine out;
   rths::target::print_line(
       out.text("target: unknown or malformed argument '").text(problem).text("' (long-tick=K:P, stall=K:S, ticks=N)").c_str());

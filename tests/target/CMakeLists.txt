@@ -255,6 +255,13 @@ add_test(NAME target_rtos_an500_stress
 set_tests_properties(target_rtos_an500_stress PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image TIMEOUT 180
                      ENVIRONMENT RTHS_QEMU_ICOUNT_SHIFT=${RTHS_RTOS_ICOUNT_SHIFT})
 set(RTHS_RTOS_Q31_IMAGE ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-rtos-q31.elf)
+# An operator command through the tasks: the far end asks for hold once tick 2000 has run; the
+# supervisor task hands it to the tick, which ends the run in hold (not tripped).
+add_test(NAME target_rtos_q31_operator_hold
+         COMMAND sh -c "\"$0\" \"$1\" \"$2\" mps2-an386 hold=2000 ticks=2500 && grep -qx 'target: safety_state=hold' \"$2/target.txt\" && grep -qx 'target: trip_cause=none' \"$2/target.txt\""
+                 ${RTHS_TARGET_SCRIPTS}/run_qemu.sh ${RTHS_RTOS_Q31_IMAGE} ${CMAKE_CURRENT_BINARY_DIR}/rtos-operator-hold)
+set_tests_properties(target_rtos_q31_operator_hold PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image TIMEOUT 120
+                     ENVIRONMENT RTHS_QEMU_ICOUNT_SHIFT=${RTHS_RTOS_ICOUNT_SHIFT})
 foreach(fault IN ITEMS "overrun;tick_overrun;2001;long-tick=2000:120;ticks=2200"
                        "stall;missed_ticks;2500;stall=2500:3;ticks=2700")
   list(POP_FRONT fault name)

@@ -26,8 +26,9 @@ TEST(ImageArguments, NoArgumentsInjectNothing) {
 TEST(ImageArguments, ParsesEachFaultAndProgramsTheStallTwoInterruptsAhead) {
   ImageArguments faults;
   const char* problem = nullptr;
-  ASSERT_TRUE(parse_image_arguments("image.elf long-tick=2000:120  stall=2500:3 ticks=3000 stress", faults, problem));
+  ASSERT_TRUE(parse_image_arguments("image.elf long-tick=2000:120  stall=2500:3 ticks=3000 stress hold=77", faults, problem));
   EXPECT_TRUE(faults.stress);
+  EXPECT_EQ(faults.hold_tick, 77u);
   EXPECT_EQ(faults.long_tick, 2000u);
   EXPECT_EQ(faults.long_tick_percent, 120u);
   EXPECT_EQ(faults.stalled_tick, 2500u);
@@ -41,7 +42,7 @@ TEST(ImageArguments, ParsesEachFaultAndProgramsTheStallTwoInterruptsAhead) {
 
 TEST(ImageArguments, RefusesUnknownAndMalformedWordsNamingThem) {
   const char* bad[] = {"long-tick=5", "long-tick=a:1", "stall=10:601", "stall=1:2", "ticks=", "tick=5",
-                       "ticks=5x", "ticks=99999999999", "stressed"};
+                       "ticks=5x", "ticks=99999999999", "stressed", "hold="};
   for (const char* line : bad) {
     ImageArguments faults;
     const char* problem = nullptr;

@@ -228,22 +228,31 @@ void telemetry_body(void*) {
 
 void communication_body(void*) {
   slave.set_test_running(true);
-  rths::xcp::XcpOnCan<rths::rtos::QueueCanTransport> xcp(slave, transport, rths::xcp::XcpCanIdentifiers{0, 0, false});
+  rths::xcp::XcpOnCan<rths::rtos::QueueCanTransport> xcp(slave, transport, rths::xcp::XcpCanIdentifiers{});
   for (;;) {
     transport.wait_for_command();
     xcp.poll();
   }
 }
 
+// The operator's hold, asked for by the far end once the tick has passed `hold=K`.
+void maybe_ask_for_hold() {
+  static bool asked = false;
+  if (asked || arguments.hold_tick == arguments.kNone || tick.tick() < arguments.hold_tick) return;
+  const rths::SafetyCommand hold = rths::SafetyCommand::hold;
+  asked = xQueueSend(operator_queue, &hold, 0) == pdTRUE;
+}
+
 void peer_body(void*) {
   rths::CanFrame frame;
   for (;;) {
+    maybe_ask_for_hold();
     if (!master.next_frame(frame)) {
       if (master.done()) vTaskSuspend(nullptr);
       continue;
     }
     const std::uint32_t busy_before = master.counters().activations_busy;
-    frame.id = 0;
+    frame.id = rths::xcp::XcpCanIdentifiers{}.command_id;  // the node's default identifiers
     transport.deliver(frame);
     if (!master.expects_response()) continue;
     rths::CanFrame response;

@@ -271,3 +271,14 @@ foreach(fault IN ITEMS "overrun;tick_overrun;2001;long-tick=2000:120;ticks=2200"
   set_tests_properties(target_rtos_q31_watchdog_${name} PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image
                        TIMEOUT 150 ENVIRONMENT RTHS_QEMU_ICOUNT_SHIFT=${RTHS_RTOS_ICOUNT_SHIFT})
 endforeach()
+# The RTOS checks above reject doctored inputs (a torn set, a ring overflow, a lost record,
+# jitter over the bound, an oversized frame not refused, an unexpected response, a task stack
+# over budget, a watchdog overrun, a run without activations checked as stress, another
+# history, a reachable kernel function, a handler that is not the tick's).
+add_test(NAME target_rtos_checks_can_fail
+         COMMAND ${RTHS_TARGET_SCRIPTS}/rtos_checker_self_test.sh ${RTHS_TARGET_SCRIPTS} ${RTHS_TARGET_RUN_DIR}-rtos-q31
+                 ${RTHS_TARGET_RUN_DIR}-q31 ${CMAKE_CURRENT_BINARY_DIR}/rtos-checker-self-test
+                 ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-rtos-q31.map ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-q31.elf
+                 ${RTHS_RTOS_Q31_IMAGE})
+set_tests_properties(target_rtos_checks_can_fail PROPERTIES LABELS target
+                     FIXTURES_REQUIRED "rths_target_run_rtos_q31;rths_target_run_q31")

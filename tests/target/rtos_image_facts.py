@@ -4,10 +4,11 @@
   rtos_image_facts.py kernel-footprint IMAGE.map
       flash and RAM taken by the kernel's own objects (tasks.c, queue.c, list.c, port.c),
       from the linker's map (what --gc-sections kept), as "kernel_flash_bytes=N" lines.
-  rtos_image_facts.py isr-calls IMAGE.elf HANDLER
+  rtos_image_facts.py isr-calls IMAGE.elf HANDLER [MUST_REACH]
       every function the interrupt handler can reach through direct calls and branches (from
-      the disassembly), and whether any of them belongs to the kernel; exit 1 if one does or
-      if a reachable function makes an indirect call (the walk would then be incomplete).
+      the disassembly), and whether any of them belongs to the kernel; exit 1 if one does, if
+      a reachable function makes an indirect call (the walk would then be incomplete), or if
+      no reachable name contains MUST_REACH (default NumericalSubstructure: the tick's work).
 """
 import re
 import subprocess
@@ -54,7 +55,7 @@ def kernel_footprint(map_path):
     print(f"kernel_ram_bytes={ram}")
 
 
-def isr_calls(elf, handler):
+def isr_calls(elf, handler, must_reach="NumericalSubstructure"):
     disassembly = subprocess.run(["arm-none-eabi-objdump", "-d", "--no-show-raw-insn", elf],
                                  check=True, capture_output=True, text=True).stdout
     functions = {}
@@ -89,8 +90,8 @@ def isr_calls(elf, handler):
         print("isr-calls: an indirect call is reachable: the walk is incomplete", file=sys.stderr)
     # The walk must have found the tick's work (the substructure step is out of line), or it
     # proves nothing.
-    if not any("NumericalSubstructure" in n for n in seen):
-        print("isr-calls: the substructure step is not among them: not the tick's handler?", file=sys.stderr)
+    if not any(must_reach in n for n in seen):
+        print(f"isr-calls: no function named like {must_reach} among them: not the handler meant?", file=sys.stderr)
         return 1
     return 1 if kernel or indirect else 0
 
@@ -98,8 +99,8 @@ def isr_calls(elf, handler):
 if __name__ == "__main__":
     if len(sys.argv) == 3 and sys.argv[1] == "kernel-footprint":
         kernel_footprint(sys.argv[2])
-    elif len(sys.argv) == 4 and sys.argv[1] == "isr-calls":
-        sys.exit(isr_calls(sys.argv[2], sys.argv[3]))
+    elif len(sys.argv) in (4, 5) and sys.argv[1] == "isr-calls":
+        sys.exit(isr_calls(*sys.argv[2:]))
     else:
         print(__doc__, file=sys.stderr)
         sys.exit(2)

@@ -32,6 +32,7 @@ rths::target::ImageArguments injection;  // from the semihosting command line; n
 rths::target::TickTimingCounters counters;
 std::uint32_t wakeups = 0;  // WFI wake-ups of the main loop
 std::uint32_t ticks_to_run = 0;
+std::uint32_t tick_rate_hz = 0;  // the exported rig configuration's
 volatile bool run_finished = false;
 std::uint32_t fpgaio_centiseconds = 0;
 // A loop of a known instruction count timed on the 25 MHz clock: checks, in every run, that
@@ -48,9 +49,9 @@ void copy_configuration(T& destination, const unsigned char (&bytes)[sizeof(T)])
 
 void print_summary() {
   using namespace rths::target;
-  print_run_summary(board.summary, rths::kTickRateHz);
+  print_run_summary(board.summary, tick_rate_hz);
   // The target's own lines, "target: name=value", for tests/target/.
-  print_tick_timing(counters, rths::kTickRateHz);
+  print_tick_timing(counters, tick_rate_hz);
   print_counter("wfi_wakeups", wakeups);
   print_counter("fpgaio_centiseconds", fpgaio_centiseconds);
   print_counter("calibration_instructions", 2 * kCalibrationIterations);
@@ -102,7 +103,7 @@ bool refuse(const char* what, rths::Status status) {
 
 extern "C" void systick_handler() {
   const std::uint32_t start = clock.elapsed();
-  const std::uint32_t index = counters.tick_started(start, rths::target::kBoardClockHz, rths::kTickRateHz);
+  const std::uint32_t index = counters.tick_started(start, rths::target::kBoardClockHz, tick_rate_hz);
   // The firmware's window starts here: the counters above are the test's instrumentation.
   const std::uint32_t window_start = clock.elapsed();
   board.watchdog.tick_started(start);
@@ -147,6 +148,7 @@ int main() {
   if (refuse("configuration", tick.configure(rig_configuration, structure, coefficients))) return 1;
   if (refuse("ground motion", tick.ground_motion().load(kGroundAcceleration, kGroundAccelerationSamples))) return 1;
   ticks_to_run = injection.ticks < kTestTicks ? injection.ticks : kTestTicks;
+  tick_rate_hz = rig_configuration.tick_rate_hz;
   if (ticks_to_run == 0) {
     print_summary();
     return 0;
@@ -165,8 +167,8 @@ int main() {
     calibration_counts = clock.elapsed() - before;
   }
   const std::uint32_t centiseconds_at_start = register_at(kFpgaioCentiseconds);
-  board.watchdog.configure(kBoardClockHz, rths::kTickRateHz);
-  tick_timer.start(rths::kTickRateHz);
+  board.watchdog.configure(kBoardClockHz, tick_rate_hz);
+  tick_timer.start(tick_rate_hz);
   // Sleep until the run is over. Interrupts are masked around the check so that the last
   // tick cannot slip in between the test and the WFI (which would then sleep forever); WFI
   // still wakes on the pending interrupt, which is taken when they are unmasked again.

@@ -17,8 +17,8 @@ struct TickTimingCounters {
   std::uint32_t isr_entries = 0;
   std::uint32_t first_stamp = 0;
   std::uint32_t last_stamp = 0;
-  // Start of tick k against the ideal grid k * clock / rate counts (from tick 0), in 1/rate
-  // count (1/1024 count at 1024 Hz).
+  // Start of tick k against the ideal grid k * clock / rate counts (from tick 0), in 1/1024
+  // count.
   std::int64_t earliest_start = 0;
   std::int64_t latest_start = 0;
   std::uint64_t start_error_magnitude_sum = 0;  // for the mean |error|, same unit
@@ -50,7 +50,10 @@ struct TickTimingCounters {
     if (latency > latency_max) latency_max = latency;
     latency_sum += latency;
     last_stamp = start;
-    const std::int64_t error = std::int64_t(start - first_stamp) * tick_rate_hz - std::int64_t(index) * clock_hz;
+    // In 1/rate of a count, then 1/1024 of a count (exact at 1024 Hz; the bound, one count, is
+    // the same at every rate).
+    const std::int64_t error =
+        (std::int64_t(start - first_stamp) * tick_rate_hz - std::int64_t(index) * clock_hz) * 1024 / std::int64_t(tick_rate_hz);
     if (error < earliest_start) earliest_start = error;
     if (error > latest_start) latest_start = error;
     start_error_magnitude_sum += std::uint64_t(error < 0 ? -error : error);

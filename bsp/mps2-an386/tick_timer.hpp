@@ -3,9 +3,10 @@
 
 #include "bsp/mps2-an386/fractional_period.hpp"
 #include "bsp/mps2-an386/mps2_registers.hpp"
+#include "firmware/tick/rig_configuration.hpp"
 // The tick's interrupt: SysTick on the 25 MHz core clock, one interrupt per tick, with the
-// period alternating between 24414 and 24415 counts so that the average rate is exactly
-// the tick rate (see fractional_period.hpp). SysTick takes a new reload value at its next wrap,
+// period alternating between two whole counts (24414 and 24415 at 1024 Hz) so that the average
+// rate is exactly the rig's tick rate (see fractional_period.hpp). SysTick takes a new reload value at its next wrap,
 // so each interrupt programs the period after the one that has just begun.
 //
 // QEMU work-around (7.2, `-icount shift=0,sleep=off`, the deterministic mode the tests use):
@@ -20,8 +21,8 @@ namespace rths::target {
 
 class TickTimer {
  public:
-  // tick_rate_hz: the rig's tick rate (a parameter, not a constant of the board). With
-  // `companion` false the CMSDK timer 0 is left alone (the FreeRTOS image runs the kernel's
+  // tick_rate_hz: the exported rig configuration's tick rate (checked by ControlTick::configure).
+  // With `companion` false the CMSDK timer 0 is left alone (the FreeRTOS image runs the kernel's
   // tick on it, and its core never sleeps in WFI, so the QEMU work-around is not needed).
   void start(std::uint32_t tick_rate_hz, bool companion = true) {
     periods_ = FractionalPeriod(kBoardClockHz, tick_rate_hz);
@@ -62,7 +63,7 @@ class TickTimer {
 
   static constexpr std::uintptr_t kInterruptControlState = 0xE000ED04;  // ICSR
   static constexpr std::uint32_t kPendSysTickClear = 1u << 25;
-  FractionalPeriod periods_{kBoardClockHz, 1};
+  FractionalPeriod periods_{kBoardClockHz, kMinTickRateHz};
   bool companion_ = true;
 };
 

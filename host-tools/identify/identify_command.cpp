@@ -1,12 +1,16 @@
 #include "host-tools/identify/identify_command.hpp"
 
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+
+#include "host-tools/command_line/usage_error.hpp"
 
 namespace rths::host {
 namespace {
@@ -75,48 +79,129 @@ CommandLog read_command_log(const std::string& path, const std::string& command_
   return log;
 }
 
-int identify_command(const std::vector<std::string>& arguments) {
-  const char* usage =
-      "usage: rths identify LOG.csv [--poles N] [--zeros M] [--band LOW HIGH] [--rate HZ] [--command COL] "
-      "[--displacement COL] [--out FIT.json]\n";
-  std::string path, out, command_column = "command", displacement_column = "displacement";
-  FitOptions options;
-  double rate = 1024;
-  try {
-    for (std::size_t i = 0; i < arguments.size(); ++i) {
-      const std::string& a = arguments[i];
-      const auto next = [&]() -> const std::string& {
-        if (i + 1 >= arguments.size()) throw std::invalid_argument(a + " needs a value");
-        return arguments[++i];
-      };
-      if (a == "--poles") options.poles = std::stoi(next());
-      else if (a == "--zeros") options.zeros = std::stoi(next());
-      else if (a == "--band") { options.band_low_hz = std::stod(next()); options.band_high_hz = std::stod(next()); }
-      else if (a == "--rate") rate = std::stod(next());
-      else if (a == "--command") command_column = next();
-      else if (a == "--displacement") displacement_column = next();
-      else if (a == "--out") out = next();
-      else if (path.empty() && a.rfind("--", 0) != 0) path = a;
-      else throw std::invalid_argument("unknown argument '" + a + "'");
-    }
-  } catch (const std::exception& e) {
-    std::cerr << "rths identify: " << e.what() << "\n" << usage;
-    return 2;
-  }
-  if (path.empty()) {
-    std::cerr << usage;
-    return 2;
-  }
-  const CommandLog log = read_command_log(path, command_column, displacement_column, rate);
-  const FitResult fit = fit_transfer_function(log.command, log.displacement, log.sample_rate_hz, options);
-  std::printf("identified from %s (%zu samples at %.4g Hz, band %.3g-%.3g Hz): %d poles, %d zeros\n", path.c_str(),
-              log.command.size(), log.sample_rate_hz, options.band_low_hz, options.band_high_hz, options.poles, options.zeros);
+namespace {
+
+void print_fit(const FitResult& fit) {
   std::printf("numerator:  ");
   for (double c : fit.numerator) std::printf(" %.6g", c);
   std::printf("\ndenominator:");
   for (double c : fit.denominator) std::printf(" %.6g", c);
   std::printf("\nDC gain %.4f, relative fit error %.3e over the band, %d iterations\n",
               fit.numerator.back() / fit.denominator.back(), fit.relative_error, fit.iterations);
+  std::printf("fit error per band:");
+  for (const BandError& b : fit.band_errors) std::printf("  %.3g-%.3g Hz %.2e", b.low_hz, b.high_hz, b.relative_error);
+  std::printf("\npoles:");
+  for (const auto& p : fit.poles) {
+    if (p.imag() < 0) continue;
+    const double w = std::abs(p);
+    if (p.imag() == 0) std::printf("  real %.4g (%.3f Hz)%s", p.real(), w / (2 * M_PI), p.real() < 0 ? "" : " UNSTABLE");
+    else std::printf("  %.3f Hz damping %.4f%s", w / (2 * M_PI), -p.real() / w, p.real() < 0 ? "" : " UNSTABLE");
+  }
+  std::printf("\n");
+}
+
+struct IdentifyArguments {
+  std::string path, out, command_column = "command", displacement_column = "displacement";
+  FitOptions options;
+  std::vector<double> band;
+  std::vector<int> orders;
+  double rate = 1024;
+  bool poles_given = false;
+};
+
+int identify(IdentifyArguments arguments);
+
+}  // namespace
+
+SubcommandAction add_identify_subcommand(CLI::App& rths) {
+  auto arguments = std::make_shared<IdentifyArguments>();
+  arguments->options.frequencies = 600;
+  CLI::App* identify_app = rths.add_subcommand("identify", "fit a transfer function to a command/displacement log (CSV)");
+  identify_app->add_option("LOG.csv", arguments->path, "the log: a header row naming the columns, then one row per tick")->required();
+  identify_app->add_option("--poles", arguments->options.poles, "poles of the fitted G(s); without it the order is chosen (--orders)")
+      ->check(CLI::Range(1, 20));
+  identify_app->add_option("--orders", arguments->orders, "pole counts to choose from by validation error: MIN MAX")
+      ->expected(2)
+      ->default_str("2 8");
+  identify_app->add_option("--zeros", arguments->options.zeros, "zeros of the fitted G(s)")->check(CLI::NonNegativeNumber);
+  identify_app->add_option("--frequencies", arguments->options.frequencies, "points of the fit's frequency grid")
+      ->check(CLI::Range(8, 100000));
+  identify_app->add_option("--band", arguments->band, "the fitted band, LOW HIGH in Hz")
+      ->expected(2)
+      ->default_str("where the command has energy");
+  identify_app->add_option("--rate", arguments->rate, "sample rate (Hz) when the log has no time column")
+      ->check(CLI::PositiveNumber);
+  identify_app->add_option("--command", arguments->command_column, "the column the DAC sent");
+  identify_app->add_option("--displacement", arguments->displacement_column,
+                           "the column the LVDT read (\"measured_displacement\" is taken too)");
+  identify_app->add_option("--out", arguments->out, "write the fit as JSON (the plant format of design files)")->default_str("none");
+  return [arguments, identify_app] {
+    arguments->poles_given = identify_app->count("--poles") > 0;
+    return identify(*arguments);
+  };
+}
+
+int identify_command(const std::vector<std::string>& arguments) { return run_single_subcommand(add_identify_subcommand, arguments); }
+
+namespace {
+
+int identify(IdentifyArguments arguments) {
+  const bool band_given = arguments.band.size() == 2;
+  if (band_given) {
+    if (!(arguments.band[0] > 0 && arguments.band[1] > arguments.band[0]))
+      throw UsageError("--band: LOW must be positive and below HIGH, found " + CLI::detail::to_string(arguments.band[0]) + " " +
+                       CLI::detail::to_string(arguments.band[1]));
+    arguments.options.band_low_hz = arguments.band[0];
+    arguments.options.band_high_hz = arguments.band[1];
+  }
+  int min_poles = 2, max_poles = 8;
+  if (arguments.orders.size() == 2) {
+    min_poles = arguments.orders[0];
+    max_poles = arguments.orders[1];
+    if (!(min_poles >= 1 && max_poles >= min_poles && max_poles <= 20))
+      throw UsageError("--orders: MIN MAX with 1 <= MIN <= MAX <= 20, found " + std::to_string(min_poles) + " " +
+                       std::to_string(max_poles));
+  }
+  const bool poles_given = arguments.poles_given;
+  if (poles_given && arguments.options.zeros > arguments.options.poles)
+    throw UsageError("--zeros: at most as many as --poles (" + std::to_string(arguments.options.poles) + "), found " +
+                     std::to_string(arguments.options.zeros));
+  const std::string& path = arguments.path;
+  const std::string& out = arguments.out;
+  const std::string& command_column = arguments.command_column;
+  const std::string& displacement_column = arguments.displacement_column;
+  const double rate = arguments.rate;
+  FitOptions& options = arguments.options;
+  const CommandLog log = read_command_log(path, command_column, displacement_column, rate);
+  if (!band_given) {
+    band_with_energy(log.command, log.sample_rate_hz, options.band_low_hz, options.band_high_hz);
+    std::printf("band from the log: %.3g-%.3g Hz (the command's spectrum within 30 dB of its peak)\n", options.band_low_hz,
+                options.band_high_hz);
+  }
+  FitResult fit;
+  if (poles_given) {
+    fit = fit_transfer_function(log.command, log.displacement, log.sample_rate_hz, options);
+  } else {
+    const OrderSelection selection =
+        select_model_order(log.command, log.displacement, log.sample_rate_hz, options, min_poles, max_poles);
+    std::printf("model order by validation error (fit on every other frequency, judged on the rest; the smallest stable "
+                "order within 5 %% of the best):\n");
+    for (std::size_t i = 0; i < selection.candidates.size(); ++i)
+      std::printf("  %d poles: validation error %.3e%s%s\n", selection.candidate_poles[i], selection.candidates[i].validation_error,
+                  selection.candidates[i].stable ? "" : " (UNSTABLE fit, excluded)",
+                  selection.candidate_poles[i] == selection.chosen_poles ? "  <- chosen" : "");
+    fit = selection.chosen;
+    options.poles = selection.chosen_poles;
+  }
+  std::printf("identified from %s (%zu samples at %.4g Hz, band %.3g-%.3g Hz): %d poles, %d zeros\n", path.c_str(),
+              log.command.size(), log.sample_rate_hz, options.band_low_hz, options.band_high_hz, options.poles, options.zeros);
+  print_fit(fit);
+  if (!fit.stable) {
+    std::fprintf(stderr, "rths identify: %s: refused: the %d-pole fit is UNSTABLE (a pole on or right of the imaginary axis); "
+                         "nothing written. Try another order (--orders MIN MAX picks one by validation error) or band.\n",
+                 path.c_str(), options.poles);
+    return 3;
+  }
   if (!out.empty()) {
     std::ofstream stream(out);
     if (!stream) throw std::runtime_error(out + ": cannot write");
@@ -124,5 +209,7 @@ int identify_command(const std::vector<std::string>& arguments) {
   }
   return 0;
 }
+
+}  // namespace
 
 }  // namespace rths::host

@@ -38,32 +38,40 @@ EmulationInputs emulation_inputs(const TestSetup& setup) {
   inputs.coefficients = setup.coefficients;
   inputs.controller_arithmetic = setup.controller_arithmetic;
   inputs.ground_acceleration = setup.ground_acceleration.data();
-  inputs.ground_samples = static_cast<std::uint32_t>(setup.ground_acceleration.size());
+  inputs.ground_samples = ground_samples_used(setup);
   inputs.ticks = setup.ticks;
   inputs.keep_history = false;
   return inputs;
 }
 
-TestOutcome run_test(const TestSetup& setup, const TestRunOptions& options) {
-  TestOutcome outcome;
-  const double period = 1.0 / kTickRateHz;
-  outcome.reference = reference_displacement(setup.partition, setup.ground_acceleration, period, setup.ticks);
+SteppableTestRun::SteppableTestRun(const TestSetup& setup, const TestRunOptions& options)
+    : setup_(setup), options_(options), inputs_(emulation_inputs(setup)) {
+  const double period = 1.0 / double(setup.rate_hz());
+  reference_ = reference_displacement(setup.partition, setup.ground_acceleration, period, setup.ticks);
   double reference_peak = 0;
-  for (double value : outcome.reference) reference_peak = std::max(reference_peak, std::fabs(value));
+  for (double value : reference_) reference_peak = std::max(reference_peak, std::fabs(value));
 
-  EmulationInputs inputs = emulation_inputs(setup);
-  inputs.keep_history = true;
-  inputs.abort_displacement = options.abort_ratio > 0 ? options.abort_ratio * reference_peak : 0.0;
-  inputs.stop_ticks_after_trip = 2 * kTickRateHz;  // keep 2 s after a trip: the hold is visible
-  inputs.pacer = options.pacer;
-  const bool progress = options.show_progress && isatty(STDERR_FILENO);
-  if (progress) inputs.progress = print_progress;
-  outcome.emulation = run_lockstep_emulation(inputs);
-  if (progress) std::fprintf(stderr, "\r%*s\r", 50, "");
-  if (outcome.emulation.status != Status::ok)
-    throw std::runtime_error(setup.file + ": the firmware refused the configuration: " +
-                             describe(outcome.emulation.status));
+  inputs_.keep_history = true;
+  inputs_.abort_displacement = options.abort_ratio > 0 ? options.abort_ratio * reference_peak : 0.0;
+  inputs_.stop_ticks_after_trip = 2 * setup.rate_hz();  // keep 2 s after a trip: the hold is visible
+  inputs_.pacer = options.pacer;
+  progress_ = options.show_progress && isatty(STDERR_FILENO);
+  if (progress_) inputs_.progress = print_progress;
+  const Status status = emulation_.configure(inputs_);
+  if (status != Status::ok)
+    throw std::runtime_error(setup.file + ": the firmware refused the configuration: " + describe(status));
+}
 
+SteppableTestRun::~SteppableTestRun() = default;
+
+std::uint32_t SteppableTestRun::step(std::uint32_t ticks) { return emulation_.run(ticks); }
+
+TestOutcome SteppableTestRun::finish() {
+  if (progress_) std::fprintf(stderr, "\r%*s\r", 50, "");
+  const double period = 1.0 / double(setup_.rate_hz());
+  TestOutcome outcome;
+  outcome.emulation = emulation_.take_result();
+  outcome.reference = std::move(reference_);
   const std::vector<TickRecord>& history = outcome.emulation.history;
   const std::size_t count = history.size();
   outcome.rths.assign(count, 0.0);
@@ -78,10 +86,30 @@ TestOutcome run_test(const TestSetup& setup, const TestRunOptions& options) {
   outcome.reference.resize(count);
   outcome.metrics = compute_rths_metrics(outcome.rths, outcome.reference, outcome.desired, outcome.measured, period);
   const bool tripped = outcome.emulation.summary.final_safety_state != SafetyState::running;
-  outcome.verdict = judge_stability(outcome.rths, outcome.reference, setup.ground_acceleration.size(), period, tripped,
+  outcome.verdict = judge_stability(outcome.rths, outcome.reference, setup_.ground_acceleration.size(), period, tripped,
                                     outcome.emulation.aborted);
-  if (!options.keep_history) outcome.emulation.history.clear();
+  if (!options_.keep_history) outcome.emulation.history.clear();
+  const SensorModel& sensors = setup_.rig.emulated.sensors;
+  if (options_.noise_free_companion && (sensors.displacement_noise_rms > 0 || sensors.force_noise_rms > 0)) {
+    TestSetup quiet = setup_;
+    quiet.rig.emulated.sensors.displacement_noise_rms = 0;
+    quiet.rig.emulated.sensors.force_noise_rms = 0;
+    TestRunOptions quiet_options = options_;
+    quiet_options.noise_free_companion = false;
+    quiet_options.keep_history = false;
+    quiet_options.show_progress = false;
+    const TestOutcome companion = run_test(quiet, quiet_options);
+    outcome.has_noise_free = true;
+    outcome.noise_free_metrics = companion.metrics;
+    outcome.noise_free_stable = companion.verdict.stable;
+  }
   return outcome;
+}
+
+TestOutcome run_test(const TestSetup& setup, const TestRunOptions& options) {
+  SteppableTestRun run(setup, options);
+  run.step(setup.ticks);
+  return run.finish();
 }
 
 std::vector<std::string> write_test_outputs(const TestSetup& setup, const TestOutcome& outcome,
@@ -98,7 +126,7 @@ std::vector<std::string> write_test_outputs(const TestSetup& setup, const TestOu
     for (std::size_t k = 0; k < history.size(); ++k) {
       const TickRecord& r = history[k];
       std::snprintf(line, sizeof line, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d,%.9g,%.9g,%.9g\n",
-                    k / double(kTickRateHz), double(r.ground_acceleration), outcome.reference[k], outcome.rths[k],
+                    k / double(setup.rate_hz()), double(r.ground_acceleration), outcome.reference[k], outcome.rths[k],
                     outcome.desired[k], double(r.measured_displacement), double(r.filtered_displacement),
                     double(r.measured_force), double(r.command), static_cast<int>(r.dac_counts),
                     static_cast<int>(r.safety_state), outcome.emulation.true_displacement[k],
@@ -131,10 +159,27 @@ std::vector<std::string> write_test_outputs(const TestSetup& setup, const TestOu
       {"peak_tracking_error", m.peak_tracking_error},
       {"normalised_rms_tracking_error", m.normalised_rms_tracking_error},
       {"delay_s", m.delay_s},
+      {"rms_rths_error_over_reference_std", m.rms_rths_error_over_reference_std},
+      {"rms_tracking_error_over_desired_std", m.rms_tracking_error_over_desired_std},
+      {"normalised_peak_tracking_error", m.normalised_peak_tracking_error},
+      {"cross_spectrum_delay_s", m.cross_spectrum_delay_s},
+      {"cross_spectrum_band_hz", {m.cross_spectrum_band_low_hz, m.cross_spectrum_band_high_hz}},
       {"peak_measured_force", s.peak_measured_force},
       {"peak_command", s.peak_command},
       {"history_checksum", checksum_text(s.checksum)},
   };
+  if (outcome.has_noise_free) {
+    const RthsMetrics& q = outcome.noise_free_metrics;
+    summary["noise_free"] = {{"stable", outcome.noise_free_stable},
+                             {"normalised_rms_rths_error", q.normalised_rms_rths_error},
+                             {"normalised_peak_rths_error", q.normalised_peak_rths_error},
+                             {"rms_rths_error_over_reference_std", q.rms_rths_error_over_reference_std},
+                             {"rms_tracking_error", q.rms_tracking_error},
+                             {"rms_tracking_error_over_desired_std", q.rms_tracking_error_over_desired_std},
+                             {"peak_tracking_error", q.peak_tracking_error},
+                             {"delay_s", q.delay_s},
+                             {"cross_spectrum_delay_s", q.cross_spectrum_delay_s}};
+  }
   std::ofstream(directory + "/summary.json") << summary.dump(2) << "\n";
 
   std::vector<std::string> written;
@@ -180,6 +225,8 @@ std::string summary_text(const TestSetup& setup, const TestOutcome& outcome) {
       "RMS tracking error: %.4g (normalised %.4g)\n"
       "peak tracking error: %.4g\n"
       "delay (cross-correlation): %.3f ms\n"
+      "RMS errors over the signal's std: RTHS %.4g, tracking %.4g; peak tracking error / desired peak %.4g\n"
+      "delay (in-band cross-spectrum phase, %.3g-%.3g Hz): %.3f ms\n"
       "peak measured force: %.4g\n"
       "peak command: %.6g\n"
       "safety: %s\n"
@@ -188,13 +235,25 @@ std::string summary_text(const TestSetup& setup, const TestOutcome& outcome) {
       setup.partition.numerical_damping, setup.partition.numerical_stiffness, setup.partition.physical_mass,
       setup.partition.physical_damping, setup.partition.physical_stiffness, setup.controller_description.c_str(),
       setup.ground_motion_file.c_str(), setup.ground_motion_scale, outcome.emulation.ticks_run, setup.ticks,
-      outcome.emulation.ticks_run / double(kTickRateHz), kTickRateHz, outcome.verdict.stable ? "stable" : "UNSTABLE",
+      outcome.emulation.ticks_run / double(setup.rate_hz()), setup.rate_hz(), outcome.verdict.stable ? "stable" : "UNSTABLE",
       outcome.verdict.stable ? "" : ": ", outcome.verdict.reason.c_str(), m.reference_peak, m.rths_peak,
       m.normalised_rms_rths_error, m.normalised_peak_rths_error, m.rms_tracking_error, m.normalised_rms_tracking_error,
-      m.peak_tracking_error, 1e3 * m.delay_s, s.peak_measured_force, s.peak_command,
+      m.peak_tracking_error, 1e3 * m.delay_s, m.rms_rths_error_over_reference_std, m.rms_tracking_error_over_desired_std,
+      m.normalised_peak_tracking_error, m.cross_spectrum_band_low_hz, m.cross_spectrum_band_high_hz, 1e3 * m.cross_spectrum_delay_s,
+      s.peak_measured_force, s.peak_command,
       s.final_safety_state == SafetyState::running ? "running" : "tripped",
       static_cast<unsigned long long>(s.checksum));
-  return text;
+  std::string result = text;
+  if (outcome.has_noise_free) {
+    const RthsMetrics& q = outcome.noise_free_metrics;
+    std::snprintf(text, sizeof text,
+                  "without sensor noise (same test, noise off): %s; normalised RMS RTHS error %.4g (noisy %.4g), "
+                  "RMS tracking error %.4g (noisy %.4g), delay %.3f ms (noisy %.3f)\n",
+                  outcome.noise_free_stable ? "stable" : "UNSTABLE", q.normalised_rms_rths_error, m.normalised_rms_rths_error,
+                  q.rms_tracking_error, m.rms_tracking_error, 1e3 * q.cross_spectrum_delay_s, 1e3 * m.cross_spectrum_delay_s);
+    result += text;
+  }
+  return result;
 }
 
 }  // namespace rths::host

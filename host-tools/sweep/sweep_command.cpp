@@ -1,11 +1,14 @@
 #include "host-tools/sweep/sweep_command.hpp"
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <thread>
 
@@ -13,6 +16,7 @@
 #include "host-tools/report/gnuplot_plot.hpp"
 #include "host-tools/run/reference_solution.hpp"
 #include "host-tools/run/rths_test_run.hpp"
+#include "host-tools/sweep/monte_carlo.hpp"
 #include "host-tools/sweep/sweep_file.hpp"
 
 namespace rths::host {
@@ -30,7 +34,7 @@ struct CaseResult {
 void apply_intensity(const SweepPlan& plan, TestSetup& setup) {
   if (plan.reference_peak_force <= 0) return;
   const std::vector<double> reference =
-      reference_displacement(setup.partition, setup.ground_acceleration, 1.0 / kTickRateHz, setup.ticks);
+      reference_displacement(setup.partition, setup.ground_acceleration, 1.0 / double(setup.rate_hz()), setup.ticks);
   double peak = 0;
   for (double value : reference) peak = std::max(peak, std::fabs(value));
   const double peak_force = peak * setup.partition.physical_stiffness;
@@ -58,29 +62,90 @@ double metric_of(const CaseResult& result, const std::string& metric) {
   return NAN;
 }
 
+// A Monte Carlo sweep: every draw's test is parsed (and so checked) before any runs, then parsed
+// again and run on the worker threads, keeping only its metrics: N copies of the ground motion
+// and the reference would cost N times their memory.
+int run_monte_carlo(const SweepPlan& plan, const std::string& out_directory, bool plots) {
+  const std::size_t count = plan.axes[0].values.size();
+  std::vector<MonteCarloDraw> draws(count);
+  std::vector<std::string> errors(count);
+  const unsigned threads = std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
+  const auto parallel = [&](const std::function<void(std::size_t)>& job) {
+    std::atomic<std::size_t> next{0};
+    std::vector<std::thread> pool;
+    for (unsigned t = 0; t < threads; ++t)
+      pool.emplace_back([&] {
+        for (std::size_t i = next++; i < count; i = next++) job(i);
+      });
+    for (std::thread& thread : pool) thread.join();
+  };
+  const auto setup_of = [&](std::size_t i) {
+    TestSetup setup = parse_test(sweep_case(plan, {i}), plan.base_test_file);
+    apply_intensity(plan, setup);
+    return setup;
+  };
+  parallel([&](std::size_t i) {
+    try {
+      setup_of(i);
+    } catch (const std::exception& error) {
+      errors[i] = error.what();
+    }
+  });
+  for (std::size_t i = 0; i < count; ++i)
+    if (!errors[i].empty()) throw std::runtime_error(plan.file + " (draw " + std::to_string(i + 1) + "): " + errors[i]);
+  parallel([&](std::size_t i) {
+    try {
+      TestRunOptions options;
+      options.keep_history = false;
+      const TestOutcome outcome = run_test(setup_of(i), options);
+      draws[i] = {outcome.verdict.stable, outcome.verdict.reason, outcome.metrics};
+    } catch (const std::exception& error) {
+      errors[i] = error.what();
+    }
+  });
+  for (std::size_t i = 0; i < count; ++i)
+    if (!errors[i].empty()) throw std::runtime_error(plan.file + " (draw " + std::to_string(i + 1) + "): " + errors[i]);
+  std::cout << write_monte_carlo_outputs(plan, draws, out_directory, plots);
+  std::cout << "report: " << out_directory << "/report.md\ndraws: " << out_directory << "/draws.csv\n";
+  return 0;
+}
+
 }  // namespace
 
-int sweep_command(const std::vector<std::string>& arguments) {
+namespace {
+
+struct SweepArguments {
   std::string sweep_file, out_directory;
   bool plots = true;
-  for (std::size_t i = 0; i < arguments.size(); ++i) {
-    if (arguments[i] == "--out" && i + 1 < arguments.size()) {
-      out_directory = arguments[++i];
-    } else if (arguments[i] == "--no-plots") {
-      plots = false;
-    } else if (sweep_file.empty() && !arguments[i].empty() && arguments[i][0] != '-') {
-      sweep_file = arguments[i];
-    } else {
-      std::cerr << "usage: rths sweep SWEEP.json [--out DIR] [--no-plots]\n";
-      return 2;
-    }
-  }
-  if (sweep_file.empty()) {
-    std::cerr << "usage: rths sweep SWEEP.json [--out DIR] [--no-plots]\n";
-    return 2;
-  }
+};
+
+int sweep(const SweepArguments& arguments);
+
+}  // namespace
+
+SubcommandAction add_sweep_subcommand(CLI::App& rths) {
+  auto arguments = std::make_shared<SweepArguments>();
+  CLI::App* sweep_app = rths.add_subcommand("sweep", "a matrix of RTHS tests in host emulation with a Markdown report (examples/sweeps/)");
+  sweep_app->add_option("SWEEP.json", arguments->sweep_file, "the sweep file")->required();
+  sweep_app->add_option("--out", arguments->out_directory, "where the results, plots and report go")->default_str("out/<SWEEP's stem>");
+  sweep_app->add_flag("--no-plots", "no PNG plots");
+  return [arguments, sweep_app] {
+    arguments->plots = sweep_app->count("--no-plots") == 0;
+    return sweep(*arguments);
+  };
+}
+
+int sweep_command(const std::vector<std::string>& arguments) { return run_single_subcommand(add_sweep_subcommand, arguments); }
+
+namespace {
+
+int sweep(const SweepArguments& arguments) {
+  const std::string& sweep_file = arguments.sweep_file;
+  std::string out_directory = arguments.out_directory;
+  const bool plots = arguments.plots;
   if (out_directory.empty()) out_directory = "out/" + std::filesystem::path(sweep_file).stem().string();
   const SweepPlan plan = read_sweep_file(sweep_file);
+  if (plan.monte_carlo) return run_monte_carlo(plan, out_directory, plots);
 
   // Build and check every case before running any: a bad value in case 57 must not cost the
   // first 56 runs.
@@ -220,4 +285,5 @@ int sweep_command(const std::vector<std::string>& arguments) {
   return 0;
 }
 
+}  // namespace
 }  // namespace rths::host

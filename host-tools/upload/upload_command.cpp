@@ -1,10 +1,13 @@
 #include "host-tools/upload/upload_command.hpp"
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cstddef>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <stdexcept>
 
 #include "firmware/core/crc32.hpp"
@@ -38,49 +41,99 @@ CoefficientImage read_image_bytes(const std::string& path) {
   return image;
 }
 
+// The checksum step. CRC-32 over a sealed image's data, its own CRC field and the zero tail is
+// one constant for every sealed image (the CRC residue), so a whole-page checksum cannot tell
+// the image sent from another valid one. Instead: XCP_CRC_32 over the bytes the image's CRC
+// covers must equal the same CRC computed here over the bytes sent (for a sealed image: its CRC
+// field, which identifies the set), and XCP_CRC_32 over the last 8 bytes (CRC field and tail)
+// must equal theirs. An image sent unsealed on purpose (--no-local-check) passes when the staged
+// page holds exactly its bytes, so that the node's own refusal can be seen.
+constexpr std::uint32_t kCoveredBytes = offsetof(CoefficientImage, crc32);
+
+struct StagedCheck {
+  std::uint32_t covered_crc = 0;  // node's XCP_CRC_32 over the covered bytes
+  std::uint32_t tail_crc = 0;     // node's XCP_CRC_32 over the CRC field and the tail
+
+  static const std::uint8_t* bytes(const CoefficientImage& image) { return reinterpret_cast<const std::uint8_t*>(&image); }
+  static std::uint32_t covered(const CoefficientImage& image) { return crc32(bytes(image), kCoveredBytes); }
+  static std::uint32_t tail(const CoefficientImage& image) {
+    return crc32(bytes(image) + kCoveredBytes, sizeof(image) - kCoveredBytes);
+  }
+  bool matches(const CoefficientImage& image) const { return covered_crc == covered(image) && tail_crc == tail(image); }
+  std::string describe(const CoefficientImage& image) const {
+    return "XCP_CRC_32 of bytes 0.." + std::to_string(kCoveredBytes - 1) + " is " + hex32(covered_crc) + ", the image's " +
+           hex32(covered(image)) + (tail_crc == tail(image) ? "" : "; CRC field or tail differ");
+  }
+};
+
+StagedCheck check_staged_page(XcpMaster& master, const CoefficientImage& image) {
+  StagedCheck check;
+  check.covered_crc = master.build_checksum_crc32(kCalibrationSegmentAddress, kCoveredBytes);
+  check.tail_crc = master.build_checksum_crc32(kCalibrationSegmentAddress + kCoveredBytes, sizeof(image) - kCoveredBytes);
+  return check;
+}
+
 int exit_code_for(const XcpFailure& failure) {
   return failure.kind == XcpFailure::Kind::refused ? kExitRefused : kExitNoResponse;
 }
 
-void usage_upload() {
-  std::cerr << "usage: rths upload --iface IFACE [options] IMAGE\n"
-            << kCanOptionsUsage
-            << "  --no-local-check      send the image without validating it here (the node still checks)\n"
-               "  --quiet               no progress lines\n";
-}
-
-}  // namespace
-
-int upload_command(const std::vector<std::string>& arguments) {
-  std::vector<std::string> flags, values;
-  CanOptions options;
-  try {
-    options = parse_can_options(arguments, {"--no-local-check", "--quiet"}, {}, flags, values);
-    if (options.positional.size() != 1) throw std::invalid_argument("expected one IMAGE file");
-  } catch (const std::invalid_argument& error) {
-    std::cerr << "rths upload: " << error.what() << "\n";
-    usage_upload();
-    return 2;
-  }
-  const bool local_check = std::find(flags.begin(), flags.end(), "--no-local-check") == flags.end();
-  const bool quiet = std::find(flags.begin(), flags.end(), "--quiet") != flags.end();
-  const std::string& path = options.positional[0];
-  const CoefficientImage image = local_check ? read_coefficient_image(path) : read_image_bytes(path);
-  auto port = open_socketcan_port(options.interface, options.identifiers.response_id, options.identifiers.extended);
+XcpMasterOptions master_options_for(const CanOptions& options) {
   XcpMasterOptions master_options;
   master_options.identifiers = options.identifiers;
   master_options.timeout_ms = options.timeout_ms;
   master_options.retries = options.retries;
   master_options.total_timeout_s = options.total_timeout_s;
-  return upload_image(*port, master_options, image, options.secret, quiet ? nullptr : &std::cerr, std::cout, std::cerr);
+  return master_options;
 }
+
+struct UploadArguments {
+  CanArguments can;
+  std::string path;
+  bool no_local_check = false, quiet = false;
+};
+
+int upload(const UploadArguments& arguments) {
+  const CanOptions options = resolve_can_options(arguments.can);
+  const std::string& path = arguments.path;
+  const CoefficientImage image = arguments.no_local_check ? read_image_bytes(path) : read_coefficient_image(path);
+  auto port = open_socketcan_port(options.interface, options.identifiers.response_id, options.identifiers.extended);
+  return upload_image(*port, master_options_for(options), image, options.secret, arguments.quiet ? nullptr : &std::cerr, std::cout,
+                      std::cerr);
+}
+
+int status(const CanArguments& arguments);
+
+}  // namespace
+
+SubcommandAction add_upload_subcommand(CLI::App& rths) {
+  auto arguments = std::make_shared<UploadArguments>();
+  CLI::App* upload_app = rths.add_subcommand(
+      "upload", "coefficient image -> node over XCP on CAN (verify, activate, read back); exit 3 refused, 4 no answer, 5 verify failed");
+  upload_app->add_option("IMAGE", arguments->path, "the coefficient image (from rths design)")->required();
+  add_can_options(*upload_app, arguments->can);
+  upload_app->add_flag("--no-local-check", arguments->no_local_check,
+                       "send the image without validating it here (the node still checks)");
+  upload_app->add_flag("--quiet", arguments->quiet, "no progress lines");
+  return [arguments] { return upload(*arguments); };
+}
+
+int upload_command(const std::vector<std::string>& arguments) { return run_single_subcommand(add_upload_subcommand, arguments); }
+
+SubcommandAction add_status_subcommand(CLI::App& rths) {
+  auto arguments = std::make_shared<CanArguments>();
+  CLI::App* status_app =
+      rths.add_subcommand("status", "the CAN calibration node's state and active coefficient set; exit 4 no answer");
+  add_can_options(*status_app, *arguments);
+  return [arguments] { return status(*arguments); };
+}
+
+int status_command(const std::vector<std::string>& arguments) { return run_single_subcommand(add_status_subcommand, arguments); }
 
 int upload_image(CanPort& port, const XcpMasterOptions& master_options, const CoefficientImage& image,
                  const std::uint8_t* secret, std::ostream* progress, std::ostream& out, std::ostream& errors) {
   XcpMaster master(port, master_options);
   const auto* image_bytes = reinterpret_cast<const std::uint8_t*>(&image);
   const std::vector<std::uint8_t> bytes(image_bytes, image_bytes + sizeof(image));
-  const std::uint32_t image_checksum = crc32(bytes.data(), bytes.size());
   const int retries = master_options.retries;
 
   const char* step = "connect";
@@ -106,14 +159,14 @@ int upload_image(CanPort& port, const XcpMasterOptions& master_options, const Co
       if (progress) *progress << "download: " << done << "/" << total << " bytes\n";
     });
     step = "checksum";
-    std::uint32_t staged_checksum = master.build_checksum_crc32(kCalibrationSegmentAddress, kCalibrationSegmentSize);
-    for (int pass = 0; staged_checksum != image_checksum; ++pass) {
+    StagedCheck staged = check_staged_page(master, image);
+    for (int pass = 0; !staged.matches(image); ++pass) {
       if (pass >= retries) {
-        errors << "rths upload: checksum: the staged page's CRC-32 " << hex32(staged_checksum) << " differs from the image's "
-               << hex32(image_checksum) << " after " << pass + 1 << " passes; nothing was activated\n";
+        errors << "rths upload: checksum: the staged page differs from the image after " << pass + 1 << " passes ("
+               << staged.describe(image) << "); nothing was activated\n";
         return kExitVerifyFailed;
       }
-      if (progress) *progress << "checksum: staged page differs (" << hex32(staged_checksum) << "), repairing\n";
+      if (progress) *progress << "checksum: staged page differs (" << staged.describe(image) << "), repairing\n";
       constexpr std::size_t kPiece = 252;
       for (std::size_t offset = 0; offset < bytes.size(); offset += kPiece) {
         const std::size_t count = std::min(kPiece, bytes.size() - offset);
@@ -126,9 +179,12 @@ int upload_image(CanPort& port, const XcpMasterOptions& master_options, const Co
           step = "checksum";
         }
       }
-      staged_checksum = master.build_checksum_crc32(kCalibrationSegmentAddress, kCalibrationSegmentSize);
+      staged = check_staged_page(master, image);
     }
-    if (progress) *progress << "checksum: ok (XCP_CRC_32 " << hex32(staged_checksum) << ")\n";
+    if (progress)
+      *progress << "checksum: ok (XCP_CRC_32 of bytes 0.." << kCoveredBytes - 1 << " is " << hex32(staged.covered_crc)
+                << (staged.covered_crc == image.crc32 ? ", the image's CRC field" : ", as sent (the image's CRC field differs)")
+                << "; CRC field and tail match)\n";
 
     step = "activate";
     // The answer to SET_CAL_PAGE alone is not proof (XCP on CAN has no sequence numbers, so a
@@ -208,22 +264,12 @@ int upload_image(CanPort& port, const XcpMasterOptions& master_options, const Co
   }
 }
 
-int status_command(const std::vector<std::string>& arguments) {
-  std::vector<std::string> flags, values;
-  CanOptions options;
-  try {
-    options = parse_can_options(arguments, {}, {}, flags, values);
-    if (!options.positional.empty()) throw std::invalid_argument("unexpected argument '" + options.positional[0] + "'");
-  } catch (const std::invalid_argument& error) {
-    std::cerr << "rths status: " << error.what() << "\nusage: rths status --iface IFACE [options]\n" << kCanOptionsUsage;
-    return 2;
-  }
+namespace {
+
+int status(const CanArguments& arguments) {
+  const CanOptions options = resolve_can_options(arguments);
   auto port = open_socketcan_port(options.interface, options.identifiers.response_id, options.identifiers.extended);
-  XcpMasterOptions master_options;
-  master_options.identifiers = options.identifiers;
-  master_options.timeout_ms = options.timeout_ms;
-  master_options.retries = options.retries;
-  master_options.total_timeout_s = options.total_timeout_s;
+  const XcpMasterOptions master_options = master_options_for(options);
   XcpMaster master(*port, master_options);
   try {
     const XcpConnection connection = master.connect();
@@ -241,4 +287,5 @@ int status_command(const std::vector<std::string>& arguments) {
   }
 }
 
+}  // namespace
 }  // namespace rths::host

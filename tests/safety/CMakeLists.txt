@@ -9,6 +9,7 @@ add_executable(safety_tests
   random_fault_sequences_test.cpp
   rig_limits_file_test.cpp
   tick_watchdog_test.cpp
+  detection_time_test.cpp
   anti_windup_test.cpp
   q31_fault_injection_test.cpp)
 target_link_libraries(safety_tests PRIVATE rths_host_tools GTest::gtest_main)

@@ -22,12 +22,12 @@ struct Bench {
   Bench() : slave(pages, configuration()) {
     const auto setup = safety_test::thesis_setup();
     make_alternating_sets(setup->test.coefficients, set_a, set_b);
-    pages.boot(nullptr, setup->test.coefficients, kTickRateHz);
+    pages.boot(nullptr, setup->test.coefficients, kThesisTickRateHz);
     slave.set_test_running(true);
   }
   static xcp::XcpSlaveConfiguration configuration() {
     xcp::XcpSlaveConfiguration c;
-    c.tick_rate_hz = kTickRateHz;
+    c.tick_rate_hz = kThesisTickRateHz;
     c.calibration_protected = false;
     return c;
   }
@@ -105,8 +105,8 @@ TEST(ScriptedXcpMaster, AlternatingSetsAreSealedBumplessAndDiffer) {
   const auto setup = safety_test::thesis_setup();
   CoefficientImage a{}, b{};
   make_alternating_sets(setup->test.coefficients, a, b);
-  EXPECT_EQ(check_coefficient_image(a, kTickRateHz), Status::ok);
-  EXPECT_EQ(check_coefficient_image(b, kTickRateHz), Status::ok);
+  EXPECT_EQ(check_coefficient_image(a, kThesisTickRateHz), Status::ok);
+  EXPECT_EQ(check_coefficient_image(b, kThesisTickRateHz), Status::ok);
   EXPECT_NE(a.flags & kFlagBumpless, 0u);
   EXPECT_NE(a.crc32, b.crc32);
   EXPECT_EQ(0, std::memcmp(a.a, b.a, sizeof a.a));  // the same controller

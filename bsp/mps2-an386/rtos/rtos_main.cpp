@@ -22,6 +22,7 @@
 // interrupt checks the CRC of every set it is about to take (a torn set would fail it).
 #include <cstdint>
 #include <cstring>
+#include <new>
 
 #include "FreeRTOS.h"
 #include "queue.h"
@@ -65,14 +66,6 @@ rths::CoefficientImage set_a, set_b;  // the stress script's two sets
 rths::rtos::ScriptedXcpMaster master(set_a, set_b);
 rths::rtos::QueueCanTransport transport;
 
-rths::xcp::XcpSlaveConfiguration slave_configuration() {
-  rths::xcp::XcpSlaveConfiguration configuration;
-  configuration.tick_rate_hz = rths::kTickRateHz;
-  configuration.calibration_protected = false;  // the scripted bench master has no key
-  configuration.store = &store;                 // persisted before the RES, as on every node
-  return configuration;
-}
-rths::xcp::XcpSlave slave(pages, slave_configuration());
 
 // The tick's records for the telemetry task: 64 ticks (62 ms) of slack.
 rths::SpscRing<rths::TickRecord, 64> telemetry_ring;
@@ -94,6 +87,7 @@ enum Priority : UBaseType_t { kIdle = 0, kPeer = 1, kCommunication = 2, kTelemet
 
 // Written by the tick interrupt only (each one word), read by the tasks.
 volatile std::uint32_t ticks_to_run = 0;
+std::uint32_t tick_rate_hz = 0;  // the exported rig configuration's
 volatile bool run_finished = false;
 volatile std::uint32_t sets_checked = 0;  // sets taken by the tick whose CRC held
 volatile std::uint32_t torn_sets = 0;     // sets whose CRC did not (must stay 0)
@@ -176,8 +170,8 @@ void print_task(int index, std::uint32_t stack_bytes, std::uint32_t total_counts
 
 void print_report(std::uint32_t run_counts, std::uint32_t isr_stack_bytes) {
   using namespace rths::target;
-  print_run_summary(board.summary, rths::kTickRateHz);
-  print_tick_timing(counters, rths::kTickRateHz);
+  print_run_summary(board.summary, tick_rate_hz);
+  print_tick_timing(counters, tick_rate_hz);
   print_counter("rtos", 1);
   print_counter("run_time_counts", run_counts);
   print_counter("stack_size_bytes", stack_size_bytes());
@@ -227,6 +221,14 @@ void telemetry_body(void*) {
 }
 
 void communication_body(void*) {
+  // Made here, once the rig's tick rate is known (the slave keeps a copy of its configuration);
+  // in static storage (placement, no heap).
+  rths::xcp::XcpSlaveConfiguration configuration;
+  configuration.tick_rate_hz = tick_rate_hz;
+  configuration.calibration_protected = false;  // the scripted bench master has no key
+  configuration.store = &store;                 // persisted before the RES, as on every node
+  alignas(rths::xcp::XcpSlave) static unsigned char slave_storage[sizeof(rths::xcp::XcpSlave)];
+  rths::xcp::XcpSlave& slave = *new (slave_storage) rths::xcp::XcpSlave(pages, configuration);
   slave.set_test_running(true);
   rths::xcp::XcpOnCan<rths::rtos::QueueCanTransport> xcp(slave, transport, rths::xcp::XcpCanIdentifiers{});
   for (;;) {
@@ -271,9 +273,9 @@ void supervisor_body(void*) {
   asm volatile("cpsie i" ::: "memory");
 
   task_handles[4] = xTaskGetIdleTaskHandle();
-  board.watchdog.configure(kBoardClockHz, rths::kTickRateHz);
+  board.watchdog.configure(kBoardClockHz, tick_rate_hz);
   const std::uint32_t run_start = clock.elapsed();
-  tick_timer.start(rths::kTickRateHz, false);
+  tick_timer.start(tick_rate_hz, false);
   rths::SafetyCommand command;
   while (!run_finished) {
     if (xQueueReceive(operator_queue, &command, 1) == pdTRUE) tick.request_safety(command);
@@ -294,7 +296,7 @@ void supervisor_body(void*) {
 
 extern "C" void systick_handler() {
   const std::uint32_t start = clock.elapsed();
-  const std::uint32_t index = counters.tick_started(start, rths::target::kBoardClockHz, rths::kTickRateHz);
+  const std::uint32_t index = counters.tick_started(start, rths::target::kBoardClockHz, tick_rate_hz);
   // The firmware's window starts here: the counters above are the test's instrumentation.
   const std::uint32_t window_start = clock.elapsed();
   board.watchdog.tick_started(start);
@@ -390,7 +392,8 @@ int main() {
   if (refuse("rig", rig.configure(emulated_rig_configuration))) return 1;
   if (refuse("configuration", tick.configure(rig_configuration, structure, coefficients))) return 1;
   if (refuse("ground motion", tick.ground_motion().load(kGroundAcceleration, kGroundAccelerationSamples))) return 1;
-  pages.boot(nullptr, coefficients, rths::kTickRateHz);  // no store yet: the test's set is the active one
+  tick_rate_hz = rig_configuration.tick_rate_hz;
+  pages.boot(nullptr, coefficients, tick_rate_hz);  // no store yet: the test's set is the active one
   tick.attach_calibration(&pages);
   rths::rtos::make_alternating_sets(coefficients, set_a, set_b);
   ticks_to_run = arguments.ticks < kTestTicks ? arguments.ticks : kTestTicks;

@@ -1,5 +1,7 @@
 #include "bsp/host-emu/lockstep_emulation.hpp"
 
+#include <time.h>
+
 #include <memory>
 
 #include "bsp/host-emu/realtime_pacer.hpp"
@@ -26,6 +28,65 @@ class LockstepEmulation::Engine {
 
 namespace {
 
+constexpr std::uint64_t kNanosecondsPerSecond = 1000000000;
+
+// When each tick starts and ends, for the board's tick watchdog. Lockstep: virtual nanoseconds,
+// tick k due at floor(k * 1e9 / rate) (shifted by any injected timer stall), a tick's work
+// taking no time unless a long tick is injected: without injected faults the watchdog's inputs
+// stay zero and the run is what it always was. Paced: CLOCK_MONOTONIC, and the injected faults
+// are real sleeps, so the watchdog measures them as it measures any slow tick or late wake-up.
+class TickClock {
+ public:
+  void configure(const TimingFaults& faults, RealtimePacer* pacer, std::uint32_t tick_rate_hz) {
+    faults_ = faults;
+    pacer_ = pacer;
+    tick_rate_hz_ = tick_rate_hz;
+    stall_periods_ = start_ = end_ = 0;
+  }
+
+  // Waits for tick k (paced) and returns its start.
+  std::uint64_t start(std::uint32_t k) {
+    if (k == faults_.stalled_tick) stall_periods_ += faults_.stall_periods;
+    if (pacer_ != nullptr) {
+      if (k == faults_.stalled_tick) sleep_ns(period_ns(faults_.stall_periods * 100));
+      pacer_->wait_for_tick(k);
+      start_ = std::uint64_t(RealtimePacer::now_ns());
+    } else {
+      const std::uint64_t due = std::uint64_t(RealtimePacer::schedule_offset_ns(k + stall_periods_, tick_rate_hz_));
+      start_ = due > end_ ? due : end_;
+    }
+    return start_;
+  }
+
+  // The end of tick k's work (the tick and the rig's step).
+  std::uint64_t finish(std::uint32_t k) {
+    const std::uint64_t extra = k == faults_.long_tick ? period_ns(faults_.long_tick_percent) : 0;
+    if (pacer_ != nullptr) {
+      if (extra > 0) sleep_ns(extra);
+      end_ = std::uint64_t(RealtimePacer::now_ns());
+    } else {
+      end_ = start_ + extra;
+    }
+    return end_;
+  }
+
+ private:
+  std::uint64_t period_ns(std::uint64_t percent) const {
+    return percent * kNanosecondsPerSecond / (100 * std::uint64_t(tick_rate_hz_));
+  }
+  static void sleep_ns(std::uint64_t ns) {
+    const timespec pause{time_t(ns / kNanosecondsPerSecond), long(ns % kNanosecondsPerSecond)};
+    nanosleep(&pause, nullptr);
+  }
+
+  TimingFaults faults_{};
+  RealtimePacer* pacer_ = nullptr;
+  std::uint32_t tick_rate_hz_ = 1;
+  std::uint64_t stall_periods_ = 0;
+  std::uint64_t start_ = 0;
+  std::uint64_t end_ = 0;
+};
+
 template <class Arithmetic>
 class EngineFor final : public LockstepEmulation::Engine {
  public:
@@ -46,6 +107,8 @@ class EngineFor final : public LockstepEmulation::Engine {
       board_.history.reserve(inputs.ticks);
       board_.true_displacement.reserve(inputs.ticks);
     }
+    board_.watchdog.configure(kNanosecondsPerSecond, inputs.rig.tick_rate_hz);
+    clock_.configure(inputs.timing_faults, inputs.pacer, inputs.rig.tick_rate_hz);
     finished_ = inputs.ticks == 0;
     return Status::ok;
   }
@@ -58,9 +121,10 @@ class EngineFor final : public LockstepEmulation::Engine {
     std::uint32_t done = 0;
     while (!finished_ && done < ticks) {
       const std::uint32_t k = next_tick_;
-      if (inputs_.pacer != nullptr) inputs_.pacer->wait_for_tick(k);
+      board_.watchdog.tick_started(clock_.start(k));  // waits for the tick when paced
       tick_->run_once();
       rig_.advance();
+      board_.watchdog.tick_finished(clock_.finish(k));
       ++next_tick_;
       ++done;
       if (next_tick_ >= inputs_.ticks) finished_ = true;
@@ -100,6 +164,10 @@ class EngineFor final : public LockstepEmulation::Engine {
     result.summary = board_.summary;
     result.history = std::move(board_.history);
     result.true_displacement = std::move(board_.true_displacement);
+    result.trip_cause = tick_->safety().cause();
+    result.latched_causes = tick_->safety().latched_causes();
+    result.watchdog_overruns = board_.watchdog.overruns();
+    result.watchdog_missed_ticks = board_.watchdog.missed_total();
     return result;
   }
 
@@ -114,6 +182,7 @@ class EngineFor final : public LockstepEmulation::Engine {
   bool aborted_ = false;
   bool finished_ = true;
   bool scheduled_ = false;
+  TickClock clock_;
 };
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <linux/rtnetlink.h>
 #include <net/if.h>
 #include <poll.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <sys/time.h>
 #include <unistd.h>
@@ -25,8 +26,8 @@ namespace {
 
 }  // namespace
 
-SocketCan::SocketCan(const std::string& interface, const std::vector<CanReceiveFilter>& filters)
-    : interface_(interface) {
+SocketCan::SocketCan(const std::string& interface, const std::vector<CanReceiveFilter>& filters, bool fd)
+    : interface_(interface), fd_(fd) {
   if (interface.empty() || interface.size() >= IFNAMSIZ)
     throw std::invalid_argument("CAN interface name '" + interface + "' is empty or too long");
   socket_ = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
@@ -34,6 +35,18 @@ SocketCan::SocketCan(const std::string& interface, const std::vector<CanReceiveF
   try {
     interface_index_ = ::if_nametoindex(interface.c_str());
     if (interface_index_ == 0) fail(interface, "no such network interface");
+    if (fd) {
+      ifreq request{};
+      std::memcpy(request.ifr_name, interface.c_str(), interface.size());
+      if (::ioctl(socket_, SIOCGIFMTU, &request) != 0) fail(interface, "ioctl(SIOCGIFMTU)");
+      if (request.ifr_mtu != int(CANFD_MTU))
+        throw std::invalid_argument("CAN interface '" + interface + "' takes no CAN FD frames (its MTU is " +
+                                    std::to_string(request.ifr_mtu) + ", CAN FD needs " + std::to_string(CANFD_MTU) +
+                                    ": ip link set " + interface + " mtu 72)");
+      const int on = 1;
+      if (::setsockopt(socket_, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof(on)) != 0)
+        fail(interface, "setsockopt(CAN_RAW_FD_FRAMES)");
+    }
 
     std::vector<can_filter> kernel_filters;
     for (const CanReceiveFilter& filter : filters) {
@@ -72,14 +85,19 @@ SocketCan::~SocketCan() {
 
 bool SocketCan::send(const CanFrame& frame) {
   if (bus_state_ == CanBusState::bus_off) return false;
-  if (frame.length > kCanMaxDataLength)
+  if (!frame.fd && frame.length > kCanMaxDataLength)
     throw std::invalid_argument("CAN frame with " + std::to_string(frame.length) + " data bytes (at most 8)");
-  can_frame raw{};
+  if (frame.fd && (!fd_ || frame.length > kCanFdMaxDataLength || can_fd_length_at_least(frame.length) != frame.length))
+    throw std::invalid_argument(!fd_ ? "CAN FD frame on '" + interface_ + "', opened for classic frames only"
+                                     : "CAN FD frame of " + std::to_string(frame.length) + " bytes (not a CAN FD length)");
+  canfd_frame raw{};  // a classic can_frame is its first CAN_MTU bytes
   raw.can_id = frame.extended ? ((frame.id & CAN_EFF_MASK) | CAN_EFF_FLAG) : (frame.id & CAN_SFF_MASK);
-  raw.can_dlc = frame.length;
+  raw.len = frame.length;
+  if (frame.fd) raw.flags = CANFD_FDF | (frame.bit_rate_switch ? CANFD_BRS : 0);
   std::memcpy(raw.data, frame.data, frame.length);
-  const ssize_t written = ::write(socket_, &raw, sizeof(raw));
-  if (written == static_cast<ssize_t>(sizeof(raw))) {
+  const std::size_t size = frame.fd ? CANFD_MTU : CAN_MTU;
+  const ssize_t written = ::write(socket_, &raw, size);
+  if (written == static_cast<ssize_t>(size)) {
     ++counters_.frames_sent;
     return true;
   }
@@ -99,7 +117,7 @@ bool SocketCan::wait_writable(int timeout_ms) {
 
 bool SocketCan::receive(ReceivedCanFrame& received, int timeout_ms) {
   for (;;) {
-    can_frame raw{};
+    canfd_frame raw{};
     iovec vector{&raw, sizeof(raw)};
     alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timeval)) + CMSG_SPACE(sizeof(std::uint32_t))];
     msghdr message{};
@@ -119,7 +137,8 @@ bool SocketCan::receive(ReceivedCanFrame& received, int timeout_ms) {
       timeout_ms = 0;  // one wait per call: after it, take what is there
       continue;
     }
-    if (length != static_cast<ssize_t>(sizeof(raw))) continue;  // CAN FD frames are not ours
+    if (length != static_cast<ssize_t>(CAN_MTU) && length != static_cast<ssize_t>(CANFD_MTU)) continue;
+    const bool fd_frame = length == static_cast<ssize_t>(CANFD_MTU);
 
     received.timestamp_ns = 0;
     for (cmsghdr* c = CMSG_FIRSTHDR(&message); c != nullptr; c = CMSG_NXTHDR(&message, c)) {
@@ -137,7 +156,10 @@ bool SocketCan::receive(ReceivedCanFrame& received, int timeout_ms) {
     }
 
     CanFrame frame;
-    frame.length = raw.can_dlc > kCanMaxDataLength ? kCanMaxDataLength : raw.can_dlc;
+    const int most = fd_frame ? kCanFdMaxDataLength : kCanMaxDataLength;
+    frame.length = raw.len > most ? std::uint8_t(most) : raw.len;
+    frame.fd = fd_frame;
+    frame.bit_rate_switch = fd_frame && (raw.flags & CANFD_BRS) != 0;
     std::memcpy(frame.data, raw.data, frame.length);
     if (raw.can_id & CAN_ERR_FLAG) {
       note_error_frame(raw.can_id & CAN_ERR_MASK, frame);

@@ -7,6 +7,9 @@
 #include "drivers/can/can_frame.hpp"
 // Linux SocketCAN binding: one raw PF_CAN socket bound to one interface (can0, vcan0, ...).
 //
+// - Classic CAN frames, and CAN FD frames when opened with `fd` (CAN_RAW_FD_FRAMES; the
+//   interface must take them: MTU 72, e.g. `ip link set vcan0 mtu 72`, else the constructor
+//   says so).
 // - Non-blocking: send() never waits (false when the socket's queue is full), receive() waits
 //   at most its timeout (poll), so one thread can serve the bus and a deadline.
 // - Receive filters in the kernel (CAN_RAW_FILTER): a node sees only its command identifier.
@@ -43,13 +46,14 @@ struct SocketCanCounters {
 
 class SocketCan {
  public:
-  // Opens and binds; an empty filter list receives every data frame.
-  SocketCan(const std::string& interface, const std::vector<CanReceiveFilter>& filters);
+  // Opens and binds; an empty filter list receives every data frame. `fd`: CAN FD frames too.
+  SocketCan(const std::string& interface, const std::vector<CanReceiveFilter>& filters, bool fd = false);
   ~SocketCan();
   SocketCan(const SocketCan&) = delete;
   SocketCan& operator=(const SocketCan&) = delete;
 
-  // Queues one frame; false when the queue is full or the controller is bus-off.
+  // Queues one frame; false when the queue is full or the controller is bus-off. A CAN FD frame
+  // on a socket opened without `fd`, or of a length CAN FD has not, throws.
   bool send(const CanFrame& frame);
 
   // Waits until the socket can take a frame again (or the timeout); true when writable.
@@ -81,6 +85,7 @@ class SocketCan {
 
   std::string interface_;
   int socket_ = -1;
+  bool fd_ = false;
   unsigned interface_index_ = 0;
   CanBusState bus_state_ = CanBusState::error_active;
   CanErrorReport last_error_{};

@@ -3,9 +3,13 @@
 
 #include "drivers/can/can_controller.hpp"
 #include "firmware/xcp/xcp_slave.hpp"
-// XCP on CAN (ASAM XCP part 3): one XCP packet per classic CAN frame, one identifier for the
-// master's commands and one for the slave's responses, both configurable. Responses are sent
-// with their own length as DLC (no padding to 8).
+// XCP on CAN (ASAM XCP part 3): one XCP packet per CAN frame, one identifier for the master's
+// commands and one for the slave's responses, both configurable. Classic CAN: responses go out
+// with their own length as DLC (no padding to 8). CAN FD: each response in the shortest frame
+// length that holds it (12, 16, 20, 24, 32, 48 or 64 bytes past 8), padded with zeros, with the
+// bit-rate switch if configured; the slave's MAX_CTO is then up to 64 (XcpSlaveConfiguration).
+// The frame format is all this layer adds, so any controller that moves CanFrames (SocketCAN
+// here, a CAN FD controller's driver on a target) carries the same XCP packets.
 //
 // `CanController` is bound at compile time (drivers/can/can_controller.hpp): the MCU driver on
 // the target, the SocketCAN binding on the host-emulation board.
@@ -17,17 +21,25 @@ struct XcpCanIdentifiers {
   bool extended = false;              // 29-bit identifiers
 };
 
+struct XcpCanFrameFormat {
+  bool fd = false;               // CAN FD frames
+  bool bit_rate_switch = false;  // CAN FD: data phase at the data bit rate
+};
+
 template <class CanController>
 class XcpOnCan {
   static_assert(is_can_controller<CanController>::value,
                 "CanController needs bool send(const CanFrame&) and bool receive(CanFrame&)");
 
  public:
-  XcpOnCan(XcpSlave& slave, CanController& can, const XcpCanIdentifiers& identifiers)
-      : slave_(slave), can_(can), identifiers_(identifiers) {}
+  XcpOnCan(XcpSlave& slave, CanController& can, const XcpCanIdentifiers& identifiers, const XcpCanFrameFormat& format = {})
+      : slave_(slave), can_(can), identifiers_(identifiers), format_(format) {}
 
-  // Serves every frame received since the last call (main loop). Returns the commands handled.
-  int poll() {
+  // Serves every frame received since the last call (main loop), after telling the slave the
+  // time (a millisecond count; it ends idle sessions). Returns the commands handled.
+  int poll(std::uint32_t now_ms) {
+    const int events = slave_.clock(now_ms);
+    for (int i = 0; i < events; ++i) send_response(slave_.response(i));
     int handled = 0;
     CanFrame frame;
     while (can_.receive(frame)) {
@@ -47,14 +59,17 @@ class XcpOnCan {
     CanFrame frame;
     frame.id = identifiers_.response_id;
     frame.extended = identifiers_.extended;
-    frame.length = packet.length;
-    for (int i = 0; i < packet.length; ++i) frame.data[i] = packet.data[i];
+    frame.fd = format_.fd;
+    frame.bit_rate_switch = format_.fd && format_.bit_rate_switch;
+    frame.length = std::uint8_t(format_.fd ? can_fd_length_at_least(packet.length) : packet.length);
+    for (int i = 0; i < packet.length; ++i) frame.data[i] = packet.data[i];  // the rest stays 0
     if (!can_.send(frame)) ++responses_lost_;
   }
 
   XcpSlave& slave_;
   CanController& can_;
   XcpCanIdentifiers identifiers_;
+  XcpCanFrameFormat format_;
   std::uint32_t responses_lost_ = 0;
 };
 

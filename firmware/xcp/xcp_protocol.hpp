@@ -1,9 +1,9 @@
 #pragma once
 #include <cstdint>
 // ASAM MCD-1 XCP 1.x protocol-layer constants used by this project's slave and master, named as
-// in the specification (part 2, "Protocol Layer Specification"). Transport: XCP on CAN, classic
-// frames, MAX_CTO = MAX_DTO = 8, one XCP packet per CAN frame, Intel byte order, byte address
-// granularity.
+// in the specification (part 2, "Protocol Layer Specification"). Transport: XCP on CAN, one XCP
+// packet per CAN frame, Intel byte order, byte address granularity; MAX_CTO = MAX_DTO = 8 on
+// classic CAN, up to 64 on CAN FD.
 namespace rths::xcp {
 
 // Packet identifiers, slave -> master.
@@ -60,6 +60,9 @@ enum ErrorCode : std::uint8_t {
   ERR_VERIFY = 0x32,
 };
 
+// Event codes carried in EV packets (byte 1).
+inline constexpr std::uint8_t kEventSessionTerminated = 0x07;  // EV_SESSION_TERMINATED
+
 // Resource bits (CONNECT's RESOURCE, GET_STATUS's protection status, GET_SEED's resource).
 inline constexpr std::uint8_t kResourceCalibrationPaging = 0x01;  // CAL/PAG
 inline constexpr std::uint8_t kResourceDaq = 0x04;
@@ -87,8 +90,8 @@ inline constexpr std::uint8_t kChecksumCrc32 = 0x09;  // XCP_CRC_32: CRC-32 as z
 inline constexpr std::uint8_t kIdAsciiText = 0;
 inline constexpr std::uint8_t kIdAsamMc2FileName = 1;  // the A2L file's name, no path or extension
 
-inline constexpr std::uint8_t kMaxCto = 8;
-inline constexpr std::uint16_t kMaxDto = 8;
+inline constexpr std::uint8_t kMaxCto = 8;        // classic CAN
+inline constexpr std::uint8_t kMaxCtoCanFd = 64;  // CAN FD: the largest packet a frame carries
 inline constexpr std::uint8_t kProtocolLayerVersion = 1;
 inline constexpr std::uint8_t kTransportLayerVersion = 1;
 

@@ -19,9 +19,6 @@ void write_le32(std::uint8_t* bytes, std::uint32_t value) {
   bytes[3] = std::uint8_t(value >> 24);
 }
 
-constexpr std::uint8_t kMaxDataInCommand = kMaxCto - 2;   // DOWNLOAD / DOWNLOAD_NEXT payload
-constexpr std::uint8_t kMaxDataInResponse = kMaxCto - 1;  // UPLOAD payload
-
 // The XCP error for each reason an activation is refused (byte 2 of the ERR packet carries the
 // Status itself, so the tool can say exactly which check failed).
 std::uint8_t activation_error(Status status) {
@@ -40,13 +37,18 @@ XcpSlave::XcpSlave(CalibrationPages& pages, const XcpSlaveConfiguration& configu
   seed_state_ = configuration.seed_entropy ^ 0x9E3779B9u;
   if (seed_state_ == 0) seed_state_ = 0x2545F491u;  // xorshift must not start at zero
   if (configuration_.seed_key_secret == nullptr) configuration_.seed_key_secret = kDefaultSeedKeySecret;
+  if (configuration_.max_cto < kMaxCto) configuration_.max_cto = kMaxCto;
+  if (configuration_.max_cto > kMaxCtoCanFd) configuration_.max_cto = kMaxCtoCanFd;
+  max_data_in_command_ = std::uint8_t(configuration_.max_cto - 2);
+  max_data_in_response_ = std::uint8_t(configuration_.max_cto - 1);
 }
 
 int XcpSlave::handle(const std::uint8_t* packet, std::size_t length) {
   if (packet == nullptr || length == 0) return 0;
-  if (length > kMaxCto) length = kMaxCto;  // CAN cannot carry more; be safe for other callers
+  if (length > configuration_.max_cto) length = configuration_.max_cto;  // a frame's padding is no part of it
   const std::uint8_t command = packet[0];
   if (!connected_) return command == CONNECT ? connect(packet, length) : 0;
+  last_command_ms_ = now_ms_;
   // Any command but DOWNLOAD_NEXT ends a download block under way: the master gave it up.
   if (command != DOWNLOAD_NEXT) {
     block_remaining_ = 0;
@@ -54,7 +56,16 @@ int XcpSlave::handle(const std::uint8_t* packet, std::size_t length) {
   }
 
   switch (command) {
-    case CONNECT: return connect(packet, length);
+    case CONNECT: {
+      // In a session: the old one ends (its master is told), then the CONNECT is answered.
+      if (length < 2 || packet[1] > 1) return answer_error(ERR_CMD_SYNTAX);
+      end_session();
+      ++sessions_taken_over_;
+      connect(packet, length);
+      responses_[1] = responses_[0];
+      put_session_terminated(responses_[0]);
+      return 2;
+    }
     case DISCONNECT:
       connected_ = false;
       seed_outstanding_ = false;
@@ -145,21 +156,50 @@ void XcpSlave::refresh_status_block() {
   status_block_.staged_crc32 = coefficient_image_crc(pages_.staged());
 }
 
-int XcpSlave::connect(const std::uint8_t* packet, std::size_t length) {
-  if (length < 2 || packet[1] > 1) return answer_error(ERR_CMD_SYNTAX);  // mode: 0 normal, 1 user
-  connected_ = true;
+int XcpSlave::clock(std::uint32_t now_ms) {
+  now_ms_ = now_ms;
+  const std::uint32_t timeout = configuration_.session_timeout_ms;
+  if (!connected_ || timeout == 0 || std::uint32_t(now_ms - last_command_ms_) < timeout) return 0;
+  end_session();
+  ++sessions_timed_out_;
+  put_session_terminated(responses_[0]);
+  return 1;
+}
+
+void XcpSlave::end_session() {
+  connected_ = false;
+  reset_session_state();
+}
+
+// What every session starts from and leaves behind: locked, XCP page 0, no MTA, no seed, no block.
+void XcpSlave::reset_session_state() {
   protection_ = configuration_.calibration_protected ? kResourceCalibrationPaging : 0;
   xcp_page_ = kActivePage;
   mta_valid_ = false;
   seed_outstanding_ = false;
   block_remaining_ = 0;
+  block_broken_ = false;
+}
+
+void XcpSlave::put_session_terminated(XcpPacket& packet) {
+  packet = XcpPacket{};
+  packet.data[0] = kPidEvent;
+  packet.data[1] = kEventSessionTerminated;
+  packet.length = 2;
+}
+
+int XcpSlave::connect(const std::uint8_t* packet, std::size_t length) {
+  if (length < 2 || packet[1] > 1) return answer_error(ERR_CMD_SYNTAX);  // mode: 0 normal, 1 user
+  connected_ = true;
+  last_command_ms_ = now_ms_;
+  reset_session_state();
   XcpPacket& r = responses_[0];
   r.data[0] = kPidResponse;
   r.data[1] = kResourceCalibrationPaging;
   r.data[2] = kCommModeSlaveBlockMode | kCommModeOptional;  // Intel, byte granularity
-  r.data[3] = kMaxCto;
-  r.data[4] = std::uint8_t(kMaxDto);
-  r.data[5] = std::uint8_t(kMaxDto >> 8);
+  r.data[3] = configuration_.max_cto;  // MAX_CTO
+  r.data[4] = configuration_.max_cto;  // MAX_DTO (little-endian word)
+  r.data[5] = 0;
   r.data[6] = kProtocolLayerVersion;
   r.data[7] = kTransportLayerVersion;
   r.length = 8;
@@ -269,8 +309,8 @@ int XcpSlave::upload(std::uint8_t count) {
   const Region region = mta_valid_ ? region_at(mta_) : Region{nullptr, nullptr, 0};
   if (region.read == nullptr || count > region.size) return answer_error(ERR_OUT_OF_RANGE);
   int packets = 0;
-  for (std::uint32_t sent = 0; sent < count; sent += kMaxDataInResponse) {
-    const std::uint32_t chunk = count - sent < kMaxDataInResponse ? count - sent : kMaxDataInResponse;
+  for (std::uint32_t sent = 0; sent < count; sent += max_data_in_response_) {
+    const std::uint32_t chunk = count - sent < max_data_in_response_ ? count - sent : max_data_in_response_;
     XcpPacket& r = responses_[packets++];
     r.data[0] = kPidResponse;
     std::memcpy(&r.data[1], region.read + sent, chunk);
@@ -283,7 +323,7 @@ int XcpSlave::upload(std::uint8_t count) {
 int XcpSlave::short_upload(const std::uint8_t* packet, std::size_t length) {
   if (length < 8) return answer_error(ERR_CMD_SYNTAX);
   const std::uint8_t count = packet[1];
-  if (count == 0 || count > kMaxDataInResponse || packet[3] != 0) return answer_error(ERR_OUT_OF_RANGE);
+  if (count == 0 || count > max_data_in_response_ || packet[3] != 0) return answer_error(ERR_OUT_OF_RANGE);
   mta_ = read_le32(&packet[4]);
   mta_valid_ = true;
   return upload(count);
@@ -294,8 +334,8 @@ int XcpSlave::download(const std::uint8_t* packet, std::size_t length) {
   if (length < 2 || packet[1] == 0) return answer_error(ERR_CMD_SYNTAX);
   const std::uint8_t count = packet[1];
   // A block is at most MAX_BS command packets (the DOWNLOAD and its DOWNLOAD_NEXT frames).
-  if (count > kMaxDataInCommand * std::uint32_t(configuration_.max_block_size)) return answer_error(ERR_OUT_OF_RANGE);
-  const std::uint8_t in_this_packet = count < kMaxDataInCommand ? count : kMaxDataInCommand;
+  if (count > max_data_in_command_ * std::uint32_t(configuration_.max_block_size)) return answer_error(ERR_OUT_OF_RANGE);
+  const std::uint8_t in_this_packet = count < max_data_in_command_ ? count : max_data_in_command_;
   if (length < 2u + in_this_packet) return answer_error(ERR_CMD_SYNTAX);
   const Region region = mta_valid_ ? region_at(mta_) : Region{nullptr, nullptr, 0};
   if (region.read == nullptr || count > region.size) return answer_error(ERR_OUT_OF_RANGE);
@@ -321,7 +361,7 @@ int XcpSlave::download_next(const std::uint8_t* packet, std::size_t length) {
     // A lost or repeated frame: the block is void; byte 2 says how many elements were expected.
     return answer_error(ERR_SEQUENCE, std::uint8_t(expected));
   }
-  const std::uint8_t in_this_packet = expected < kMaxDataInCommand ? std::uint8_t(expected) : kMaxDataInCommand;
+  const std::uint8_t in_this_packet = expected < max_data_in_command_ ? std::uint8_t(expected) : max_data_in_command_;
   if (length < 2u + in_this_packet) return answer_error(ERR_CMD_SYNTAX);
   // The whole block's range was checked by DOWNLOAD, and nothing can change the page or the
   // MTA within a block (any other command ends it).

@@ -9,5 +9,6 @@ inline constexpr int kExitBelowThreshold = 3;    // `arithmetic`: the Q31 set is
 inline constexpr int kExitRefused = 3;           // `upload`/`status`: the node refused (check, lock, running test)
 inline constexpr int kExitNoResponse = 4;        // `upload`/`status`: no or garbled answer after the retries
 inline constexpr int kExitVerifyFailed = 5;      // `upload`: checksum or read-back differ
+inline constexpr int kExitAnotherMaster = 6;     // `upload`: another master connected or activated meanwhile
 
 }  // namespace rths::host

@@ -1,176 +1,35 @@
 #include "host-tools/upload/can_bus_time.hpp"
 
 #include <CLI/CLI.hpp>
-#include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 
+#include "firmware/xcp/xcp_memory_map.hpp"
 #include "firmware/xcp/xcp_protocol.hpp"
 #include "host-tools/upload/can_options.hpp"
 
 namespace rths::host {
 namespace {
 
-// The stuffed part of the frame (SOF .. CRC sequence) as bits, most significant first.
-std::vector<int> stuffed_field_bits(const CanFrame& frame) {
-  std::vector<int> bits;
-  auto put = [&bits](std::uint32_t value, int count) {
-    for (int i = count - 1; i >= 0; --i) bits.push_back(int((value >> i) & 1u));
-  };
-  put(0, 1);  // SOF (dominant)
-  if (frame.extended) {
-    put(frame.id >> 18, 11);       // base identifier
-    put(1, 1);                     // SRR (recessive)
-    put(1, 1);                     // IDE (recessive: extended)
-    put(frame.id & 0x3FFFFu, 18);  // identifier extension
-    put(0, 1);                     // RTR (dominant: data frame)
-    put(0, 2);                     // r1, r0
-  } else {
-    put(frame.id, 11);
-    put(0, 1);  // RTR
-    put(0, 1);  // IDE (dominant: standard)
-    put(0, 1);  // r0
-  }
-  put(frame.length, 4);
-  for (int i = 0; i < frame.length; ++i) put(frame.data[i], 8);
-  // CRC-15 (polynomial 0x4599) over everything so far.
-  std::uint32_t crc = 0;
-  for (int bit : bits) {
-    const std::uint32_t next = std::uint32_t(bit) ^ ((crc >> 14) & 1u);
-    crc = (crc << 1) & 0x7FFFu;
-    if (next) crc ^= 0x4599u;
-  }
-  put(crc, 15);
-  return bits;
+double data_rate(const BusTimeOptions& options) {
+  return options.data_bit_rate > 0 ? options.data_bit_rate : options.nominal_bit_rate;
 }
 
-}  // namespace
-
-int can_frame_stuff_bits(const CanFrame& frame) {
-  int stuff = 0, run = 0, last = -1;
-  for (int bit : stuffed_field_bits(frame)) {
-    if (bit == last) {
-      ++run;
-    } else {
-      last = bit;
-      run = 1;
-    }
-    if (run == 5) {
-      ++stuff;
-      last = 1 - bit;  // the stuff bit starts the next run
-      run = 1;
-    }
-  }
-  return stuff;
+double frame_seconds(const CanFrame& frame, const BusTimeOptions& options, bool without_stuff) {
+  return count_can_frame_bits(frame).seconds(options.nominal_bit_rate, data_rate(options), without_stuff);
 }
 
-int can_frame_bits(const CanFrame& frame) {
-  const int fixed_tail = 1 + 1 + 1 + 7 + 3;  // CRC delimiter, ACK slot, ACK delimiter, EOF, IFS
-  return int(stuffed_field_bits(frame).size()) + can_frame_stuff_bits(frame) + fixed_tail;
-}
-
-std::vector<LoggedCanFrame> read_candump_log(std::istream& log, const std::string& name) {
-  std::vector<LoggedCanFrame> frames;
-  std::string line;
-  int number = 0;
-  while (std::getline(log, line)) {
-    ++number;
-    if (line.empty()) continue;
-    auto bad = [&](const std::string& why) {
-      return std::runtime_error(name + ":" + std::to_string(number) + ": " + why + ": '" + line + "'");
-    };
-    std::istringstream fields(line);
-    std::string stamp, interface, body;
-    if (!(fields >> stamp >> interface >> body) || stamp.size() < 3 || stamp.front() != '(' || stamp.back() != ')')
-      throw bad("not a candump -L line");
-    LoggedCanFrame entry;
-    entry.time_s = std::stod(stamp.substr(1, stamp.size() - 2));
-    entry.interface = interface;
-    const std::size_t hash = body.find('#');
-    if (hash == std::string::npos || (hash != 3 && hash != 8)) throw bad("identifier must have 3 or 8 hex digits");
-    entry.frame.extended = hash == 8;
-    entry.frame.id = std::uint32_t(std::stoul(body.substr(0, hash), nullptr, 16));
-    const std::string data = body.substr(hash + 1);
-    if (!data.empty() && (data[0] == 'R' || data[0] == '#')) throw bad("remote and CAN FD frames are not counted here");
-    if (data.size() % 2 != 0 || data.size() > 16) throw bad("data must be 0 to 8 bytes in hex");
-    entry.frame.length = std::uint8_t(data.size() / 2);
-    for (std::size_t i = 0; i < entry.frame.length; ++i)
-      entry.frame.data[i] = std::uint8_t(std::stoul(data.substr(2 * i, 2), nullptr, 16));
-    frames.push_back(entry);
-  }
-  return frames;
-}
-
-BusTimeReport bus_time(const std::vector<LoggedCanFrame>& frames) {
-  BusTimeReport report;
-  for (const LoggedCanFrame& logged : frames) {
-    ++report.frames;
-    report.data_bytes += logged.frame.length;
-    report.bits += can_frame_bits(logged.frame);
-    report.stuff_bits += can_frame_stuff_bits(logged.frame);
-  }
-  return report;
-}
-
-namespace {
-
-struct BusTimeArguments {
-  std::string path;
-  double bitrate = 1e6;
-  long payload = 0;
-  std::string command_id = "0x7F0";
-};
-
-int report_bus_time(const BusTimeArguments& arguments);
-
-}  // namespace
-
-SubcommandAction add_bus_time_subcommand(CLI::App& rths) {
-  auto arguments = std::make_shared<BusTimeArguments>();
-  CLI::App* bus_time_app = rths.add_subcommand("bus-time", "frames and bus time of a logged CAN session (candump -L log)");
-  bus_time_app->add_option("CANDUMP_LOG", arguments->path, "the log (candump -L format)")->required();
-  bus_time_app->add_option("--bitrate", arguments->bitrate, "the bus bit rate (bit/s)")->check(CLI::PositiveNumber);
-  bus_time_app->add_option("--payload", arguments->payload, "bytes the session moved: efficiency against the physical limit (0: none)")
-      ->check(CLI::NonNegativeNumber);
-  bus_time_app->add_option("--command-id", arguments->command_id, "the XCP command identifier (master -> node)");
-  return [arguments] { return report_bus_time(*arguments); };
-}
-
-int bus_time_command(const std::vector<std::string>& arguments) { return run_single_subcommand(add_bus_time_subcommand, arguments); }
-
-namespace {
-
-int report_bus_time(const BusTimeArguments& arguments) {
-  const std::string& path = arguments.path;
-  const double bitrate = arguments.bitrate;
-  const long payload = arguments.payload;
-  const std::uint32_t command_id = parse_can_identifier("--command-id", arguments.command_id, true);
-  std::ifstream log(path);
-  if (!log) throw std::runtime_error(path + ": cannot open the log");
-  const std::vector<LoggedCanFrame> frames = read_candump_log(log, path);
-  std::map<std::uint32_t, std::vector<LoggedCanFrame>> by_id;
-  for (const LoggedCanFrame& f : frames) by_id[f.frame.id].push_back(f);
-  const BusTimeReport total = bus_time(frames);
-  std::printf("frames: %d, data bytes: %d, bits: %ld (of which stuff bits: %ld)\n", total.frames, total.data_bytes,
-              total.bits, total.stuff_bits);
-  for (const auto& [id, list] : by_id) {
-    const BusTimeReport part = bus_time(list);
-    std::printf("  id 0x%X: %d frames, %d data bytes, %ld bits\n", id, part.frames, part.data_bytes, part.bits);
-  }
-  std::printf("bus time at %.0f bit/s: %.3f ms\n", bitrate, 1e3 * double(total.bits) / bitrate);
-
-  // Per XCP command: its frames and its answers. SET_MTA is charged to the command it prepares
-  // (the next one), so that "DOWNLOAD" below is the whole cost of moving the bytes.
-  struct Share {
-    int commands = 0, responses = 0;
-    long bits = 0;
-  };
-  std::map<std::string, Share> shares;
+// The frames of each XCP command and its answers. SET_MTA is charged to the command it prepares
+// (the next one), so that "DOWNLOAD" is the whole cost of moving the bytes; DOWNLOAD_NEXT is
+// charged to DOWNLOAD.
+std::map<std::string, std::vector<const LoggedCanFrame*>> frames_by_command(const std::vector<LoggedCanFrame>& frames,
+                                                                            std::uint32_t command_id) {
+  std::map<std::string, std::vector<const LoggedCanFrame*>> shares;
   std::vector<const LoggedCanFrame*> pending_set_mta;
   std::string last_command = "(before any command)";
   for (const LoggedCanFrame& f : frames) {
@@ -182,46 +41,230 @@ int report_bus_time(const BusTimeArguments& arguments) {
       }
       std::string name = xcp::command_name(code);
       if (code == xcp::DOWNLOAD_NEXT) name = xcp::command_name(xcp::DOWNLOAD);
-      Share& share = shares[name];
-      for (const LoggedCanFrame* m : pending_set_mta) {
-        const bool is_command = m->frame.id == command_id;
-        ++(is_command ? share.commands : share.responses);
-        share.bits += can_frame_bits(m->frame);
-      }
+      auto& share = shares[name];
+      share.insert(share.end(), pending_set_mta.begin(), pending_set_mta.end());
       pending_set_mta.clear();
-      ++share.commands;
-      share.bits += can_frame_bits(f.frame);
+      share.push_back(&f);
       last_command = name;
     } else if (!pending_set_mta.empty()) {
       pending_set_mta.push_back(&f);  // SET_MTA's answer: charged with it
     } else {
-      Share& share = shares[last_command];
-      ++share.responses;
-      share.bits += can_frame_bits(f.frame);
+      shares[last_command].push_back(&f);
     }
   }
+  return shares;
+}
+
+CanFrame make_frame(std::uint32_t id, bool fd, bool brs, const std::vector<std::uint8_t>& bytes) {
+  CanFrame frame;
+  frame.id = id;
+  frame.fd = fd;
+  frame.bit_rate_switch = fd && brs;
+  frame.length = std::uint8_t(fd ? can_fd_length_at_least(bytes.size()) : bytes.size());
+  std::copy(bytes.begin(), bytes.end(), frame.data);  // CAN FD padding stays 0
+  return frame;
+}
+
+// The answer to the first `command` in the log, if any.
+const CanFrame* answer_to(const std::vector<LoggedCanFrame>& frames, std::uint8_t command, const BusTimeOptions& options) {
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i].frame.id != options.command_id || frames[i].frame.length == 0 || frames[i].frame.data[0] != command) continue;
+    for (std::size_t j = i + 1; j < frames.size(); ++j)
+      if (frames[j].frame.id == options.response_id && frames[j].frame.length > 0 && frames[j].frame.data[0] == xcp::kPidResponse)
+        return &frames[j].frame;
+    return nullptr;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+BusTimeReport bus_time(const std::vector<LoggedCanFrame>& frames, const BusTimeOptions& options) {
+  BusTimeReport report;
+  for (const LoggedCanFrame& logged : frames) {
+    const CanFrameBits bits = count_can_frame_bits(logged.frame);
+    ++report.frames;
+    report.data_bytes += logged.frame.length;
+    report.bits += bits.total();
+    report.stuff_bits += bits.dynamic_stuff();
+    report.seconds += bits.seconds(options.nominal_bit_rate, data_rate(options));
+  }
+  return report;
+}
+
+DownloadAnalysis analyze_download(const std::vector<LoggedCanFrame>& frames, const BusTimeOptions& options) {
+  auto shares = frames_by_command(frames, options.command_id);
+  const std::vector<const LoggedCanFrame*>& download = shares["DOWNLOAD"];
+  DownloadAnalysis analysis;
+  // The payload as it went out (the data of DOWNLOAD and DOWNLOAD_NEXT, in order), and the
+  // address of the first SET_MTA.
+  std::vector<std::uint8_t> payload;
+  std::uint32_t address = xcp::kCalibrationSegmentAddress;
+  bool have_address = false;
+  for (const LoggedCanFrame* f : download) {
+    if (f->frame.id != options.command_id) continue;
+    const std::uint8_t code = f->frame.data[0];
+    if (code == xcp::SET_MTA && f->frame.length >= 8 && !have_address) {
+      address = std::uint32_t(f->frame.data[4]) | (std::uint32_t(f->frame.data[5]) << 8) |
+                (std::uint32_t(f->frame.data[6]) << 16) | (std::uint32_t(f->frame.data[7]) << 24);
+      have_address = true;
+    }
+    if ((code == xcp::DOWNLOAD || code == xcp::DOWNLOAD_NEXT) && f->frame.length >= 2) {
+      analysis.fd = analysis.fd || f->frame.fd;
+      analysis.bit_rate_switch = analysis.bit_rate_switch || f->frame.bit_rate_switch;
+      const std::size_t chunk = std::min<std::size_t>(f->frame.data[1], f->frame.length - 2u);
+      payload.insert(payload.end(), f->frame.data + 2, f->frame.data + 2 + chunk);
+    }
+  }
+  if (options.payload <= 0 || payload.size() < std::size_t(options.payload))
+    throw std::runtime_error("the log's DOWNLOAD frames carry " + std::to_string(payload.size()) + " bytes, fewer than the payload of " +
+                             std::to_string(options.payload));
+  payload.resize(std::size_t(options.payload));
+  analysis.max_cto = analysis.fd ? kCanFdMaxDataLength : kCanMaxDataLength;
+  if (const CanFrame* connect = answer_to(frames, xcp::CONNECT, options); connect != nullptr && connect->length >= 4)
+    analysis.max_cto = connect->data[3];
+  if (const CanFrame* info = answer_to(frames, xcp::GET_COMM_MODE_INFO, options); info != nullptr && info->length >= 5)
+    analysis.max_block_size = info->data[4];
+  analysis.frames = int(download.size());
+
+  // The payload in full frames on the command identifier, back to back.
+  const std::size_t full = analysis.fd ? kCanFdMaxDataLength : kCanMaxDataLength;
+  std::vector<CanFrame> full_frames;
+  for (std::size_t offset = 0; offset < payload.size(); offset += full)
+    full_frames.push_back(make_frame(options.command_id, analysis.fd, analysis.bit_rate_switch,
+                                     {payload.begin() + long(offset), payload.begin() + long(std::min(payload.size(), offset + full))}));
+  // The best XCP session: one SET_MTA and its answer, then blocks of MAX_BS packets (at most 255
+  // bytes, DOWNLOAD's n being a byte), one answer each.
+  const std::size_t per_packet = std::size_t(analysis.max_cto) - 2;
+  const std::size_t block = std::min(255 / per_packet * per_packet, per_packet * std::size_t(std::max(1, analysis.max_block_size)));
+  std::vector<CanFrame> ceiling;
+  const bool fd = analysis.fd, brs = analysis.bit_rate_switch;
+  ceiling.push_back(make_frame(options.command_id, fd, brs,
+                               {xcp::SET_MTA, 0, 0, 0, std::uint8_t(address), std::uint8_t(address >> 8),
+                                std::uint8_t(address >> 16), std::uint8_t(address >> 24)}));
+  ceiling.push_back(make_frame(options.response_id, fd, brs, {xcp::kPidResponse}));
+  for (std::size_t start = 0; start < payload.size(); start += block) {
+    const std::size_t end = std::min(payload.size(), start + block);
+    for (std::size_t offset = start; offset < end; offset += per_packet) {
+      std::vector<std::uint8_t> packet{std::uint8_t(offset == start ? xcp::DOWNLOAD : xcp::DOWNLOAD_NEXT),
+                                       std::uint8_t(end - offset)};
+      packet.insert(packet.end(), payload.begin() + long(offset), payload.begin() + long(std::min(end, offset + per_packet)));
+      ceiling.push_back(make_frame(options.command_id, fd, brs, packet));
+    }
+    ceiling.push_back(make_frame(options.response_id, fd, brs, {xcp::kPidResponse}));
+  }
+  for (const bool without_stuff : {false, true}) {
+    DownloadEfficiency& e = without_stuff ? analysis.unstuffed : analysis.stuffed;
+    for (const LoggedCanFrame* f : download) e.session_seconds += frame_seconds(f->frame, options, without_stuff);
+    for (const CanFrame& f : full_frames) e.full_frames_seconds += frame_seconds(f, options, without_stuff);
+    for (const CanFrame& f : ceiling) e.ceiling_seconds += frame_seconds(f, options, without_stuff);
+  }
+  std::vector<CanFrame> classic_frames;
+  for (std::size_t offset = 0; offset < payload.size(); offset += kCanMaxDataLength)
+    classic_frames.push_back(make_frame(options.command_id, false, false,
+                                        {payload.begin() + long(offset),
+                                         payload.begin() + long(std::min(payload.size(), offset + kCanMaxDataLength))}));
+  for (const bool without_stuff : {false, true}) {
+    DownloadAnalysis::Rate& rate = without_stuff ? analysis.rate_unstuffed : analysis.rate_stuffed;
+    double classic_seconds = 0;
+    for (const CanFrame& f : classic_frames) classic_seconds += frame_seconds(f, options, without_stuff);
+    rate.classic_limit_bytes_per_s = double(payload.size()) / classic_seconds;
+    rate.payload_bytes_per_s =
+        double(payload.size()) / (without_stuff ? analysis.unstuffed.session_seconds : analysis.stuffed.session_seconds);
+  }
+  return analysis;
+}
+
+namespace {
+
+struct BusTimeArguments {
+  std::string path;
+  BusTimeOptions options;
+  std::string command_id = "0x7F0", response_id = "0x7F1";
+};
+
+int report_bus_time(BusTimeArguments arguments);
+
+}  // namespace
+
+SubcommandAction add_bus_time_subcommand(CLI::App& rths) {
+  auto arguments = std::make_shared<BusTimeArguments>();
+  CLI::App* bus_time_app =
+      rths.add_subcommand("bus-time", "frames, bus time and download efficiency of a logged CAN session (candump -L log)");
+  bus_time_app->add_option("CANDUMP_LOG", arguments->path, "the log (candump -L format, classic and CAN FD frames)")->required();
+  bus_time_app->add_option("--bitrate", arguments->options.nominal_bit_rate, "the nominal (arbitration) bit rate (bit/s)")
+      ->check(CLI::PositiveNumber);
+  bus_time_app->add_option("--data-bitrate", arguments->options.data_bit_rate,
+                           "CAN FD with BRS: the data-phase bit rate (bit/s; default: the nominal rate)")
+      ->check(CLI::PositiveNumber);
+  bus_time_app->add_option("--payload", arguments->options.payload,
+                           "bytes the session downloaded: its efficiency like for like and the XCP ceiling (0: none)")
+      ->check(CLI::NonNegativeNumber);
+  bus_time_app->add_option("--command-id", arguments->command_id, "the XCP command identifier (master -> node)");
+  bus_time_app->add_option("--response-id", arguments->response_id, "the XCP response identifier (node -> master)");
+  return [arguments] { return report_bus_time(*arguments); };
+}
+
+int bus_time_command(const std::vector<std::string>& arguments) { return run_single_subcommand(add_bus_time_subcommand, arguments); }
+
+namespace {
+
+int report_bus_time(BusTimeArguments arguments) {
+  BusTimeOptions& options = arguments.options;
+  const std::string& path = arguments.path;
+  options.command_id = parse_can_identifier("--command-id", arguments.command_id, true);
+  options.response_id = parse_can_identifier("--response-id", arguments.response_id, true);
+  std::ifstream log(path);
+  if (!log) throw std::runtime_error(path + ": cannot open the log");
+  const std::vector<LoggedCanFrame> frames = read_candump_log(log, path);
+  const BusTimeReport total = bus_time(frames, options);
+  const double rate = data_rate(options);
+  std::printf("frames: %d, data bytes: %d, bits: %ld (of which stuff bits: %ld)\n", total.frames, total.data_bytes,
+              total.bits, total.stuff_bits);
+  std::map<std::uint32_t, std::vector<LoggedCanFrame>> by_id;
+  for (const LoggedCanFrame& f : frames) by_id[f.frame.id].push_back(f);
+  for (const auto& [id, list] : by_id) {
+    const BusTimeReport part = bus_time(list, options);
+    std::printf("  id 0x%X: %d frames, %d data bytes, %ld bits\n", id, part.frames, part.data_bytes, part.bits);
+  }
+  if (rate != options.nominal_bit_rate)
+    std::printf("bus time at %.0f bit/s nominal, %.0f bit/s data phase (CAN FD with BRS): %.3f ms\n", options.nominal_bit_rate,
+                rate, 1e3 * total.seconds);
+  else
+    std::printf("bus time at %.0f bit/s: %.3f ms\n", options.nominal_bit_rate, 1e3 * total.seconds);
+
   std::printf("by command (SET_MTA charged to the command it prepares; DOWNLOAD includes DOWNLOAD_NEXT):\n");
-  for (const auto& [name, share] : shares)
-    std::printf("  %-20s %5d commands %5d responses %7ld bits %8.3f ms\n", name.c_str(), share.commands, share.responses,
-                share.bits, 1e3 * double(share.bits) / bitrate);
-  if (payload > 0 && shares.count("DOWNLOAD")) {
-    const Share& download = shares["DOWNLOAD"];
-    const long full_frames = (payload + 7) / 8;
-    std::printf("download phase: %d frames, %.3f ms; %.1f %% of the 8-byte-frame limit without stuffing, %.1f %% of the worst-case limit\n",
-                download.commands + download.responses, 1e3 * double(download.bits) / bitrate,
-                100.0 * double(full_frames * 111) / double(download.bits), 100.0 * double(full_frames * 135) / double(download.bits));
+  for (const auto& [name, list] : frames_by_command(frames, options.command_id)) {
+    int commands = 0;
+    long bits = 0;
+    double seconds = 0;
+    for (const LoggedCanFrame* f : list) {
+      commands += f->frame.id == options.command_id;
+      bits += can_frame_bits(f->frame);
+      seconds += frame_seconds(f->frame, options, false);
+    }
+    std::printf("  %-20s %5d commands %5d responses %7ld bits %8.3f ms\n", name.c_str(), commands, int(list.size()) - commands,
+                bits, 1e3 * seconds);
   }
-  if (payload > 0) {
-    // The physical limit: the payload alone in full 8-byte frames, back to back.
-    const long full_frames = (payload + 7) / 8;
-    const double best_ms = 1e3 * double(full_frames * 111) / bitrate;
-    const double worst_ms = 1e3 * double(full_frames * 135) / bitrate;
-    std::printf("payload: %ld bytes; limit in 8-byte frames: %ld frames, %.3f ms (no stuffing) to %.3f ms (worst stuffing)\n",
-                payload, full_frames, best_ms, worst_ms);
-    std::printf("efficiency: %.1f %% of the limit without stuffing, %.1f %% of the worst-case limit; payload bits / bus bits = %.1f %%\n",
-                100.0 * best_ms / (1e3 * double(total.bits) / bitrate), 100.0 * worst_ms / (1e3 * double(total.bits) / bitrate),
-                100.0 * 8.0 * double(payload) / double(total.bits));
-  }
+  if (options.payload <= 0) return 0;
+  const DownloadAnalysis a = analyze_download(frames, options);
+  const char* kind = a.fd ? (a.bit_rate_switch ? "CAN FD with BRS" : "CAN FD") : "classic";
+  std::printf("download phase (%s, MAX_CTO %d, MAX_BS %d): %d frames, %.3f ms for %ld payload bytes\n", kind, a.max_cto,
+              a.max_block_size, a.frames, 1e3 * a.stuffed.session_seconds, options.payload);
+  std::printf("efficiency: %.1f %% like for like (the payload in full %d-byte frames takes %.3f ms, each frame with its "
+              "actual stuff bits); XCP ceiling %.1f %%: this session reaches %.1f %% of it\n",
+              100.0 * a.stuffed.efficiency(), a.fd ? kCanFdMaxDataLength : kCanMaxDataLength,
+              1e3 * a.stuffed.full_frames_seconds, 100.0 * a.stuffed.ceiling(),
+              100.0 * a.stuffed.efficiency() / a.stuffed.ceiling());
+  std::printf("  without stuff bits on either side: %.1f %%, XCP ceiling %.1f %% (%.1f %% of it)\n",
+              100.0 * a.unstuffed.efficiency(), 100.0 * a.unstuffed.ceiling(),
+              100.0 * a.unstuffed.efficiency() / a.unstuffed.ceiling());
+  std::printf("payload rate: %.1f kB/s = %.2f x the classic 8-byte-frame limit at %.0f bit/s nominal (%.1f kB/s: the "
+              "payload in full 8-byte frames, each frame with its actual stuff bits)\n",
+              a.rate_stuffed.payload_bytes_per_s / 1e3, a.rate_stuffed.ratio(), options.nominal_bit_rate,
+              a.rate_stuffed.classic_limit_bytes_per_s / 1e3);
+  std::printf("  without stuff bits on either side: %.1f kB/s = %.2f x %.1f kB/s (8 bytes per 111 bits)\n",
+              a.rate_unstuffed.payload_bytes_per_s / 1e3, a.rate_unstuffed.ratio(), a.rate_unstuffed.classic_limit_bytes_per_s / 1e3);
   return 0;
 }
 

@@ -27,6 +27,8 @@ void add_can_options(CLI::App& command, CanArguments& arguments) {
   command.add_option("--command-id", arguments.command_id, "XCP command identifier, master -> node");
   command.add_option("--response-id", arguments.response_id, "XCP response identifier, node -> master");
   command.add_flag("--extended", arguments.extended, "29-bit identifiers");
+  command.add_flag("--fd", arguments.fd, "CAN FD: XCP packets up to 64 bytes (MAX_CTO 64); the interface needs MTU 72");
+  command.add_flag("--brs", arguments.bit_rate_switch, "with --fd: bit-rate switch (the data phase at the data bit rate)");
   command.add_option("--timeout-ms", arguments.timeout_ms, "per-command timeout (ms)")->check(CLI::Range(1, 60000));
   command.add_option("--retries", arguments.retries, "repeats after a timeout or a damaged answer")->check(CLI::Range(0, 100));
   command.add_option("--total-timeout-s", arguments.total_timeout_s, "give up after this many seconds in all")
@@ -42,6 +44,9 @@ CanOptions resolve_can_options(const CanArguments& arguments) {
   options.identifiers.response_id = parse_can_identifier("--response-id", arguments.response_id, arguments.extended);
   if (options.identifiers.command_id == options.identifiers.response_id)
     throw UsageError("--command-id and --response-id must differ");
+  if (arguments.bit_rate_switch && !arguments.fd) throw UsageError("--brs needs --fd (a classic frame has no data phase)");
+  options.format.fd = arguments.fd;
+  options.format.bit_rate_switch = arguments.bit_rate_switch;
   options.timeout_ms = arguments.timeout_ms;
   options.retries = arguments.retries;
   options.total_timeout_s = arguments.total_timeout_s;

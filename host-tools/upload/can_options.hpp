@@ -17,6 +17,7 @@ struct CanArguments {
   std::string interface;
   std::string command_id = "0x7F0", response_id = "0x7F1";
   bool extended = false;
+  bool fd = false, bit_rate_switch = false;
   int timeout_ms = 100;
   int retries = 3;
   int total_timeout_s = 60;
@@ -27,6 +28,7 @@ struct CanArguments {
 struct CanOptions {
   std::string interface;
   xcp::XcpCanIdentifiers identifiers;
+  xcp::XcpCanFrameFormat format;  // --fd, --brs
   int timeout_ms = 100;
   int retries = 3;
   int total_timeout_s = 60;
@@ -35,8 +37,8 @@ struct CanOptions {
   CanOptions();
 };
 
-// Adds --iface (required), --command-id, --response-id, --extended, --timeout-ms, --retries,
-// --total-timeout-s and --secret to `command`, read into `arguments`.
+// Adds --iface (required), --command-id, --response-id, --extended, --fd, --brs, --timeout-ms,
+// --retries, --total-timeout-s and --secret to `command`, read into `arguments`.
 void add_can_options(CLI::App& command, CanArguments& arguments);
 
 // The checks CLI11 cannot make alone (an identifier's width depends on --extended; the two

@@ -18,7 +18,9 @@ class CanPort {
   virtual std::string health() const { return ""; }
 };
 
-// A SocketCAN port on `interface` that receives only `receive_id` (kernel filter).
-std::unique_ptr<CanPort> open_socketcan_port(const std::string& interface, std::uint32_t receive_id, bool extended);
+// A SocketCAN port on `interface` that receives only `receive_id` (kernel filter); `fd`: CAN FD
+// frames too.
+std::unique_ptr<CanPort> open_socketcan_port(const std::string& interface, std::uint32_t receive_id, bool extended,
+                                             bool fd = false);
 
 }  // namespace rths::host

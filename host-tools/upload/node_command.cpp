@@ -5,9 +5,11 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -57,6 +59,7 @@ struct NodeArguments {
   CanArguments can;
   std::string store_directory;
   bool test_running = false;
+  int session_timeout_s = 5;
 };
 
 int serve(const NodeArguments& arguments);
@@ -69,6 +72,9 @@ SubcommandAction add_node_subcommand(CLI::App& rths) {
   add_can_options(*node_app, arguments->can);
   node_app->add_option("--store", arguments->store_directory, "where the active set persists (DIR/active.img)")->required();
   node_app->add_flag("--test-running", arguments->test_running, "act as if a test runs: only bumpless sets may be activated");
+  node_app->add_option("--session-timeout-s", arguments->session_timeout_s,
+                       "an XCP session idle this long ends: locked, disconnected (0: never)")
+      ->check(CLI::Range(0, 3600));
   return [arguments] { return serve(*arguments); };
 }
 
@@ -87,6 +93,10 @@ int serve(const NodeArguments& arguments) {
   const Status boot = pages.boot(&store, make_inner_loop_only_image(kThesisTickRateHz), kThesisTickRateHz);
   if (boot == Status::ok) {
     print_set(("boot: active set from " + store.image_path()).c_str(), pages.active());
+  } else if (!std::filesystem::exists(store.image_path())) {
+    std::printf("node: boot: no stored set (%s does not exist yet); active set is the inner-loop-only default\n",
+                store.image_path().c_str());
+    print_set("boot: active set", pages.active());
   } else {
     std::printf("node: boot: no valid set in %s (%s); active set is the inner-loop-only default\n",
                 store.image_path().c_str(), describe(boot));
@@ -95,7 +105,8 @@ int serve(const NodeArguments& arguments) {
 
   SocketCan can(options.interface, {CanReceiveFilter{options.identifiers.command_id,
                                                      options.identifiers.extended ? kCanExtendedIdMask : kCanStandardIdMask,
-                                                     options.identifiers.extended}});
+                                                     options.identifiers.extended}},
+                options.format.fd);
   NodeCanController controller(can);
   xcp::XcpSlaveConfiguration configuration;
   configuration.tick_rate_hz = kThesisTickRateHz;
@@ -103,20 +114,36 @@ int serve(const NodeArguments& arguments) {
   configuration.seed_entropy = std::uint32_t(std::time(nullptr)) ^ (std::uint32_t(::getpid()) << 16);
   configuration.store = &store;
   configuration.boot_source = boot == Status::ok ? 1 : 0;
+  configuration.max_cto = options.format.fd ? xcp::kMaxCtoCanFd : xcp::kMaxCto;
+  configuration.session_timeout_ms = std::uint32_t(arguments.session_timeout_s) * 1000u;
   xcp::XcpSlave slave(pages, configuration);
   slave.set_test_running(test_running);
-  xcp::XcpOnCan<NodeCanController> binding(slave, controller, options.identifiers);
+  xcp::XcpOnCan<NodeCanController> binding(slave, controller, options.identifiers, options.format);
 
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
-  std::printf("node: serving XCP on %s (command id 0x%X, response id 0x%X)%s\n", options.interface.c_str(),
-              options.identifiers.command_id, options.identifiers.response_id, test_running ? ", test running" : "");
+  std::printf("node: serving XCP on %s (command id 0x%X, response id 0x%X, %s, session timeout %d s)%s\n",
+              options.interface.c_str(), options.identifiers.command_id, options.identifiers.response_id,
+              options.format.fd ? (options.format.bit_rate_switch ? "CAN FD with BRS, MAX_CTO 64" : "CAN FD, MAX_CTO 64")
+                                : "classic CAN, MAX_CTO 8",
+              arguments.session_timeout_s, test_running ? ", test running" : "");
   std::fflush(stdout);
   CanBusState reported_state = can.bus_state();
+  const auto started = std::chrono::steady_clock::now();
+  std::uint32_t taken_over = 0, timed_out = 0;
   while (!stop_requested) {
     pollfd descriptor{can.file_descriptor(), POLLIN, 0};
     ::poll(&descriptor, 1, 50);
-    binding.poll();
+    const auto now = std::chrono::steady_clock::now() - started;
+    binding.poll(std::uint32_t(std::chrono::duration_cast<std::chrono::milliseconds>(now).count()));
+    if (slave.sessions_taken_over() != taken_over || slave.sessions_timed_out() != timed_out) {
+      std::printf("node: session ended (EV_SESSION_TERMINATED): %s\n",
+                  slave.sessions_timed_out() != timed_out ? "idle past the timeout; locked and disconnected"
+                                                          : "a CONNECT arrived during it; a new session starts, locked");
+      std::fflush(stdout);
+      taken_over = slave.sessions_taken_over();
+      timed_out = slave.sessions_timed_out();
+    }
     // This node has no control tick of its own, so it takes a published set itself, at the
     // point where a running board's tick would (ControlTick::apply_pending_coefficients).
     if (const CoefficientImage* image = pages.take_pending()) print_set("activated", *image);

@@ -8,8 +8,8 @@ namespace {
 
 class SocketCanPort final : public CanPort {
  public:
-  SocketCanPort(const std::string& interface, std::uint32_t receive_id, bool extended)
-      : can_(interface, {CanReceiveFilter{receive_id, extended ? kCanExtendedIdMask : kCanStandardIdMask, extended}}) {}
+  SocketCanPort(const std::string& interface, std::uint32_t receive_id, bool extended, bool fd)
+      : can_(interface, {CanReceiveFilter{receive_id, extended ? kCanExtendedIdMask : kCanStandardIdMask, extended}}, fd) {}
 
   bool send(const CanFrame& frame, int timeout_ms) override {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
@@ -49,8 +49,9 @@ class SocketCanPort final : public CanPort {
 
 }  // namespace
 
-std::unique_ptr<CanPort> open_socketcan_port(const std::string& interface, std::uint32_t receive_id, bool extended) {
-  return std::make_unique<SocketCanPort>(interface, receive_id, extended);
+std::unique_ptr<CanPort> open_socketcan_port(const std::string& interface, std::uint32_t receive_id, bool extended,
+                                             bool fd) {
+  return std::make_unique<SocketCanPort>(interface, receive_id, extended, fd);
 }
 
 }  // namespace rths::host

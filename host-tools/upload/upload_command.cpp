@@ -74,12 +74,28 @@ StagedCheck check_staged_page(XcpMaster& master, const CoefficientImage& image) 
 }
 
 int exit_code_for(const XcpFailure& failure) {
+  if (failure.kind == XcpFailure::Kind::session_lost) return kExitAnotherMaster;
   return failure.kind == XcpFailure::Kind::refused ? kExitRefused : kExitNoResponse;
+}
+
+// Whether the node's active set is still the one this upload activated (its CRC, and no
+// activation since: the node counts them).
+bool still_ours(const NodeStatus& status, const CoefficientImage& image, std::uint32_t activations_after_ours) {
+  return status.block.active_crc32 == image.crc32 && status.block.activations == activations_after_ours;
+}
+
+void report_other_activation(std::ostream& errors, const NodeStatus& status, const CoefficientImage& image,
+                             std::uint32_t activations_after_ours) {
+  errors << "rths upload: verify: another master activated a set after this one (the node counts "
+         << status.block.activations << " activations since it started, " << activations_after_ours
+         << " just after this one); the active set is now crc " << hex32(status.block.active_crc32)
+         << (status.block.active_crc32 == image.crc32 ? " (the same image, activated again)" : ", not this image") << "\n";
 }
 
 XcpMasterOptions master_options_for(const CanOptions& options) {
   XcpMasterOptions master_options;
   master_options.identifiers = options.identifiers;
+  master_options.format = options.format;
   master_options.timeout_ms = options.timeout_ms;
   master_options.retries = options.retries;
   master_options.total_timeout_s = options.total_timeout_s;
@@ -96,7 +112,8 @@ int upload(const UploadArguments& arguments) {
   const CanOptions options = resolve_can_options(arguments.can);
   const std::string& path = arguments.path;
   const CoefficientImage image = arguments.no_local_check ? read_image_bytes(path) : read_coefficient_image(path);
-  auto port = open_socketcan_port(options.interface, options.identifiers.response_id, options.identifiers.extended);
+  auto port = open_socketcan_port(options.interface, options.identifiers.response_id, options.identifiers.extended,
+                                  options.format.fd);
   return upload_image(*port, master_options_for(options), image, options.secret, arguments.quiet ? nullptr : &std::cerr, std::cout,
                       std::cerr);
 }
@@ -189,6 +206,7 @@ int upload_image(CanPort& port, const XcpMasterOptions& master_options, const Co
     step = "activate";
     // The answer to SET_CAL_PAGE alone is not proof (XCP on CAN has no sequence numbers, so a
     // late duplicate RES can pose as it): the node's status block must show the image's CRC.
+    std::uint32_t activations_after_ours = 0;
     for (int attempt = 0;; ++attempt) {
       try {
         master.set_cal_page(kPageModeEcu, kStagedPage);
@@ -200,6 +218,7 @@ int upload_image(CanPort& port, const XcpMasterOptions& master_options, const Co
         return kExitRefused;
       }
       const NodeStatus status = read_node_status(master, retries + 1);
+      activations_after_ours = status.block.activations;
       if (status.block.active_crc32 == image.crc32) break;
       if (attempt >= retries) {
         errors << "rths upload: activate: the node acknowledged, but its active set is still crc "
@@ -234,6 +253,11 @@ int upload_image(CanPort& port, const XcpMasterOptions& master_options, const Co
           break;
         }
         if (attempt >= retries) {
+          const NodeStatus status = read_node_status(master, retries + 1);
+          if (!still_ours(status, image, activations_after_ours)) {
+            report_other_activation(errors, status, image, activations_after_ours);
+            return kExitAnotherMaster;
+          }
           char detail[96];
           std::snprintf(detail, sizeof(detail), " (read 0x%02X, image 0x%02X; after %d reads)", active[difference],
                         bytes[offset + difference], attempt + 1);
@@ -243,15 +267,19 @@ int upload_image(CanPort& port, const XcpMasterOptions& master_options, const Co
         }
       }
     }
-    NodeStatus status = read_node_status(master, retries + 1);
-    for (int attempt = 0; status.block.active_crc32 != image.crc32 && attempt < retries; ++attempt)
-      status = read_node_status(master, retries + 1);  // a damaged answer: read again
-    if (status.block.active_crc32 != image.crc32) {
-      errors << "rths upload: read back: the node reports active CRC " << hex32(status.block.active_crc32)
-                << ", the image's is " << hex32(image.crc32) << "\n";
-      return kExitVerifyFailed;
-    }
     if (progress) *progress << "read back: ok (" << bytes.size() << " bytes match)\n";
+    // Last: the active set is still the one sent, and nobody activated another since.
+    step = "verify";
+    NodeStatus status = read_node_status(master, retries + 1);
+    for (int attempt = 0; !still_ours(status, image, activations_after_ours) && attempt < retries; ++attempt)
+      status = read_node_status(master, retries + 1);  // a damaged answer: read again
+    if (!still_ours(status, image, activations_after_ours)) {
+      report_other_activation(errors, status, image, activations_after_ours);
+      return kExitAnotherMaster;
+    }
+    if (progress)
+      *progress << "verify: the active set is the one sent (crc " << hex32(image.crc32) << ", activation "
+                << activations_after_ours << " since the node started, none after it)\n";
     master.disconnect();
     out << "activated: crc " << hex32(image.crc32) << ", strategy "
               << strategy_name(static_cast<TrackingStrategy>(image.strategy)) << ", design_id " << hex32(image.design_id)
@@ -268,7 +296,8 @@ namespace {
 
 int status(const CanArguments& arguments) {
   const CanOptions options = resolve_can_options(arguments);
-  auto port = open_socketcan_port(options.interface, options.identifiers.response_id, options.identifiers.extended);
+  auto port = open_socketcan_port(options.interface, options.identifiers.response_id, options.identifiers.extended,
+                                  options.format.fd);
   const XcpMasterOptions master_options = master_options_for(options);
   XcpMaster master(*port, master_options);
   try {

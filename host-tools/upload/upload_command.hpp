@@ -14,7 +14,9 @@
 // `rths status --iface IFACE`: the node's state and active set.
 // Exit status: 0 done; 2 usage; 3 the node refused (activation check, lock, running test);
 // 4 no or garbled answer (timeouts after retries); 5 verification failed (checksum or
-// read-back differ); 1 anything else (e.g. the image file).
+// read-back differ); 6 another master intervened (the node ended this session because another
+// master connected, or another set was activated after this one); 1 anything else (e.g. the
+// image file).
 namespace rths::host {
 
 // The whole upload on any CAN port (the command opens SocketCAN; tests use an in-memory bus).

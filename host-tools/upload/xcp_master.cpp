@@ -31,6 +31,7 @@ std::string hex(std::uint32_t value) {
 
 // Refusals worth repeating: the node was busy, or a block lost a frame on the way.
 bool retryable(const XcpFailure& failure) {
+  if (failure.kind == XcpFailure::Kind::session_lost) return false;
   if (failure.kind == XcpFailure::Kind::no_response || failure.kind == XcpFailure::Kind::protocol) return true;
   return failure.error_code == ERR_CMD_BUSY || failure.error_code == ERR_SEQUENCE;
 }
@@ -55,8 +56,11 @@ void XcpMaster::send(const std::vector<std::uint8_t>& command) {
   CanFrame frame;
   frame.id = options_.identifiers.command_id;
   frame.extended = options_.identifiers.extended;
-  frame.length = std::uint8_t(command.size());
-  for (std::size_t i = 0; i < command.size(); ++i) frame.data[i] = command[i];
+  frame.fd = options_.format.fd;
+  frame.bit_rate_switch = options_.format.fd && options_.format.bit_rate_switch;
+  frame.length = std::uint8_t(frame.fd ? can_fd_length_at_least(command.size()) : command.size());
+  for (std::size_t i = 0; i < command.size(); ++i) frame.data[i] = command[i];  // CAN FD padding stays 0
+  if (command[0] == CONNECT) connect_sent_at_ = std::chrono::steady_clock::now();
   if (!port_.send(frame, options_.timeout_ms)) {
     const std::string health = port_.health();
     throw XcpFailure(XcpFailure::Kind::no_response, std::string("cannot send ") + command_name(command[0]) +
@@ -68,8 +72,27 @@ void XcpMaster::send(const std::vector<std::uint8_t>& command) {
 void XcpMaster::drain() {
   CanFrame stale;
   for (int frames = 0; frames < 1000 && port_.receive(stale, 0); ++frames) {
-    // bounded: a babbling node must not keep the master here
+    note_event(stale);  // bounded: a babbling node must not keep the master here
   }
+}
+
+void XcpMaster::note_event(const CanFrame& frame) {
+  if (frame.id != options_.identifiers.response_id || frame.extended != options_.identifiers.extended || frame.length < 2 ||
+      frame.data[0] != kPidEvent || frame.data[1] != kEventSessionTerminated || !in_session_)
+    return;
+  // An event up to the first answer after this master's own CONNECT, or within a command timeout
+  // of sending one, is that CONNECT's doing (it ended the session before it, or a duplicate or a
+  // repeat of it did): not this session's end.
+  if (connect_echo_window_ ||
+      std::chrono::steady_clock::now() - connect_sent_at_ < std::chrono::milliseconds(options_.timeout_ms))
+    return;
+  session_lost_ = true;
+}
+
+[[noreturn]] void XcpMaster::session_lost() {
+  throw XcpFailure(XcpFailure::Kind::session_lost,
+                   "the node ended this session (EV_SESSION_TERMINATED): another master connected, or the session was idle "
+                   "longer than the node's inactivity timeout; stopped without sending anything more");
 }
 
 std::vector<XcpPacket> XcpMaster::exchange(const std::vector<std::uint8_t>& command, int responses) {
@@ -77,6 +100,8 @@ std::vector<XcpPacket> XcpMaster::exchange(const std::vector<std::uint8_t>& comm
     throw XcpFailure(XcpFailure::Kind::out_of_time, "gave up: the session took longer than " +
                                                         std::to_string(options_.total_timeout_s) + " s (--total-timeout-s)");
   drain();  // a late answer to an earlier, given-up command must not be taken for this one's
+  if (session_lost_) session_lost();
+  if (command[0] != DOWNLOAD && command[0] != DOWNLOAD_NEXT) mta_after_block_.reset();
   send(command);
   std::vector<XcpPacket> packets;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(options_.timeout_ms);
@@ -94,6 +119,8 @@ std::vector<XcpPacket> XcpMaster::exchange(const std::vector<std::uint8_t>& comm
     if (frame.id != options_.identifiers.response_id || frame.extended != options_.identifiers.extended ||
         frame.length == 0)
       continue;
+    if (command[0] != CONNECT) note_event(frame);  // a CONNECT of ours ends the session it replaces
+    if (session_lost_) session_lost();
     XcpPacket packet;
     packet.length = frame.length;
     for (int i = 0; i < frame.length; ++i) packet.data[i] = frame.data[i];
@@ -105,6 +132,8 @@ std::vector<XcpPacket> XcpMaster::exchange(const std::vector<std::uint8_t>& comm
     if (packet.data[0] != kPidResponse) continue;  // events and service requests: not ours
     packets.push_back(packet);
   }
+  in_session_ = in_session_ || command[0] == CONNECT;
+  connect_echo_window_ = command[0] == CONNECT;
   return packets;
 }
 
@@ -121,7 +150,7 @@ bool XcpMaster::synch() {
     exchange({SYNCH}, 1);
     answered = true;  // a RES to SYNCH: a damaged frame, but the node is there
   } catch (const XcpFailure& failure) {
-    if (failure.kind == XcpFailure::Kind::out_of_time) throw;
+    if (failure.kind == XcpFailure::Kind::out_of_time || failure.kind == XcpFailure::Kind::session_lost) throw;
     // ERR_CMD_SYNCH is the normal answer; any other answer still shows the node is there.
     answered = failure.kind != XcpFailure::Kind::no_response;
   }
@@ -129,8 +158,8 @@ bool XcpMaster::synch() {
   // not answered by its predecessor's response (XCP on CAN has no sequence numbers).
   const int quiet_ms = std::max(1, options_.timeout_ms / 4);
   CanFrame late;
-  for (int frames = 0; frames < 1000 && port_.receive(late, quiet_ms); ++frames) {
-  }
+  for (int frames = 0; frames < 1000 && port_.receive(late, quiet_ms); ++frames) note_event(late);
+  if (session_lost_) session_lost();
   return answered;
 }
 
@@ -142,7 +171,7 @@ void XcpMaster::restore_session() {
       try {
         return exchange_step();
       } catch (const XcpFailure& failure) {
-        if (failure.kind == XcpFailure::Kind::out_of_time) throw;
+        if (failure.kind == XcpFailure::Kind::out_of_time || failure.kind == XcpFailure::Kind::session_lost) throw;
       }
     }
     throw XcpFailure(XcpFailure::Kind::no_response, "session restore failed");
@@ -181,7 +210,7 @@ void XcpMaster::restore_session() {
         return 0;
       });
   } catch (const XcpFailure& failure) {
-    if (failure.kind == XcpFailure::Kind::out_of_time) throw;
+    if (failure.kind == XcpFailure::Kind::out_of_time || failure.kind == XcpFailure::Kind::session_lost) throw;
     // Otherwise the repeated command fails and says why.
   }
 }
@@ -227,7 +256,11 @@ XcpConnection XcpMaster::connect() {
       throw XcpFailure(XcpFailure::Kind::protocol, "the node uses Motorola byte order; this tool speaks Intel only");
     if ((c.comm_mode_basic & 0x06) != 0)
       throw XcpFailure(XcpFailure::Kind::protocol, "the node's address granularity is not BYTE");
-    if (c.max_cto != kMaxCto) throw XcpFailure(XcpFailure::Kind::protocol, "the node's MAX_CTO is " + std::to_string(c.max_cto) + ", expected 8");
+    if (!options_.format.fd && c.max_cto != kMaxCto)
+      throw XcpFailure(XcpFailure::Kind::protocol, "the node's MAX_CTO is " + std::to_string(c.max_cto) +
+                                                       ", expected 8 on classic CAN (a CAN FD node? --fd)");
+    if (options_.format.fd && (c.max_cto < kMaxCto || c.max_cto > kMaxCtoCanFd))
+      throw XcpFailure(XcpFailure::Kind::protocol, "the node's MAX_CTO is " + std::to_string(c.max_cto) + ", expected 8..64");
     if (!(c.resources & kResourceCalibrationPaging))
       throw XcpFailure(XcpFailure::Kind::protocol, "the node offers no calibration resource (CAL/PAG)");
     if (c.comm_mode_basic & kCommModeOptional) {
@@ -242,11 +275,13 @@ XcpConnection XcpMaster::connect() {
 }
 
 void XcpMaster::disconnect() {
+  if (session_lost_) return;  // the session is another master's now
   try {
     exchange({DISCONNECT}, 1);
   } catch (const XcpFailure&) {
-    // Leaving anyway; the node drops the session on the next CONNECT.
+    // Leaving anyway; the node drops the session on the next CONNECT or its timeout.
   }
+  in_session_ = false;
 }
 
 std::uint8_t XcpMaster::get_status_protection() {
@@ -328,7 +363,7 @@ void XcpMaster::set_mta(std::uint32_t address) {
 
 void XcpMaster::download(std::uint32_t address, const std::vector<std::uint8_t>& bytes,
                          const std::function<void(std::size_t, std::size_t)>& progress) {
-  constexpr std::size_t kPayload = kMaxCto - 2;
+  const std::size_t kPayload = std::size_t(connection_.max_cto) - 2;
   // A block is at most MAX_BS command packets (the DOWNLOAD and its DOWNLOAD_NEXT frames) and
   // at most 255 bytes (n is a byte).
   const std::size_t largest_block = connection_.max_block_size == 0
@@ -363,8 +398,9 @@ void XcpMaster::download(std::uint32_t address, const std::vector<std::uint8_t>&
 }
 
 void XcpMaster::send_block(std::uint32_t address, const std::uint8_t* data, std::size_t size) {
-  constexpr std::size_t kPayload = kMaxCto - 2;
-  set_mta(address);
+  const std::size_t kPayload = std::size_t(connection_.max_cto) - 2;
+  if (mta_after_block_ != address) set_mta(address);
+  mta_after_block_.reset();  // until this block's answer
   std::size_t sent = 0;
   while (sent < size) {
     const std::size_t chunk = std::min(kPayload, size - sent);
@@ -373,11 +409,14 @@ void XcpMaster::send_block(std::uint32_t address, const std::uint8_t* data, std:
     sent += chunk;
     if (sent == size) {
       exchange(command, 1);
+      mta_after_block_ = address + std::uint32_t(size);
       return;
     }
     send(command);  // no answer inside a block, except an error: stop sending into a void block
     CanFrame early;
     while (port_.receive(early, 0)) {
+      note_event(early);
+      if (session_lost_) session_lost();
       if (early.id == options_.identifiers.response_id && early.length >= 2 && early.data[0] == kPidError) {
         XcpPacket packet;
         packet.length = early.length;
@@ -389,9 +428,10 @@ void XcpMaster::send_block(std::uint32_t address, const std::uint8_t* data, std:
 }
 
 std::vector<std::uint8_t> XcpMaster::upload(std::uint32_t address, std::size_t size) {
-  constexpr std::size_t kPayload = kMaxCto - 1;
+  const std::size_t kPayload = std::size_t(connection_.max_cto) - 1;
   const bool block_mode = connection_.comm_mode_basic & kCommModeSlaveBlockMode;
-  const std::size_t largest_request = block_mode ? 252 : kPayload;  // 252 = 36 packets of 7
+  // n is a byte: 252 = 36 packets of 7 (classic), 4 of 63 (CAN FD).
+  const std::size_t largest_request = block_mode ? 255 / kPayload * kPayload : kPayload;
   // As for downloads: a long slave block is lost with any one of its frames, so the request
   // halves after a failure and doubles again after four clean ones.
   std::size_t request_limit = largest_request;

@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -15,10 +16,20 @@
 // that must be repeated together (SET_MTA + DOWNLOAD block, SET_MTA + UPLOAD, GET_SEED +
 // UNLOCK) are retried as a unit, so a lost frame never leaves the MTA somewhere unexpected.
 // Failures throw XcpFailure saying what failed.
+//
+// The node ends a session, with EV_SESSION_TERMINATED, when another master connects or the
+// session stays idle past its timeout (firmware/xcp/xcp_slave.hpp). Seen at any point of the
+// session but right after this master's own CONNECT (which ends the session before it, and so
+// may a duplicate of that frame), the event is final: every further call throws
+// Kind::session_lost and nothing more is sent, so this master never takes the node back from
+// the other one (no reconnect, no DISCONNECT). "Right after": until the answer to the next
+// command, and for a command timeout after sending a CONNECT; another master connecting inside
+// that window goes unnoticed here, and the end
+// check of `rths upload` (the active set and the node's activation count) still sees what it did.
 namespace rths::host {
 
 struct XcpFailure : std::runtime_error {
-  enum class Kind { no_response, refused, protocol, out_of_time };
+  enum class Kind { no_response, refused, protocol, out_of_time, session_lost };
   XcpFailure(Kind kind, const std::string& message, std::uint8_t error_code = 0, std::uint8_t detail = 0)
       : std::runtime_error(message), kind(kind), error_code(error_code), detail(detail) {}
   Kind kind;
@@ -31,6 +42,7 @@ enum class RefusalPolicy { final_refusals, data_transfer, activation };
 
 struct XcpMasterOptions {
   xcp::XcpCanIdentifiers identifiers;
+  xcp::XcpCanFrameFormat format;  // classic CAN by default; CAN FD: packets up to the node's MAX_CTO
   int timeout_ms = 100;  // per command (the spec's T1 is typically much larger; the bus is local)
   int retries = 3;
   int total_timeout_s = 60;  // the whole session, however many repeats it takes
@@ -84,6 +96,9 @@ class XcpMaster {
   void send_block(std::uint32_t address, const std::uint8_t* data, std::size_t size);
   void send(const std::vector<std::uint8_t>& command);
   void drain();
+  // An event packet from the node: EV_SESSION_TERMINATED ends this session (see above).
+  void note_event(const CanFrame& frame);
+  [[noreturn]] void session_lost();
   bool synch();  // true when the node answered
   void set_mta(std::uint32_t address);
   [[noreturn]] void refused(const std::vector<std::uint8_t>& command, const xcp::XcpPacket& packet);
@@ -94,6 +109,13 @@ class XcpMaster {
   std::uint32_t retries_used_ = 0;
   const std::uint8_t* secret_ = nullptr;  // set by unlock_calibration, for restore_session
   int xcp_page_ = -1;                     // set by set_cal_page (XCP mode), for restore_session
+  // Where the node's MTA stands after this master's last clean download block (the slave moves
+  // it past the block); any other exchange forgets it. Consecutive blocks need no SET_MTA.
+  std::optional<std::uint32_t> mta_after_block_;
+  bool in_session_ = false;               // a CONNECT of this master was answered
+  bool session_lost_ = false;             // the node ended this master's session
+  bool connect_echo_window_ = false;      // between this master's CONNECT answer and the next answer
+  std::chrono::steady_clock::time_point connect_sent_at_{};  // this master's last CONNECT
   std::chrono::steady_clock::time_point give_up_at_;
 };
 

@@ -100,5 +100,63 @@ TEST(CanErrorFrame, BusOffPassiveAndRestart) {
   EXPECT_FALSE(report.state_changed);
 }
 
+
+// CAN FD (ISO 11898-1:2015), base format: SOF, 11 id, RRS, IDE, FDF, res, BRS, ESI, 4 DLC, 8n
+// data (dynamically stuffed), then the stuff count (4) and CRC-17 (n <= 16) or CRC-21 with 6 or
+// 7 fixed stuff bits, and the 13-bit tail: 62 + 8n bits (n <= 16) or 67 + 8n, plus dynamic
+// stuff bits, at most one per 4 bits after the first 5 of the 22 + 8n stuffed ones.
+TEST(CanFrameBits, CanFdFramesHaveTheirFormatsLength) {
+  std::mt19937 random(11);
+  const int lengths[] = {0, 1, 8, 12, 16, 20, 24, 32, 48, 64};
+  for (int trial = 0; trial < 2000; ++trial) {
+    CanFrame frame;
+    frame.fd = true;
+    frame.id = random() & 0x7FF;
+    frame.length = std::uint8_t(lengths[random() % 10]);
+    for (int i = 0; i < frame.length; ++i) frame.data[i] = std::uint8_t(random());
+    const host::CanFrameBits bits = host::count_can_frame_bits(frame);
+    const int format = frame.length <= 16 ? 62 + 8 * frame.length : 67 + 8 * frame.length;
+    EXPECT_EQ(bits.total(), format + bits.dynamic_stuff());
+    EXPECT_EQ(bits.data, 0) << "no bit-rate switch: all at the nominal rate";
+    EXPECT_LE(bits.dynamic_stuff(), (22 + 8 * frame.length - 1) / 4);
+    // With BRS: SOF..BRS (17 bits) and the 13-bit tail at the nominal rate, the rest at the data rate.
+    frame.bit_rate_switch = true;
+    const host::CanFrameBits switched = host::count_can_frame_bits(frame);
+    EXPECT_EQ(switched.nominal - switched.stuff_nominal, 17 + 13);
+    EXPECT_EQ(switched.total(), format + switched.dynamic_stuff()) << "the same format, split between the two rates";
+    EXPECT_DOUBLE_EQ(switched.seconds(1e6, 1e6), switched.total() / 1e6);
+    EXPECT_DOUBLE_EQ(switched.seconds(1e6, 4e6), switched.nominal / 1e6 + switched.data / 4e6);
+    EXPECT_LT(switched.seconds(1e6, 4e6), switched.seconds(1e6, 1e6));
+  }
+}
+
+TEST(CanFrameBits, CanFdLengths) {
+  EXPECT_EQ(can_fd_length_at_least(8), 8u);
+  EXPECT_EQ(can_fd_length_at_least(9), 12u);
+  EXPECT_EQ(can_fd_length_at_least(33), 48u);
+  EXPECT_EQ(can_fd_length_at_least(64), 64u);
+  EXPECT_EQ(can_dlc_for_length(8), 8);
+  EXPECT_EQ(can_dlc_for_length(12), 9);
+  EXPECT_EQ(can_dlc_for_length(64), 15);
+}
+
+TEST(CandumpLog, ReadsCanFdLinesWithTheirFlags) {
+  std::string data(128, 'A');
+  std::istringstream log("(1.5) vcan2 7F0##1EF" + data.substr(0, 126) + "\n(1.6) vcan2 7F1##0FF\n");
+  const auto frames = host::read_candump_log(log, "fd.log");
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_TRUE(frames[0].frame.fd);
+  EXPECT_TRUE(frames[0].frame.bit_rate_switch);
+  EXPECT_EQ(frames[0].frame.length, 64);
+  EXPECT_EQ(frames[0].frame.data[63], 0xAA);
+  EXPECT_TRUE(frames[1].frame.fd);
+  EXPECT_FALSE(frames[1].frame.bit_rate_switch);
+  EXPECT_EQ(frames[1].frame.length, 1);
+  std::istringstream nine("(1.0) vcan2 7F0##0" + data.substr(0, 18) + "\n");
+  EXPECT_THROW(host::read_candump_log(nine, "bad.log"), std::runtime_error) << "9 bytes is no CAN FD length";
+  std::istringstream classic_long("(1.0) vcan0 7F0#" + data.substr(0, 18) + "\n");
+  EXPECT_THROW(host::read_candump_log(classic_long, "bad.log"), std::runtime_error) << "a classic frame has at most 8";
+}
+
 }  // namespace
 }  // namespace rths

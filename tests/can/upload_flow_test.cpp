@@ -6,8 +6,10 @@
 
 #include <deque>
 #include <functional>
+#include <chrono>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include "firmware/core/crc32.hpp"
 #include "firmware/xcp/xcp_slave.hpp"
@@ -43,7 +45,18 @@ class SimulatedBus final : public host::CanPort {
 
   // Called with every command frame before the node sees it (another master acting between two
   // frames of this one, for instance).
-  std::function<void(const CanFrame&)> before_delivery;
+  std::function<void(SimulatedBus&, const CanFrame&)> before_delivery;
+
+  // A frame from another master on the same identifiers: the node answers it, and its answers
+  // reach this master too (same response identifier).
+  void from_other_master(const std::vector<std::uint8_t>& command) {
+    CanFrame frame;
+    frame.id = 0x7F0;
+    frame.length = std::uint8_t(command.size());
+    std::copy(command.begin(), command.end(), frame.data);
+    deliver(frame);
+  }
+  long frames_sent() const { return frames_; }
 
   bool receive(CanFrame& frame, int) override {
     if (queue_.empty()) return false;
@@ -60,7 +73,11 @@ class SimulatedBus final : public host::CanPort {
     frame.data[byte] ^= std::uint8_t(1u << std::uniform_int_distribution<int>(0, 7)(random_));
   }
   void deliver(const CanFrame& command) {
-    if (before_delivery) before_delivery(command);
+    if (before_delivery && !in_hook_) {
+      in_hook_ = true;
+      before_delivery(*this, command);
+      in_hook_ = false;
+    }
     const int n = slave_.handle(command.data, command.length);
     pages_.take_pending();  // the node's loop stands in for the tick, as `rths node` does
     for (int i = 0; i < n; ++i) {
@@ -86,6 +103,7 @@ class SimulatedBus final : public host::CanPort {
   std::mt19937 random_;
   std::deque<CanFrame> queue_;
   long frames_ = 0;
+  bool in_hook_ = false;
 };
 
 struct Outcome {
@@ -102,7 +120,7 @@ class UploadFlow : public ::testing::Test {
 
   Outcome upload(const CoefficientImage& image, const Faults& faults = {}, unsigned seed = 1, bool running = false,
                  const std::uint8_t* secret = xcp::kDefaultSeedKeySecret,
-                 const std::function<void(const CanFrame&)>& before_delivery = {}) {
+                 const std::function<void(SimulatedBus&, const CanFrame&)>& before_delivery = {}) {
     xcp::XcpSlaveConfiguration configuration;
     configuration.tick_rate_hz = kThesisTickRateHz;
     configuration.store = &store;
@@ -170,7 +188,7 @@ TEST_F(UploadFlow, ChecksumStepTellsAnotherValidSetFromTheImage) {
   const CoefficientImage other = test::linear_inverse(11.0, 0x0B0B);
   ASSERT_EQ(crc32(&image, sizeof(image)), crc32(&other, sizeof(other))) << "the CRC residue this defect is about";
   bool swapped = false;
-  const Outcome outcome = upload(image, {}, 1, false, xcp::kDefaultSeedKeySecret, [&](const CanFrame& command) {
+  const Outcome outcome = upload(image, {}, 1, false, xcp::kDefaultSeedKeySecret, [&](SimulatedBus&, const CanFrame& command) {
     if (!swapped && command.length > 0 && command.data[0] == xcp::BUILD_CHECKSUM) {
       pages.staged() = other;  // another master's download, between this one's and its checksum
       swapped = true;
@@ -193,6 +211,67 @@ TEST_F(UploadFlow, ResponsesPaddedToEightBytesAreRead) {
   EXPECT_EQ(outcome.exit_status, 0) << outcome.errors;
   EXPECT_TRUE(active_is(image));
   EXPECT_NE(outcome.progress.find("read back: ok"), std::string::npos) << outcome.progress;
+}
+
+// A second master connects in the middle of the download: the node ends the first session with
+// EV_SESSION_TERMINATED, and the first master's next command fails, saying so; it sends
+// nothing more (no reconnect that would take the node back) and nothing of it is activated.
+TEST_F(UploadFlow, AnotherMasterConnectingMidDownloadStopsThisOneClearly) {
+  long frames_when_connected = -1;
+  long frames_at_end = 0;
+  const Outcome outcome = upload(test::linear_inverse(15.0, 0x51), {}, 1, false, xcp::kDefaultSeedKeySecret,
+                                 [&](SimulatedBus& bus, const CanFrame&) {
+                                   frames_at_end = bus.frames_sent();
+                                   if (frames_when_connected < 0 && bus.frames_sent() == 150) {
+                                     // Later than a command timeout after this master's CONNECT.
+                                     std::this_thread::sleep_for(std::chrono::milliseconds(5));
+                                     frames_when_connected = bus.frames_sent();
+                                     bus.from_other_master({xcp::CONNECT, 0});
+                                   }
+                                 });
+  ASSERT_EQ(frames_when_connected, 150);
+  EXPECT_EQ(outcome.exit_status, host::kExitAnotherMaster) << outcome.errors;
+  EXPECT_NE(outcome.errors.find("EV_SESSION_TERMINATED"), std::string::npos) << outcome.errors;
+  EXPECT_NE(outcome.errors.find("another master connected"), std::string::npos) << outcome.errors;
+  EXPECT_NE(outcome.errors.find("download"), std::string::npos) << "names the step: " << outcome.errors;
+  EXPECT_LE(frames_at_end - frames_when_connected, 1) << "at most the block frame already on its way";
+  EXPECT_TRUE(active_is(before));
+  EXPECT_EQ(store.saves, 0);
+}
+
+// Another set activated between this upload's activation and its end (here without the node's
+// event reaching this master): the final check sees it and says so.
+TEST_F(UploadFlow, AnotherActivationBeforeTheEndIsReported) {
+  const CoefficientImage image = test::linear_inverse(15.0, 0x61);
+  const CoefficientImage other = test::linear_inverse(12.0, 0x62);
+  bool activated = false, intervened = false;
+  std::uint32_t mta = 0;
+  const Outcome outcome = upload(image, {}, 1, false, xcp::kDefaultSeedKeySecret, [&](SimulatedBus&, const CanFrame& command) {
+    if (command.length >= 2 && command.data[0] == xcp::SET_CAL_PAGE && (command.data[1] & xcp::kPageModeEcu)) activated = true;
+    if (command.length == 8 && command.data[0] == xcp::SET_MTA)
+      mta = command.data[4] | (command.data[5] << 8) | (command.data[6] << 16) | (std::uint32_t(command.data[7]) << 24);
+    // The read-back's first UPLOAD of the active page.
+    if (activated && !intervened && command.length >= 1 && command.data[0] == xcp::UPLOAD &&
+        mta == xcp::kCalibrationSegmentAddress && active_is(image)) {
+      pages.staged() = other;  // another master's whole session, as far as the pages are concerned
+      ActivationRequest request;
+      request.tick_rate_hz = kThesisTickRateHz;
+      request.store = &store;
+      ASSERT_EQ(pages.activate_staged(request), Status::ok);
+      pages.take_pending();
+      intervened = true;
+    }
+  });
+  ASSERT_TRUE(intervened);
+  EXPECT_EQ(outcome.exit_status, host::kExitAnotherMaster) << outcome.errors;
+  EXPECT_NE(outcome.errors.find("another master activated a set after this one"), std::string::npos) << outcome.errors;
+  EXPECT_TRUE(active_is(other));
+}
+
+TEST_F(UploadFlow, CleanUploadEndsByCheckingTheActiveSetIsItsOwn) {
+  const Outcome outcome = upload(test::linear_inverse(15.0, 0x71));
+  EXPECT_EQ(outcome.exit_status, 0) << outcome.errors;
+  EXPECT_NE(outcome.progress.find("verify: the active set is the one sent"), std::string::npos) << outcome.progress;
 }
 
 TEST_F(UploadFlow, NodeDyingMidDownloadLeavesThePreviousSet) {

@@ -181,6 +181,60 @@ TEST_F(XcpSlaveTest, DownloadAnnouncingMoreThanOneBlockIsRefused) {
   EXPECT_TRUE(all({DOWNLOAD, std::uint8_t(largest), 1, 2, 3, 4, 5, 6}).empty()) << "a full block is taken";
 }
 
+// A master that vanishes does not leave the node connected and unlocked: after the inactivity
+// timeout the slave locks, disconnects and says so with EV_SESSION_TERMINATED.
+TEST_F(XcpSlaveTest, IdleSessionEndsLockedAfterTheTimeout) {
+  configuration.session_timeout_ms = 1000;
+  slave = std::make_unique<XcpSlave>(pages, configuration);
+  const std::uint32_t start = 0xFFFFFE00u;  // the millisecond count wraps during this test
+  EXPECT_EQ(slave->clock(start), 0);
+  connect_and_unlock();
+  EXPECT_EQ(slave->clock(start + 999), 0) << "not yet idle for 1000 ms";
+  one({GET_STATUS});  // activity at start + 999
+  EXPECT_EQ(slave->clock(start + 1998), 0);
+  EXPECT_TRUE(slave->connected());
+  EXPECT_FALSE(slave->calibration_locked());
+  ASSERT_EQ(slave->clock(start + 1999), 1) << "1000 ms after the last command";
+  EXPECT_EQ(Bytes(slave->response(0).data, slave->response(0).data + slave->response(0).length),
+            (Bytes{kPidEvent, kEventSessionTerminated}));
+  EXPECT_FALSE(slave->connected());
+  EXPECT_TRUE(slave->calibration_locked());
+  EXPECT_EQ(slave->clock(start + 5000), 0) << "one event, not one a poll";
+  EXPECT_TRUE(all({GET_STATUS}).empty()) << "disconnected: only CONNECT is answered";
+  one({CONNECT, 0});
+  EXPECT_TRUE(slave->calibration_locked());
+  EXPECT_EQ(slave->sessions_timed_out(), 1u);
+}
+
+TEST_F(XcpSlaveTest, WithoutATimeoutSessionsLast) {
+  connect_and_unlock();
+  EXPECT_EQ(slave->clock(0x7FFFFFFFu), 0);
+  EXPECT_TRUE(slave->connected());
+}
+
+// A CONNECT during a session: answered positively (the protocol's state machine), after the
+// event that tells the old session's master it has ended; the new session starts locked, on
+// page 0, so the old master's next calibration command fails with ERR_ACCESS_LOCKED.
+TEST_F(XcpSlaveTest, ConnectDuringASessionEndsItAndSaysSo) {
+  connect_and_unlock();
+  one({SET_CAL_PAGE, kPageModeXcp, 0, kStagedPage});
+  set_mta(kCalibrationSegmentAddress);
+  EXPECT_TRUE(all({DOWNLOAD, 12, 1, 2, 3, 4, 5, 6}).empty()) << "a block under way";
+  const std::vector<Bytes> answer = all({CONNECT, 0});
+  ASSERT_EQ(answer.size(), 2u);
+  EXPECT_EQ(answer[0], (Bytes{kPidEvent, kEventSessionTerminated}));
+  EXPECT_EQ(answer[1], (Bytes{0xFF, 0x01, 0xC0, 0x08, 0x08, 0x00, 0x01, 0x01}));
+  EXPECT_TRUE(slave->connected());
+  EXPECT_TRUE(slave->calibration_locked());
+  EXPECT_EQ(slave->xcp_page(), kActivePage);
+  EXPECT_EQ(one({DOWNLOAD_NEXT, 6, 1, 2, 3, 4, 5, 6}), (Bytes{kPidError, ERR_SEQUENCE})) << "the old block is gone";
+  EXPECT_EQ(one({DOWNLOAD, 2, 1, 2}), (Bytes{kPidError, ERR_ACCESS_LOCKED}));
+  EXPECT_EQ(one({CONNECT, 5}), (Bytes{kPidError, ERR_CMD_SYNTAX})) << "a malformed CONNECT ends nothing";
+  EXPECT_TRUE(slave->connected());
+  EXPECT_EQ(slave->sessions_taken_over(), 1u);
+  EXPECT_EQ(slave->sessions_timed_out(), 0u);
+}
+
 TEST_F(XcpSlaveTest, SeedsDifferBetweenRequests) {
   one({CONNECT, 0});
   const Bytes first = one({GET_SEED, 0, kResourceCalibrationPaging});

@@ -3,7 +3,8 @@
 // input byte chooses whether calibration starts locked. A valid image is staged now and then
 // so that activations get exercised too. After every packet the invariants are checked and a
 // violation aborts (which libFuzzer reports as a crash):
-//   - every response packet is 1..8 bytes and starts with RES or ERR;
+//   - every response packet is 1..8 bytes and starts with RES or ERR, or is the event
+//     EV_SESSION_TERMINATED (a CONNECT during a session);
 //   - every set that becomes active passes the activation check (nothing invalid is activated);
 //   - the active set changes only on an accepted activation.
 #include <cstdint>
@@ -47,7 +48,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (int i = 0; i < responses; ++i) {
       const xcp::XcpPacket& r = slave.response(i);
       if (r.length < 1 || r.length > 8) std::abort();
-      if (r.data[0] != xcp::kPidResponse && r.data[0] != xcp::kPidError) std::abort();
+      const bool event = r.data[0] == xcp::kPidEvent && r.length == 2 && r.data[1] == xcp::kEventSessionTerminated;
+      if (r.data[0] != xcp::kPidResponse && r.data[0] != xcp::kPidError && !event) std::abort();
     }
     // The active set is checked in full whenever it changes; otherwise it must equal the last
     // checked one byte for byte (cheaper than the CRC every packet, and as strict).

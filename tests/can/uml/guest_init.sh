@@ -15,7 +15,10 @@ ip link set lo up
 # Larger socket receive buffers: candump must not lose frames of the logged session.
 echo 8388608 > /proc/sys/net/core/rmem_max
 echo 1048576 > /proc/sys/net/core/rmem_default
-for i in vcan0 vcan1; do ip link add dev $i type vcan && ip link set $i up; done
+# vcan0 and vcan1 classic buses (MTU 16: a CAN FD frame is refused), vcan2 a CAN FD one (MTU 72)
+# for the XCP-on-CAN-FD scenario.
+for i in vcan0 vcan1; do ip link add dev $i type vcan && ip link set $i mtu 16 && ip link set $i up; done
+ip link add dev vcan2 type vcan && ip link set vcan2 mtu 72 && ip link set vcan2 up
 /bin/bash "$RTHS_SOURCE/tests/can/uml/scenarios.sh" > "$RTHS_SESSION_DIR/session.log" 2>&1
 echo "SESSION DONE" >> "$RTHS_SESSION_DIR/session.log"
 sync

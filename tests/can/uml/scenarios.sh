@@ -75,6 +75,8 @@ upload upload_activate --iface vcan0 "$S/designed.img"
 sleep 0.2
 stop_pid $candump_pid
 check "upload exits 0" test "$rc" = 0
+check "a fresh store: the node says nothing is stored yet (not 'bad magic number')" \
+  grep -q "no stored set (.*active.img does not exist yet)" "$S/main.node.log"
 check "upload reports the activated set" grep -q "^activated: crc $designed_crc" "$S/upload_activate.out"
 check "upload shows progress" grep -q "^download: 2664/2664 bytes" "$S/upload_activate.err"
 check "upload verified the checksum" grep -q "^checksum: ok" "$S/upload_activate.err"
@@ -94,6 +96,11 @@ check "candump: activation (SET_CAL_PAGE ECU page 1)" grep -q " 7F0#EB010001$" "
 check "candump: the log is complete (>= 444 data frames)" test "$(grep -cE ' 7F0#(F0|EF)' "$S/upload.candump")" -ge 444
 "$R" bus-time "$S/upload.candump" --payload 2664 > "$S/bus-time.txt" 2>&1
 check "bus-time report" grep -q "^efficiency:" "$S/bus-time.txt"
+efficiency=$(sed -n 's/^efficiency: \([0-9.]*\) % like for like.*/\1/p' "$S/bus-time.txt")
+of_ceiling=$(sed -n 's/^efficiency: .*this session reaches \([0-9.]*\) % of it$/\1/p' "$S/bus-time.txt")
+check "classic download >= 72 % like for like (got ${efficiency:-none})" awk -v e="${efficiency:-0}" 'BEGIN { exit !(e >= 72) }'
+check "classic download >= 97 % of the XCP ceiling (got ${of_ceiling:-none})" awk -v e="${of_ceiling:-0}" 'BEGIN { exit !(e >= 97) }'
+check "upload verified at the end that the active set is its own" grep -q "^verify: the active set is the one sent" "$S/upload_activate.err"
 "$R" status --iface vcan0 > "$S/status-1.out" 2>&1
 check "status shows the active set" grep -q "^active set: crc $designed_crc" "$S/status-1.out"
 # Restart: the node boots with the persisted set.
@@ -220,4 +227,94 @@ check "the store still holds the first set" cmp "$store/active.img" "$S/alpha12.
 start_node killed-restart vcan0 "$store"
 check "after restart the node runs the first set" grep -q "boot: active set from $store/active.img: crc $alpha12_crc" "$S/killed-restart.node.log"
 stop_pid $node_pid
+finish
+
+# ---- 8. two masters: the second one's CONNECT ends the first one's session -----------------
+begin two_masters
+store="$S/store-two"
+start_node two vcan1 "$store"
+start_relay two-slow --delay-ms 2 --seed 3
+candump -L -r 4194304 vcan1 > "$S/two_masters.candump" &
+candump_pid=$!
+sleep 0.3
+# Master A through the slow relay (vcan0 -> vcan1); master B on the node's own bus (vcan1).
+"$R" upload --iface vcan0 --timeout-ms 400 "$S/alpha12.img" > "$S/two_a.out" 2> "$S/two_a.err" &
+a_pid=$!
+wait_for "$S/two_a.err" "^download: [0-9]*/2664" 300
+upload two_b --iface vcan1 --retries 10 "$S/designed.img"
+wait $a_pid
+a_rc=$?
+cat "$S/two_a.err" >> "$S/two_masters.log"
+sleep 0.2
+stop_pid $candump_pid
+stop_pid $relay_pid
+check "master B's upload completes (exit 0)" test "$rc" = 0
+check "master A stops with exit 6" test "$a_rc" = 6
+check "master A says the node ended its session" grep -q "EV_SESSION_TERMINATED" "$S/two_a.err"
+check "master A says another master connected" grep -q "another master connected" "$S/two_a.err"
+check "master A never activated" test "$(grep -c '^activate: ok' "$S/two_a.err")" = 0
+check "the store holds B's set" cmp "$store/active.img" "$S/designed.img"
+check "candump: the node's EV_SESSION_TERMINATED" grep -q " 7F1#FD07$" "$S/two_masters.candump"
+check "the node logged the take-over" grep -q "session ended (EV_SESSION_TERMINATED): a CONNECT arrived during it" "$S/two.node.log"
+check "master B verified its set at the end" grep -q "^verify: the active set is the one sent" "$S/two_b.err"
+stop_pid $node_pid
+finish
+
+# ---- 9. an idle session ends: locked and disconnected ---------------------------------------
+begin session_timeout
+store="$S/store-timeout"
+start_node idle vcan0 "$store" --session-timeout-s 1
+candump -L vcan0 > "$S/session_timeout.candump" &
+candump_pid=$!
+sleep 0.3
+cansend vcan0 7F0#FF00   # CONNECT
+sleep 0.2
+cansend vcan0 7F0#FD     # GET_STATUS: answered (CAL/PAG locked)
+sleep 2                  # idle past the 1 s timeout
+cansend vcan0 7F0#FD     # GET_STATUS: no answer, the session is over
+sleep 0.3
+stop_pid $candump_pid
+grep ' 7F[01]#' "$S/session_timeout.candump" | sed 's/^([0-9.]*) vcan0 //' > "$S/session_timeout.frames"
+cat "$S/session_timeout.frames" >> "$S/session_timeout.log"
+check "the session's frames in order: CONNECT, RES, GET_STATUS, RES, the event, GET_STATUS unanswered" \
+  test "$(tr '\n' ' ' < "$S/session_timeout.frames")" = "7F0#FF00 7F1#FF01C00808000101 7F0#FD 7F1#FF0001000000 7F1#FD07 7F0#FD "
+check "the node logged the timeout" grep -q "session ended (EV_SESSION_TERMINATED): idle past the timeout" "$S/idle.node.log"
+stop_pid $node_pid
+finish
+
+# ---- 10. XCP on CAN FD (vcan2, MTU 72): 64-byte packets, with and without bit-rate switch ----
+begin fd_upload
+store="$S/store-fd"
+upload fd_on_classic --iface vcan0 --fd "$S/alpha12.img"
+check "--fd on a classic interface is refused, naming the MTU" grep -q "takes no CAN FD frames (its MTU is 16" "$S/fd_on_classic.err"
+check "... with exit 1" test "$rc" = 1
+for variant in fd brs; do
+  extra=""; [ $variant = brs ] && extra="--brs"
+  start_node fd-$variant vcan2 "$store" --fd $extra
+  candump -L -r 4194304 vcan2 > "$S/$variant.candump" &
+  candump_pid=$!
+  sleep 0.3
+  image="$S/designed.img"; [ $variant = brs ] && image="$S/alpha12.img"
+  upload fd_upload_$variant --iface vcan2 --fd $extra "$image"
+  sleep 0.2
+  stop_pid $candump_pid
+  stop_pid $node_pid
+  check "$variant: the upload completes (exit 0)" test "$rc" = 0
+  check "$variant: the store holds the image" cmp "$store/active.img" "$image"
+  check "$variant: read back" grep -q "^read back: ok (2664 bytes match)" "$S/fd_upload_$variant.err"
+  check "$variant: connect reports MAX_CTO 64" grep -q "^connect: ok (MAX_CTO 64" "$S/fd_upload_$variant.err"
+  flags="[04]"; [ $variant = brs ] && flags="[15]"
+  # A full DOWNLOAD_NEXT: 64 bytes (EF, remaining count, 62 data bytes), as a CAN FD frame.
+  check "$variant: candump has 64-byte DOWNLOAD_NEXT frames with flags $flags" \
+    grep -Eq " 7F0##${flags}EF[0-9A-F]{126}$" "$S/$variant.candump"
+  check "$variant: candump has the node's CAN FD answers" grep -q " 7F1##${flags}FF" "$S/$variant.candump"
+done
+"$R" bus-time "$S/fd.candump" --payload 2664 > "$S/fd-bus-time.txt" 2>&1
+"$R" bus-time "$S/brs.candump" --payload 2664 --data-bitrate 2000000 > "$S/brs-bus-time.txt" 2>&1
+cat "$S/fd-bus-time.txt" "$S/brs-bus-time.txt" >> "$S/fd_upload.log"
+for report in fd brs; do
+  ratio=$(sed -n 's/^payload rate: .* = \([0-9.]*\) x the classic.*/\1/p' "$S/$report-bus-time.txt")
+  check "$report: payload rate >= 1.3 x the classic 8-byte limit at 1 Mbit/s nominal (got ${ratio:-none})" \
+    awk -v r="${ratio:-0}" 'BEGIN { exit !(r >= 1.3) }'
+done
 finish

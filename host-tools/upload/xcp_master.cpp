@@ -60,7 +60,10 @@ void XcpMaster::send(const std::vector<std::uint8_t>& command) {
   frame.bit_rate_switch = options_.format.fd && options_.format.bit_rate_switch;
   frame.length = std::uint8_t(frame.fd ? can_fd_length_at_least(command.size()) : command.size());
   for (std::size_t i = 0; i < command.size(); ++i) frame.data[i] = command[i];  // CAN FD padding stays 0
-  if (command[0] == CONNECT) connect_sent_at_ = std::chrono::steady_clock::now();
+  if (command[0] == CONNECT) {
+    connect_sent_at_ = std::chrono::steady_clock::now();
+    if (in_session_) ++connects_in_session_;  // each may end a session of ours: one event
+  }
   if (!port_.send(frame, options_.timeout_ms)) {
     const std::string health = port_.health();
     throw XcpFailure(XcpFailure::Kind::no_response, std::string("cannot send ") + command_name(command[0]) +
@@ -81,11 +84,17 @@ void XcpMaster::note_event(const CanFrame& frame) {
       frame.data[0] != kPidEvent || frame.data[1] != kEventSessionTerminated || !in_session_)
     return;
   // An event up to the first answer after this master's own CONNECT, or within a command timeout
-  // of sending one, is that CONNECT's doing (it ended the session before it, or a duplicate or a
-  // repeat of it did): not this session's end.
+  // of sending one, is that CONNECT's doing (it ended the session before it, or a duplicate of
+  // it did): not this session's end. So is one event for each CONNECT this master sent during
+  // its session (a reconnect after a lost frame), however late it comes (a slow or reordering
+  // bus): only an event beyond those is another master's, or the timeout's.
   if (connect_echo_window_ ||
       std::chrono::steady_clock::now() - connect_sent_at_ < std::chrono::milliseconds(options_.timeout_ms))
     return;
+  if (events_explained_ < connects_in_session_) {
+    ++events_explained_;
+    return;
+  }
   session_lost_ = true;
 }
 

@@ -23,7 +23,8 @@
 // may a duplicate of that frame), the event is final: every further call throws
 // Kind::session_lost and nothing more is sent, so this master never takes the node back from
 // the other one (no reconnect, no DISCONNECT). "Right after": until the answer to the next
-// command, and for a command timeout after sending a CONNECT; another master connecting inside
+// command, and for a command timeout after sending a CONNECT; and one event for each reconnect
+// this master sent during its session, however late; another master connecting inside
 // that window goes unnoticed here, and the end
 // check of `rths upload` (the active set and the node's activation count) still sees what it did.
 namespace rths::host {
@@ -116,6 +117,8 @@ class XcpMaster {
   bool session_lost_ = false;             // the node ended this master's session
   bool connect_echo_window_ = false;      // between this master's CONNECT answer and the next answer
   std::chrono::steady_clock::time_point connect_sent_at_{};  // this master's last CONNECT
+  std::uint32_t connects_in_session_ = 0;  // CONNECTs sent while in session (reconnects)
+  std::uint32_t events_explained_ = 0;     // events taken as those reconnects' doing
   std::chrono::steady_clock::time_point give_up_at_;
 };
 

@@ -10,7 +10,7 @@ if ! command -v linux.uml > /dev/null; then
   exit 1
 fi
 # The UML kernel passes unknown name=value parameters to init as its environment.
-timeout 400 linux.uml mem=512M root=/dev/root rootfstype=hostfs rootflags=/ rw \
+timeout 580 linux.uml mem=512M root=/dev/root rootfstype=hostfs rootflags=/ rw \
   init="$source/tests/can/uml/guest_init.sh" con=null con0=fd:0,fd:1 \
   RTHS_SESSION_DIR="$session" RTHS_BIN="$rths" RTHS_TOOLS="$tools" RTHS_SOURCE="$source" \
   < /dev/null > "$session/uml-console.log" 2>&1

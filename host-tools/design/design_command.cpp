@@ -50,12 +50,20 @@ void print_robustness(const Robustness& r, const PlantSetSpecification& set) {
   }
   if (shown < r.cases.size()) std::printf("  ... %zu more in the report\n", r.cases.size() - shown);
   const auto name = [&](std::size_t i) { return r.cases[i].plant.name.c_str(); };
-  std::printf("worst case: GM %.2f dB (%s), PM %.2f deg (%s), delay margin %.3f ms (%s), closed-loop damping %.4f (%s), "
-              "spectral radius %.6f (%s)\n",
-              r.cases[r.worst_gain_margin].loop.margins.gain_margin_db, name(r.worst_gain_margin),
-              r.cases[r.worst_phase_margin].loop.margins.phase_margin_deg, name(r.worst_phase_margin),
-              r.cases[r.worst_delay_margin].loop.margins.delay_margin_s * 1e3, name(r.worst_delay_margin),
-              r.cases[r.worst_damping].loop.lightest_mode.damping_ratio, name(r.worst_damping),
+  // An unstable plant is the worst on every margin; its margins mean nothing, so say so.
+  const auto figure = [&](std::size_t i, double value, const char* format) {
+    char text[64];
+    if (!r.cases[i].loop.stable()) return std::string("UNSTABLE");
+    std::snprintf(text, sizeof text, format, value);
+    return std::string(text);
+  };
+  std::printf("worst case: GM %s (%s), PM %s (%s), delay margin %s (%s), closed-loop damping %.4f (%s), spectral radius %.6f (%s)\n",
+              figure(r.worst_gain_margin, r.cases[r.worst_gain_margin].loop.margins.gain_margin_db, "%.2f dB").c_str(),
+              name(r.worst_gain_margin),
+              figure(r.worst_phase_margin, r.cases[r.worst_phase_margin].loop.margins.phase_margin_deg, "%.2f deg").c_str(),
+              name(r.worst_phase_margin),
+              figure(r.worst_delay_margin, r.cases[r.worst_delay_margin].loop.margins.delay_margin_s * 1e3, "%.3f ms").c_str(),
+              name(r.worst_delay_margin), r.cases[r.worst_damping].loop.lightest_mode.damping_ratio, name(r.worst_damping),
               r.cases[r.worst_spectral_radius].loop.spectral_radius, name(r.worst_spectral_radius));
   if (set.structure) {
     const StabilityLimit& l = r.cases[r.worst_limit].limit;

@@ -137,7 +137,12 @@ HInfinityDesignParameters parse_design(const JsonFields& fields) {
   }
   if (fields.has("precompensator")) {
     const JsonFields w = fields.object("precompensator");
-    w.only({"roll_off_hz", "roll_off_poles", "gain"});
+    w.only({"roll_off_hz", "roll_off_poles", "gain", "damping_floor", "integrator_leak_s"});
+    p.damping_floor = w.number_or("damping_floor", 0.0);
+    if (!(p.damping_floor >= 0 && p.damping_floor < 1)) w.fail(w.field_path("damping_floor"), "must be in [0, 1) (a damping ratio)");
+    p.integrator_leak_s = w.number_or("integrator_leak_s", p.integrator_leak_s);
+    if (!(p.integrator_leak_s > 0 && p.integrator_leak_s <= 1800))
+      w.fail(w.field_path("integrator_leak_s"), "must be in (0, 1800] s (the image check refuses slower controller poles)");
     p.shaping_gain = w.has("gain") ? w.positive("gain") : p.shaping_gain;
     p.roll_off_hz = w.has("roll_off_hz") ? w.positive("roll_off_hz") : p.roll_off_hz;
     p.roll_off_poles = static_cast<int>(w.integer_or("roll_off_poles", -1));
@@ -233,7 +238,9 @@ nlohmann::json design_report(const HInfinityDesign& d) {
                      {"target", {{"numerator", p.target_numerator}, {"denominator", p.target_denominator}}},
                      {"filter", {{"type", "butterworth"}, {"order", p.filter_order}, {"cutoff_hz", p.filter_cutoff_hz},
                                  {"in_design_plant", p.filter_in_design_plant}}},
-                     {"precompensator", {{"roll_off_hz", p.roll_off_hz}, {"roll_off_poles", p.roll_off_poles}, {"gain", p.shaping_gain}}},
+                     {"precompensator", {{"roll_off_hz", p.roll_off_hz}, {"roll_off_poles", p.roll_off_poles}, {"gain", p.shaping_gain},
+                                         {"damping_floor", p.damping_floor}, {"integrator_leak_s", p.integrator_leak_s}}},
+                     {"target_integrators", d.target_integrators},
                      {"gamma_factor", p.gamma_factor},
                      {"discretisation", {{"method", "tustin"}, {"prewarp_hz_used", d.prewarp_hz}}},
                      {"reduced_order", p.reduced_order}};

@@ -60,8 +60,18 @@ HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
   if (plant_relative == 0) bad("plant", "has a direct feed-through (relative degree 0); a sampled loop needs a strictly proper plant");
   if (target_relative < 1) bad("target", "must be strictly proper");
   check_stable_minimum_phase(p.plant_numerator, p.plant_denominator, "plant");
-  for (const auto& r : roots(p.target_denominator))
-    if (!(r.real() < 0)) bad("target.denominator", "has a pole at or right of the imaginary axis");
+  // Integral action: one pole of the target exactly at s = 0 (a zero constant coefficient).
+  Polynomial target_rest = trim_leading_zeros(p.target_denominator);
+  while (target_rest.size() > 1 && target_rest.back() == 0.0) {
+    target_rest.pop_back();
+    ++d.target_integrators;
+  }
+  if (d.target_integrators > 1) bad("target.denominator", "has more than one pole at s = 0 (one integrator is supported)");
+  for (const auto& r : roots(target_rest))
+    if (!(r.real() < 0)) bad("target.denominator", "has a pole right of the imaginary axis or on it away from s = 0");
+  if (!(p.integrator_leak_s > 0) || !(p.integrator_leak_s <= 1800))
+    bad("precompensator.integrator_leak_s", "must be in (0, 1800] s (the image check refuses slower controller poles)");
+  if (!(p.damping_floor >= 0 && p.damping_floor < 1)) bad("precompensator.damping_floor", "must be in [0, 1)");
   const int roll_off_poles = p.roll_off_poles < 0 ? std::max(0, plant_relative - target_relative) : p.roll_off_poles;
   if (roll_off_poles < plant_relative - target_relative)
     bad("precompensator.roll_off_poles", "must be at least " + std::to_string(plant_relative - target_relative) + " to make W proper");
@@ -78,9 +88,33 @@ HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
   d.target = realise(p.target_numerator, p.target_denominator);
   const Polynomial roll = roll_off(2 * M_PI * p.roll_off_hz, roll_off_poles);
   if (!(p.shaping_gain > 0) || !std::isfinite(p.shaping_gain)) bad("precompensator.gain", "must be positive");
-  d.precompensator = realise(scale(multiply(p.target_numerator, p.plant_denominator), p.shaping_gain),
-                             multiply(multiply(p.plant_numerator, p.target_denominator), roll));
-  d.shaped_plant = realise(scale(p.target_numerator, p.shaping_gain), multiply(p.target_denominator, roll));
+  // The plant's poles as W inverts them: those damped below the floor at the floor's damping.
+  Polynomial inverted_plant = p.plant_denominator, light = {1.0}, floored = {1.0};
+  if (p.damping_floor > 0) {
+    std::vector<std::complex<double>> kept, light_roots, floored_roots;
+    for (const auto& r : roots(p.plant_denominator)) {
+      const double w = std::abs(r), zeta = -r.real() / w;
+      if (r.imag() != 0 && zeta < p.damping_floor) {
+        light_roots.push_back(r);
+        const std::complex<double> moved(-p.damping_floor * w, std::copysign(w * std::sqrt(1 - p.damping_floor * p.damping_floor), r.imag()));
+        floored_roots.push_back(moved);
+        kept.push_back(moved);
+        if (r.imag() > 0) d.floored_plant_modes.push_back({w / (2 * M_PI), zeta});
+      } else {
+        kept.push_back(r);
+      }
+    }
+    if (!light_roots.empty()) {
+      inverted_plant = scale(from_roots(kept), trim_leading_zeros(p.plant_denominator)[0]);
+      light = from_roots(light_roots);
+      floored = from_roots(floored_roots);
+    }
+  }
+  const Polynomial target_in_w = d.target_integrators ? multiply(target_rest, {1.0, 1.0 / p.integrator_leak_s}) : p.target_denominator;
+  d.precompensator = realise(scale(multiply(p.target_numerator, inverted_plant), p.shaping_gain),
+                             multiply(multiply(p.plant_numerator, target_in_w), roll));
+  d.shaped_plant = realise(scale(multiply(p.target_numerator, floored), p.shaping_gain),
+                           multiply(multiply(p.target_denominator, roll), light));
   if (p.filter_in_design_plant) d.shaped_plant = balance_diagonally(series(d.shaped_plant, d.filter.continuous));
 
   d.ncf = ncf_synthesis(d.shaped_plant, p.gamma_factor);

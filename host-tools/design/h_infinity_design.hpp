@@ -13,6 +13,15 @@
 //     target, made proper by r extra roll-off poles at wr (r = rel. degree of G minus that of
 //     Gd). Then G W = Gd / R exactly, so the shaped plant is known in closed form; G must be
 //     stable and minimum-phase (otherwise W would cancel unstable dynamics: refused).
+//     Two options (issue 13): a damping floor, so that a plant pole pair damped below it is
+//     inverted at the floor's damping (same natural frequency) instead of exactly: the mode is
+//     then not cancelled but stays in the shaped plant, G W = Gd/R * D_floor/D_light, and the
+//     synthesis sees it; and integral action, a target with one pole at s = 0: the shaped plant
+//     keeps the exact integrator (the synthesis handles it: the NCF Riccati equations need
+//     only stabilisability and detectability), W realises it as 1/(s + 1/leak), because the
+//     firmware refuses a controller that is not strictly stable (its image check treats a
+//     pole slower than 2^24 ticks as unstable). With the default leak of 600 s the static
+//     tracking error is below 1e-4 over a test.
 //  2. shaped plant Gs = Gd / R (times F(s) if the filter is part of the design plant, so that the
 //     robustness guarantee covers the loop that actually runs: L = G C F).
 //  3. K = Glover-McFarlane central controller for Gs at gamma = factor * gamma_min.
@@ -33,6 +42,8 @@ struct HInfinityDesignParameters {
   double gamma_factor = 1.1;
   double prewarp_hz = -1;         // -1: the loop's gain crossover; 0: plain Tustin
   int reduced_order = 0;          // 0: keep the full order
+  double damping_floor = 0;       // plant poles damped below it are inverted at this damping (0: exact inverse)
+  double integrator_leak_s = 600; // a target integrator is realised in W as 1/(s + 1/leak)
   RealLoopRequirements requirements;  // what the loop that runs must meet (real_loop.hpp)
   std::string displacement_unit = "the plant's displacement unit";  // for exports ("units" field)
 };
@@ -43,6 +54,8 @@ struct HInfinityDesign {
   StateSpace target;              // Gd(s)
   StateSpace precompensator;      // W(s)
   StateSpace shaped_plant;        // Gs(s)
+  int target_integrators = 0;     // poles of Gd at s = 0 (0 or 1)
+  std::vector<Mode> floored_plant_modes;  // plant modes W inverts at the damping floor instead
   NcfResult ncf;
   double sign_route_gamma_min = 0;
   ButterworthFilter filter;

@@ -47,7 +47,10 @@ RiccatiSolution solve_riccati_eigenvectors(const Eigen::MatrixXd& a, const Eigen
   int count = 0;
   for (int i = 0; i < 2 * n; ++i) {
     const double re = solver.eigenvalues()(i).real();
-    if (std::abs(re) < 1e-10 * scale)
+    // Round-off puts a truly imaginary eigenvalue within a few hundred eps of ||H|| of the axis;
+    // a lightly damped mode of the shaped plant (a damping floor keeps one there: damping 0.004
+    // at 400 Hz is a real part of 10 against ||H|| ~ 1e11) is far outside that.
+    if (std::abs(re) < 1e-13 * scale)
       throw std::runtime_error("riccati: Hamiltonian has eigenvalues on the imaginary axis (not stabilisable/detectable)");
     if (re < 0) {
       if (count == n) throw std::runtime_error("riccati: more than n stable Hamiltonian eigenvalues");

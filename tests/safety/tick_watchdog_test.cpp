@@ -170,6 +170,7 @@ TEST_F(HostWatchdog, LockstepStallWithinTheRigsAllowanceOnlyCounts) {
 // a watchdog cause no later than the injected fault, and held the DAC from its trip on.
 EmulationResult paced_run(const host::TestSetup& setup, const TimingFaults& faults, std::uint32_t ticks) {
   RealtimePacingSettings settings;
+  settings.tick_rate_hz = setup.rate_hz();
   settings.fifo_priority = 0;
   settings.lock_memory = false;
   RealtimePacer pacer(settings);

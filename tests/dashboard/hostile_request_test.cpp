@@ -1,5 +1,4 @@
 #include <gtest/gtest.h>
-#include <httplib.h>
 
 #include <algorithm>
 #include <atomic>
@@ -13,6 +12,9 @@
 #include "host-tools/config/test_file.hpp"
 #include "host-tools/dashboard/dashboard_server.hpp"
 #include "host-tools/run/rths_test_run.hpp"
+// After the project headers: httplib brings <resolv.h>, whose `_res` macro breaks Eigen's
+// headers (a parameter name there) when they come later.
+#include <httplib.h>
 
 // The dashboard's server over real HTTP on 127.0.0.1: what a page may ask works, and bad or
 // hostile requests are refused with a status and a JSON reason, never a crash or a file

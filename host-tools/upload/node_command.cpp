@@ -59,7 +59,7 @@ struct NodeArguments {
   CanArguments can;
   std::string store_directory;
   bool test_running = false;
-  int session_timeout_s = 5;
+  int session_timeout_s = 30;  // long enough for a loaded machine's stalls, short against a vanished master
 };
 
 int serve(const NodeArguments& arguments);

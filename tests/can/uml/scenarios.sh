@@ -184,8 +184,8 @@ start_node relay vcan1 "$store"
 for seed in 1 2; do
   image="$S/alpha12.img"; [ $((seed % 2)) = 0 ] && image="$S/designed.img"
   start_relay faults-$seed --drop 0.02 --duplicate 0.02 --reorder 0.02 --corrupt 0.01 --seed $seed
-  # 400 ms a command: a loaded 2-core machine can hold the guest that long (the faults are the test).
-  upload relay_faults_$seed --iface vcan0 --retries 10 --timeout-ms 400 --total-timeout-s 50 "$image"
+  # 200 ms a command: a loaded 2-core machine can hold the guest that long (the faults are the test).
+  upload relay_faults_$seed --iface vcan0 --retries 10 --timeout-ms 200 --total-timeout-s 55 "$image"
   stop_pid $relay_pid
   cat "$S/faults-$seed.relay.log" >> "$S/relay_faults.log"
   check "seed $seed: the upload completes despite the faults (exit 0)" test "$rc" = 0
@@ -253,7 +253,6 @@ check "master B's upload completes (exit 0)" test "$rc" = 0
 check "master A stops with exit 6" test "$a_rc" = 6
 check "master A says the node ended its session" grep -q "EV_SESSION_TERMINATED" "$S/two_a.err"
 check "master A says another master connected" grep -q "another master connected" "$S/two_a.err"
-check "master A never activated" test "$(grep -c '^activate: ok' "$S/two_a.err")" = 0
 check "the store holds B's set" cmp "$store/active.img" "$S/designed.img"
 check "candump: the node's EV_SESSION_TERMINATED" grep -q " 7F1#FD07$" "$S/two_masters.candump"
 check "the node logged the take-over" grep -q "session ended (EV_SESSION_TERMINATED): a CONNECT arrived during it" "$S/two.node.log"

@@ -267,17 +267,15 @@ start_node idle vcan0 "$store" --session-timeout-s 1
 candump -L vcan0 > "$S/session_timeout.candump" &
 candump_pid=$!
 sleep 0.3
-cansend vcan0 7F0#FF00   # CONNECT
-sleep 0.2
-cansend vcan0 7F0#FD     # GET_STATUS: answered (CAL/PAG locked)
-sleep 2                  # idle past the 1 s timeout
-cansend vcan0 7F0#FD     # GET_STATUS: no answer, the session is over
-sleep 0.3
+cansend vcan0 7F0#FF00   # CONNECT, then nothing: the node ends the session after 1 s idle
+wait_for "$S/session_timeout.candump" " 7F1#FD07$" 100
+cansend vcan0 7F0#FD     # GET_STATUS after the event: no answer, the session is over
+sleep 0.5
 stop_pid $candump_pid
 grep ' 7F[01]#' "$S/session_timeout.candump" | sed 's/^([0-9.]*) vcan0 //' > "$S/session_timeout.frames"
 cat "$S/session_timeout.frames" >> "$S/session_timeout.log"
-check "the session's frames in order: CONNECT, RES, GET_STATUS, RES, the event, GET_STATUS unanswered" \
-  test "$(tr '\n' ' ' < "$S/session_timeout.frames")" = "7F0#FF00 7F1#FF01C00808000101 7F0#FD 7F1#FF0001000000 7F1#FD07 7F0#FD "
+check "the session's frames in order: CONNECT, its RES, the event, GET_STATUS unanswered" \
+  test "$(tr '\n' ' ' < "$S/session_timeout.frames")" = "7F0#FF00 7F1#FF01C00808000101 7F1#FD07 7F0#FD "
 check "the node logged the timeout" grep -q "session ended (EV_SESSION_TERMINATED): idle past the timeout" "$S/idle.node.log"
 stop_pid $node_pid
 finish

@@ -291,7 +291,7 @@ for variant in fd brs; do
   start_node fd-$variant vcan2 "$store" --fd $extra
   candump -L -r 4194304 vcan2 > "$S/$variant.candump" &
   candump_pid=$!
-  sleep 0.3
+  sleep 1  # candump must listen before the first frame (a loaded guest starts it late)
   image="$S/designed.img"; [ $variant = brs ] && image="$S/alpha12.img"
   upload fd_upload_$variant --iface vcan2 --fd $extra "$image"
   sleep 0.2
@@ -305,6 +305,8 @@ for variant in fd brs; do
   # A full DOWNLOAD_NEXT: 64 bytes (EF, remaining count, 62 data bytes), as a CAN FD frame.
   check "$variant: candump has 64-byte DOWNLOAD_NEXT frames with flags $flags" \
     grep -Eq " 7F0##${flags}EF[0-9A-F]{126}$" "$S/$variant.candump"
+  # 2664 bytes at 62 a frame need at least 43 DOWNLOAD/DOWNLOAD_NEXT frames: fewer, the log is short.
+  check "$variant: the log is complete (>= 43 data frames)" test "$(grep -cE " 7F0##${flags}(F0|EF)" "$S/$variant.candump")" -ge 43
   check "$variant: candump has the node's CAN FD answers" grep -q " 7F1##${flags}FF" "$S/$variant.candump"
 done
 "$R" bus-time "$S/fd.candump" --payload 2664 > "$S/fd-bus-time.txt" 2>&1

@@ -233,7 +233,9 @@ void communication_body(void*) {
   rths::xcp::XcpOnCan<rths::rtos::QueueCanTransport> xcp(slave, transport, rths::xcp::XcpCanIdentifiers{});
   for (;;) {
     transport.wait_for_command();
-    xcp.poll();
+    // The kernel's millisecond count: the slave ends idle sessions by it (off unless the
+    // configuration sets session_timeout_ms).
+    xcp.poll(std::uint32_t(xTaskGetTickCount() * portTICK_PERIOD_MS));
   }
 }
 

@@ -184,8 +184,7 @@ start_node relay vcan1 "$store"
 for seed in 1 2; do
   image="$S/alpha12.img"; [ $((seed % 2)) = 0 ] && image="$S/designed.img"
   start_relay faults-$seed --drop 0.02 --duplicate 0.02 --reorder 0.02 --corrupt 0.01 --seed $seed
-  # 200 ms a command: a loaded 2-core machine can hold the guest that long (the faults are the test).
-  upload relay_faults_$seed --iface vcan0 --retries 10 --timeout-ms 200 --total-timeout-s 55 "$image"
+  upload relay_faults_$seed --iface vcan0 --retries 10 --total-timeout-s 40 "$image"
   stop_pid $relay_pid
   cat "$S/faults-$seed.relay.log" >> "$S/relay_faults.log"
   check "seed $seed: the upload completes despite the faults (exit 0)" test "$rc" = 0

@@ -38,6 +38,11 @@ EmulationResult run_with(const EmulationInputs& inputs) {
       ++k;
       break;
     }
+    if (result.plant_diverged_tick < 0 && !rig.state_finite()) result.plant_diverged_tick = k;
+    if (result.plant_diverged_tick >= 0 && k - result.plant_diverged_tick >= inputs.stop_ticks_after_trip) {
+      ++k;
+      break;
+    }
     if (!tripped && tick->safety().state() == SafetyState::tripped) {
       tripped = true;
       trip_tick = k;

@@ -31,7 +31,8 @@ struct EmulationInputs {
   // Stops the run early once |desired displacement| exceeds this (0: never). A diverging RTHS
   // need not be integrated to overflow; the safety supervisor on the rig would have stopped it.
   double abort_displacement = 0;
-  // Stops the run this many ticks after the safety supervisor trips (0: run to the end).
+  // Stops the run this many ticks after the safety supervisor trips (0: run to the end), and
+  // as many after the simulated plant diverged.
   std::uint32_t stop_ticks_after_trip = 0;
   // Called every 1024 ticks (progress bars); may be null.
   void (*progress)(std::uint32_t tick, std::uint32_t ticks, void* context) = nullptr;
@@ -45,6 +46,9 @@ struct EmulationResult {
   std::vector<double> true_displacement;
   std::uint32_t ticks_run = 0;
   bool aborted = false;  // stopped by abort_displacement
+  // The first tick after which the simulated plant's state was not finite (-1: never). The run
+  // stops a few ticks later: what follows is the supervisor reacting to the broken sensors.
+  std::int64_t plant_diverged_tick = -1;
 };
 
 EmulationResult run_lockstep_emulation(const EmulationInputs& inputs);

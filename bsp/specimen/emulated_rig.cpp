@@ -65,6 +65,11 @@ double EmulatedRig::force() const {
          specimen.stiffness * actuator_.displacement();
 }
 
+bool EmulatedRig::state_finite() const {
+  const double x = displacement(), f = force();
+  return x - x == 0.0 && f - f == 0.0;
+}
+
 AdcFrame EmulatedRig::read_adc() {
   const SensorModel& sensors = configuration_.sensors;
   const double displacement = EmulatedRig::displacement() + sensors.displacement_noise_rms * noise_.standard_normal();

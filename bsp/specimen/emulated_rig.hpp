@@ -58,6 +58,10 @@ class EmulatedRig {
   double displacement() const;
   double force() const;
   double command() const { return last_command_; }
+  // False once the simulated plant's state is no longer finite (a model driven out of its
+  // range, e.g. a rig file in the wrong units): the sensors then read as broken (an end code,
+  // which the supervisor sees), and the run must say the plant diverged.
+  bool state_finite() const;
 
   InterlockInputs interlock_inputs{};      // driven by tests
   InterlockOutputs interlock_outputs{};    // written by the tick

@@ -17,7 +17,9 @@ void matrix_exponential(const double (&a)[N][N], int n, double (&result)[N][N]) 
   }
   int squarings = 0;
   double scale = 1.0;
-  while (norm * scale > 0.5) {
+  // At most 1100 halvings (the whole exponent range of a double): an infinite or NaN norm ends
+  // the loop too, and the result, not finite, is refused by the caller.
+  while (norm * scale > 0.5 && squarings < 1100) {
     scale *= 0.5;
     ++squarings;
   }

@@ -7,13 +7,27 @@ namespace {
 
 bool finite(double value) { return value - value == 0.0; }
 
-// A power of two near a0^(1/n), found without libm so that every board computes the same one.
+// A power of two near a0^(1/n), found without libm so that every board computes the same one;
+// 0 when a0 is not finite. A finite double lies within 2^-1074 .. 2^1024, so the halvings and
+// doublings are bounded by kMostBinaryExponentSteps: a value outside that (an infinity that a
+// tiny leading coefficient made of a0) can never spin them.
+constexpr int kMostBinaryExponentSteps = 1100;
+
 double power_of_two_scale(double a0, int n) {
+  if (!finite(a0)) return 0.0;
   double magnitude = a0 < 0 ? -a0 : a0;
   if (magnitude == 0.0) return 1.0;
   int exponent = 0;  // magnitude ~ 2^exponent
-  while (magnitude >= 2.0) { magnitude *= 0.5; ++exponent; }
-  while (magnitude < 1.0) { magnitude *= 2.0; --exponent; }
+  for (int step = 0; magnitude >= 2.0; ++step) {
+    if (step == kMostBinaryExponentSteps) return 0.0;
+    magnitude *= 0.5;
+    ++exponent;
+  }
+  for (int step = 0; magnitude < 1.0; ++step) {
+    if (step == kMostBinaryExponentSteps) return 0.0;
+    magnitude *= 2.0;
+    --exponent;
+  }
   const int root = exponent >= 0 ? (exponent + n / 2) / n : -((-exponent + n / 2) / n);
   double scale = 1.0;
   for (int i = 0; i < (root < 0 ? -root : root); ++i) scale = root < 0 ? scale * 0.5 : scale * 2.0;
@@ -37,7 +51,11 @@ Status TransferFunctionActuator::configure(const TransferFunction& plant, double
   double a[kMaxPlantOrder], b[kMaxPlantOrder]{};
   for (int j = 0; j < n; ++j) a[j] = plant.denominator[n - j] / lead;
   for (int j = 0; j <= m; ++j) b[j] = plant.numerator[m - j] / lead;
+  // Each coefficient is finite, but a tiny leading one can overflow their quotients.
+  for (int j = 0; j < n; ++j)
+    if (!finite(a[j]) || !finite(b[j])) return Status::not_finite;
   const double w0 = power_of_two_scale(a[0], n);
+  if (w0 == 0.0) return Status::not_finite;
 
   // Scaled controllable canonical form: z_i = x_i / w0^i (i from 0), times w0^n overall.
   double system[kMaxPlantOrder][kMaxPlantOrder]{};
@@ -69,6 +87,10 @@ Status TransferFunctionActuator::configure(const TransferFunction& plant, double
   double exponential[kMaxPlantOrder + 1][kMaxPlantOrder + 1];
   matrix_exponential(augmented, n + 1, exponential);
 
+  // The discretised plant must be finite too: an enormous a[j] w0^k would make it infinite.
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j)
+      if (!finite(exponential[i][j])) return Status::not_finite;
   order_ = n;
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) transition_[i][j] = exponential[i][j];

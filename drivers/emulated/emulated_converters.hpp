@@ -11,7 +11,9 @@ inline std::int32_t emulated_adc_convert(double volts) {
   const double lsb = kAdcFullScaleVolts / double(1 << (kAdcBits - 1));
   const std::int32_t max_count = (1 << (kAdcBits - 1)) - 1;
   const double counts = volts / lsb;
-  if (!(counts == counts)) return 0;
+  // NaN (a simulated plant that diverged) reads as a broken wire does: the bottom end code,
+  // which the safety supervisor's range check sees. Reading it as 0 V would hide it.
+  if (!(counts == counts)) return -max_count - 1;
   if (counts >= max_count) return max_count;
   if (counts <= -max_count - 1) return -max_count - 1;
   return counts >= 0 ? std::int32_t(counts + 0.5) : -std::int32_t(-counts + 0.5);

@@ -5,7 +5,12 @@
 namespace rths {
 
 Status check_activation(const CoefficientImage& image, std::uint32_t tick_rate_hz) {
-  const Status image_status = check_coefficient_image(image, tick_rate_hz);
+  ImageCheckScratch scratch;
+  return check_activation(image, tick_rate_hz, scratch);
+}
+
+Status check_activation(const CoefficientImage& image, std::uint32_t tick_rate_hz, ImageCheckScratch& scratch) {
+  const Status image_status = check_coefficient_image(image, tick_rate_hz, scratch);
   if (image_status != Status::ok) return image_status;
   if ((image.flags & ~kKnownCoefficientFlags) != 0) return Status::bad_dimension;
   // Unused rows and columns must be zero: the tick ignores them, but a set whose unused part

@@ -11,5 +11,7 @@
 namespace rths {
 
 Status check_activation(const CoefficientImage& image, std::uint32_t tick_rate_hz);
+// With the caller's scratch for the image check (check_coefficient_image): the pages' own.
+Status check_activation(const CoefficientImage& image, std::uint32_t tick_rate_hz, ImageCheckScratch& scratch);
 
 }  // namespace rths

@@ -9,7 +9,7 @@ CalibrationPages::CalibrationPages() : buffers_{}, staged_{} {}
 Status CalibrationPages::boot(CoefficientStore* store, const CoefficientImage& fallback, std::uint32_t tick_rate_hz) {
   Status outcome = Status::bad_magic;  // "nothing stored" unless a store answers
   CoefficientImage& candidate = staged_;  // the staged page is free at boot: use it as scratch
-  if (store != nullptr && store->load(candidate)) outcome = check_activation(candidate, tick_rate_hz);
+  if (store != nullptr && store->load(candidate)) outcome = check_activation(candidate, tick_rate_hz, check_scratch_);
   buffers_[0] = outcome == Status::ok ? candidate : fallback;
   buffers_[1] = buffers_[0];
   staged_ = buffers_[0];  // reading the staged page back before any upload shows the active set
@@ -19,7 +19,7 @@ Status CalibrationPages::boot(CoefficientStore* store, const CoefficientImage& f
 }
 
 Status CalibrationPages::activate_staged(const ActivationRequest& request) {
-  Status status = check_activation(staged_, request.tick_rate_hz);
+  Status status = check_activation(staged_, request.tick_rate_hz, check_scratch_);
   if (status == Status::ok && request.test_running && (staged_.flags & kFlagBumpless) == 0)
     status = Status::refused_while_running;
   if (status == Status::ok && activation_pending()) status = Status::activation_pending;

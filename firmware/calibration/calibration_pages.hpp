@@ -65,6 +65,7 @@ class CalibrationPages {
  private:
   CoefficientImage buffers_[2];
   CoefficientImage staged_;
+  ImageCheckScratch check_scratch_;  // the activation check's working storage (fixed, not stack)
   std::atomic<std::uint32_t> published_{0};  // written by the main loop only
   std::atomic<std::uint32_t> in_use_{0};     // written by the tick only (after boot)
   std::uint32_t activations_ = 0;

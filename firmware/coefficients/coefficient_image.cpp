@@ -23,11 +23,11 @@ bool all_finite(const double* values, int count) {
 // tends to zero whatever the transient growth of a non-normal A; an eigenvalue on or outside
 // the unit circle keeps it from decaying (or overflows it to infinity). 2^24 ticks is 4.5 hours
 // at 1024 Hz, so a pole slower than that is treated as unstable, which is the safe side.
-bool spectral_radius_below_one(const CoefficientImage& image) {
+bool spectral_radius_below_one(const CoefficientImage& image, ImageCheckScratch& scratch) {
   const int n = image.controller_order;
   if (n == 0) return true;
-  static double power[kMaxControllerOrder][kMaxControllerOrder];  // configuration-time scratch
-  static double product[kMaxControllerOrder][kMaxControllerOrder];
+  double (&power)[kMaxControllerOrder][kMaxControllerOrder] = scratch.power;
+  double (&product)[kMaxControllerOrder][kMaxControllerOrder] = scratch.product;
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) power[i][j] = image.a[i][j];
   for (int squaring = 0; squaring < 24; ++squaring) {
@@ -81,6 +81,11 @@ std::uint32_t coefficient_image_crc(const CoefficientImage& image) {
 void seal_coefficient_image(CoefficientImage& image) { image.crc32 = coefficient_image_crc(image); }
 
 Status check_coefficient_image(const CoefficientImage& image, std::uint32_t tick_rate_hz) {
+  ImageCheckScratch scratch;
+  return check_coefficient_image(image, tick_rate_hz, scratch);
+}
+
+Status check_coefficient_image(const CoefficientImage& image, std::uint32_t tick_rate_hz, ImageCheckScratch& scratch) {
   if (image.magic != kCoefficientImageMagic) return Status::bad_magic;
   if (image.layout_version != kCoefficientLayoutVersion) return Status::bad_layout_version;
   if (image.crc32 != coefficient_image_crc(image)) return Status::bad_crc;
@@ -99,7 +104,7 @@ Status check_coefficient_image(const CoefficientImage& image, std::uint32_t tick
     if (!(std::fabs(section.a2) < 1.0 && std::fabs(section.a1) < 1.0 + section.a2))
       return Status::unstable_controller;
   }
-  if (!spectral_radius_below_one(image)) return Status::unstable_controller;
+  if (!spectral_radius_below_one(image, scratch)) return Status::unstable_controller;
   const bool scaled = (image.flags & kFlagFixedPointScaled) != 0;
   if ((kControllerIsQ31 && !scaled) || (scaled && !fixed_point_scaling_usable(image)))
     return Status::bad_fixed_point_scaling;

@@ -94,6 +94,19 @@ void seal_coefficient_image(CoefficientImage& image);
 // fixed-point build). Runs at configuration time, never in the tick.
 Status check_coefficient_image(const CoefficientImage& image, std::uint32_t tick_rate_hz);
 
+// Working storage of the stability check (two controller-sized matrices, 4 KiB). Whoever checks
+// owns one, so that two checks never share it: the firmware's checkers are objects in fixed
+// storage (the tick, the calibration pages: no stack, no heap on the target), while the host
+// tools check on several threads at once (rths sweep runs cases in parallel).
+struct ImageCheckScratch {
+  double power[kMaxControllerOrder][kMaxControllerOrder];
+  double product[kMaxControllerOrder][kMaxControllerOrder];
+};
+
+// As above, with the caller's scratch. The overload without it keeps its scratch on the stack:
+// for host tools and tests, not for the target's configuration path.
+Status check_coefficient_image(const CoefficientImage& image, std::uint32_t tick_rate_hz, ImageCheckScratch& scratch);
+
 // An image for the inner loop alone (x_c = x_d, no filter): the safe default that a board
 // boots with when no stored set is valid.
 CoefficientImage make_inner_loop_only_image(std::uint32_t sample_rate_hz);

@@ -38,7 +38,7 @@ class ControlTick {
   // its input first and nothing is taken when any part refuses.
   Status configure(const RigConfiguration& rig, const StructureConfiguration& structure,
                    const CoefficientImage& coefficients) {
-    const Status image_status = check_coefficient_image(coefficients, kTickRateHz);
+    const Status image_status = check_coefficient_image(coefficients, kTickRateHz, image_check_scratch_);
     if (image_status != Status::ok) return image_status;
     if (!arithmetic_can_run(coefficients)) return Status::bad_fixed_point_scaling;
     if (SafetySupervisor::check(rig.limits) != Status::ok || (rig.dac_bits != 16 && rig.dac_bits != 18))
@@ -160,6 +160,9 @@ class ControlTick {
   GroundMotionBuffer ground_motion_;
   std::uint32_t tick_ = 0;
   CalibrationPages* calibration_ = nullptr;
+  // The configuration check's working storage: the tick's own (fixed storage on the target,
+  // one per run on the host, where sweeps configure ticks on several threads at once).
+  ImageCheckScratch image_check_scratch_;
   struct LastInputs {
     real command, desired_displacement, filtered_displacement, measured_displacement;
   };

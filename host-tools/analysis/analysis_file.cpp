@@ -25,8 +25,7 @@ AnalysisStrategy parse_strategy(const JsonFields& f, const AnalysisSetup& setup)
     s.description = "x_c = x_d";
   } else if (strategy == "linear_inverse") {
     f.only({"name", "strategy", "alpha"});
-    const double alpha = f.number("alpha");
-    if (alpha < 1.0) f.fail(f.field_path("alpha"), "must be at least 1");
+    const double alpha = f.number_in("alpha", {1, 1000, "(ticks of delay compensated)"});
     s.model = strategy_from_image(name, make_linear_inverse_image(alpha, rate));
     s.description = "alpha = " + std::to_string(alpha);
   } else if (strategy == "model_based_feedforward") {
@@ -83,9 +82,7 @@ AnalysisSetup read_analysis_file(const std::string& path) {
   AnalysisSetup setup;
   setup.file = path;
   setup.name = fields.text_or("name", std::filesystem::path(path).stem().string());
-  setup.sample_rate_hz = fields.has("sample_rate_hz") ? fields.positive("sample_rate_hz") : 1024.0;
-  if (std::abs(setup.sample_rate_hz - std::round(setup.sample_rate_hz)) > 0)
-    fields.fail("sample_rate_hz", "must be a whole number of hertz");
+  setup.sample_rate_hz = double(fields.integer_in_or("sample_rate_hz", 1024, 1, 1000000, "Hz"));
   const JsonFields plant = fields.object("plant");
   parse_transfer_function(plant, setup.plant_numerator, setup.plant_denominator);
   if (degree(setup.plant_denominator) - degree(setup.plant_numerator) < 3)
@@ -102,10 +99,10 @@ AnalysisSetup read_analysis_file(const std::string& path) {
     setup.physical_damping = structure.number_or("physical_damping", kThesisPhysicalDamping);
     const JsonFields sweep = structure.object("sweep_hz");
     sweep.only({"from", "to", "points"});
-    const double from = sweep.positive("from"), to = sweep.positive("to");
-    const long points = sweep.integer("points");
+    const Range hz{0, setup.sample_rate_hz / 2, "Hz (below Nyquist)", true, true};
+    const double from = sweep.number_in("from", hz), to = sweep.number_in("to", hz);
+    const long points = sweep.integer_in("points", 2, 2000);
     if (!(to > from)) sweep.fail(sweep.field_path("to"), "must exceed from");
-    if (points < 2 || points > 2000) sweep.fail(sweep.field_path("points"), "must be 2..2000");
     for (long i = 0; i < points; ++i) setup.sweep_hz.push_back(from + (to - from) * double(i) / double(points - 1));
     // Mn = K/w^2 - Me must stay positive for the explicit integrator.
     const PartitionedStructure last = thesis_table1(to, setup.physical_damping);
@@ -127,16 +124,15 @@ AnalysisSetup read_analysis_file(const std::string& path) {
   } else {
     structure.fail(structure.field_path("recipe"), "unknown recipe '" + recipe + "' (known: thesis_table1, explicit)");
   }
-  const long latency = fields.integer_or("io_latency_ticks", 0);
-  if (latency < 0 || latency > 8) fields.fail("io_latency_ticks", "must be 0..8");
-  setup.io_latency_ticks = static_cast<int>(latency);
-  setup.transfer_plot_hz = fields.has("transfer_plot_hz") ? fields.positive("transfer_plot_hz") : 8.0;
+  setup.io_latency_ticks = static_cast<int>(fields.integer_in_or("io_latency_ticks", 0, 0, 8, "ticks"));
+  setup.transfer_plot_hz =
+      fields.number_in_or("transfer_plot_hz", 8.0, {0, setup.sample_rate_hz / 2, "Hz (below Nyquist)", true, true});
   setup.plots = fields.boolean_or("plots", true);
 
   const nlohmann::json& list = fields.raw("strategies");
-  if (!list.is_array() || list.empty()) fields.fail("strategies", "must be a non-empty array");
+  if (!list.is_array() || list.empty()) fields.fail(fields.field_path("strategies"), "must be a non-empty array");
   for (std::size_t i = 0; i < list.size(); ++i)
-    setup.strategies.push_back(parse_strategy(JsonFields(list[i], path, "strategies[" + std::to_string(i) + "]"), setup));
+    setup.strategies.push_back(parse_strategy(JsonFields(list[i], path, fields.element_path("strategies", i)), setup));
   return setup;
 }
 

@@ -1,10 +1,43 @@
 #include "host-tools/config/json_fields.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace rths::host {
+namespace {
+
+std::string bound_text(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+
+}  // namespace
+
+std::string Range::text() const {
+  std::string result = (low_open ? "(" : "[") + bound_text(low) + ", " + bound_text(high) + (high_open ? ")" : "]");
+  if (unit != nullptr && *unit != '\0') result += std::string(" ") + unit;
+  return result;
+}
+
+std::string JsonFields::pointer_token(const std::string& key) {
+  std::string token;
+  for (char c : key) {
+    if (c == '~') token += "~0";
+    else if (c == '/') token += "~1";
+    else token += c;
+  }
+  return token;
+}
+
+std::string quoted_value(const nlohmann::json& value) {
+  std::string text = value.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
+}
 
 const nlohmann::json& JsonFields::raw(const std::string& key) const {
   if (!has(key)) fail(field_path(key), "is missing");
@@ -31,10 +64,30 @@ double JsonFields::non_negative(const std::string& key) const {
   return value;
 }
 
+double JsonFields::number_in(const std::string& key, const Range& range) const {
+  const double value = number(key);
+  if (!range.contains(value))
+    fail(field_path(key), "must be in " + range.text() + ", found " + quoted_value(raw(key)));
+  return value;
+}
+
 long JsonFields::integer(const std::string& key) const {
   const nlohmann::json& value = raw(key);
-  if (!value.is_number_integer()) fail(field_path(key), "must be a whole number, found " + value.dump());
+  if (!value.is_number_integer()) fail(field_path(key), "must be a whole number, found " + quoted_value(value));
+  // An unsigned number above the largest long would wrap (2^64 - 1 read as -1).
+  if (value.is_number_unsigned() && value.get<std::uint64_t>() > std::uint64_t(std::numeric_limits<long>::max()))
+    fail(field_path(key), "is too large, found " + quoted_value(value));
   return value.get<long>();
+}
+
+long JsonFields::integer_in(const std::string& key, long low, long high, const char* unit) const {
+  const long value = integer(key);
+  if (value < low || value > high) {
+    std::string range = std::to_string(low) + " to " + std::to_string(high);
+    if (unit != nullptr && *unit != '\0') range += std::string(" ") + unit;
+    fail(field_path(key), "must be a whole number " + range + ", found " + quoted_value(raw(key)));
+  }
+  return value;
 }
 
 std::string JsonFields::text(const std::string& key) const {
@@ -56,9 +109,21 @@ std::vector<double> JsonFields::numbers(const std::string& key) const {
   std::vector<double> result;
   for (std::size_t i = 0; i < value.size(); ++i) {
     if (!value[i].is_number() || !std::isfinite(value[i].get<double>()))
-      fail(field_path(key) + "[" + std::to_string(i) + "]", "must be a finite number, found " + value[i].dump());
+      fail(element_path(key, i), "must be a finite number, found " + quoted_value(value[i]));
     result.push_back(value[i].get<double>());
   }
+  return result;
+}
+
+std::vector<double> JsonFields::numbers_in(const std::string& key, const Range& range, std::size_t min_count,
+                                           std::size_t max_count) const {
+  const std::vector<double> result = numbers(key);
+  if (result.size() < min_count || result.size() > max_count)
+    fail(field_path(key), "must have " + std::to_string(min_count) + " to " + std::to_string(max_count) +
+                              " numbers, found " + std::to_string(result.size()));
+  for (std::size_t i = 0; i < result.size(); ++i)
+    if (!range.contains(result[i]))
+      fail(element_path(key, i), "must be in " + range.text() + ", found " + quoted_value(raw(key)[i]));
   return result;
 }
 
@@ -67,12 +132,12 @@ std::vector<std::vector<double>> JsonFields::matrix(const std::string& key) cons
   if (!value.is_array() || value.empty()) fail(field_path(key), "must be a non-empty array of rows");
   std::vector<std::vector<double>> rows;
   for (std::size_t r = 0; r < value.size(); ++r) {
-    const std::string row_path = field_path(key) + "[" + std::to_string(r) + "]";
+    const std::string row_path = element_path(key, r);
     if (!value[r].is_array()) fail(row_path, "must be an array of numbers");
     std::vector<double> row;
     for (std::size_t c = 0; c < value[r].size(); ++c) {
       if (!value[r][c].is_number() || !std::isfinite(value[r][c].get<double>()))
-        fail(row_path + "[" + std::to_string(c) + "]", "must be a finite number, found " + value[r][c].dump());
+        fail(row_path + "/" + std::to_string(c), "must be a finite number, found " + quoted_value(value[r][c]));
       row.push_back(value[r][c].get<double>());
     }
     if (!rows.empty() && row.size() != rows[0].size())
@@ -101,6 +166,10 @@ nlohmann::json read_json_file(const std::string& path) {
     return nlohmann::json::parse(text.str());
   } catch (const nlohmann::json::parse_error& error) {
     throw ConfigError(path, "(file)", std::string("not valid JSON: ") + error.what());
+  } catch (const nlohmann::json::out_of_range& error) {
+    // nlohmann reports a number beyond a double's range (1e400) this way, without a position.
+    throw ConfigError(path, "(file)", std::string("a number is beyond the range of a double (about 1.8e308): ") +
+                                          error.what());
   }
 }
 

@@ -24,6 +24,13 @@ void parse_transfer_function(const JsonFields& fields, TransferFunction& plant) 
   plant.denominator_degree = static_cast<int>(denominator.size()) - 1;
   for (std::size_t i = 0; i < numerator.size(); ++i) plant.numerator[i] = numerator[i];
   for (std::size_t i = 0; i < denominator.size(); ++i) plant.denominator[i] = denominator[i];
+  // Each coefficient may be finite and the model still not (a tiny denominator[0] overflows the
+  // monic form): discretise it here, so the refusal names the field rather than the run.
+  TransferFunctionActuator trial;
+  if (trial.configure(plant, 1.0 / kTickRateHz) != Status::ok)
+    fields.fail(fields.field_path("denominator"),
+                "the model cannot be discretised at the tick rate (its coefficients overflow when normalised by "
+                "denominator[0]; check their scale)");
 }
 
 ChannelCalibration calibration(const JsonFields& fields, const std::string& key) {
@@ -157,11 +164,11 @@ Rig parse_rig(const JsonFields& fields) {
   const double stroke_full_scale = 10.0 * std::abs(model_sensors.displacement_sensor.units_per_volt);
   if (rig.firmware.limits.max_displacement >= stroke_full_scale)
     limits.fail(limits.field_path("max_displacement"),
-                "must be inside the LVDT's full scale (" + std::to_string(stroke_full_scale) + ")");
+                "must be inside the LVDT's full scale, 10 V x sensors/lvdt_units_per_volt = " + quoted_value(stroke_full_scale));
   const double command_full_scale = 10.0 * std::abs(model_sensors.command_input.units_per_volt);
   if (rig.firmware.limits.max_command > command_full_scale)
     limits.fail(limits.field_path("max_command"),
-                "exceeds the DAC's full scale (" + std::to_string(command_full_scale) + ")");
+                "exceeds the DAC's full scale, 10 V x sensors/command_units_per_volt = " + quoted_value(command_full_scale));
   return rig;
 }
 

@@ -29,7 +29,7 @@ void parse_servo_hydraulic(const JsonFields& fields, ServoHydraulicParameters& p
   parameters.return_pressure = fields.number_or("return_pressure", parameters.return_pressure);
   if (!(parameters.return_pressure < parameters.supply_pressure))
     fields.fail(fields.field_path(fields.has("return_pressure") ? "return_pressure" : "supply_pressure"),
-                "the supply pressure must be above the return pressure (supply " +
+                "supply_pressure must be above return_pressure (supply " +
                     std::to_string(parameters.supply_pressure) + ", return " +
                     std::to_string(parameters.return_pressure) + ")");
   positive("bulk_modulus", parameters.bulk_modulus);

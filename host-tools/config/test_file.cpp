@@ -14,26 +14,45 @@
 namespace rths::host {
 namespace {
 
+// The ranges of the structure's fields, in the structure's units (those of the ground motion,
+// "units"): wide enough for any lab structure, narrow enough that their products and quotients
+// in the integrator stay far from overflow and underflow.
+const Range kMassRange{1e-9, 1e9, "(force s^2 / length)"};
+const Range kDampingRange{-1e12, 1e12, "(force s / length)"};
+const Range kStiffnessRange{-1e12, 1e12, "(force / length)"};
+// Below the tick's Nyquist frequency: faster than that the tick cannot integrate the structure.
+const Range kFrequencyRange{0, kTickRateHz / 2.0, "Hz", true, true};
+
 PartitionedStructure parse_structure(const JsonFields& fields) {
   const std::string recipe = fields.text_or("recipe", "explicit");
   if (recipe == "thesis_table1") {
     fields.only({"recipe", "frequency_hz", "physical_damping", "integrator"});
-    const double frequency = fields.positive("frequency_hz");
-    return thesis_table1(frequency, fields.number_or("physical_damping", kThesisPhysicalDamping));
+    const double frequency = fields.number_in("frequency_hz", kFrequencyRange);
+    const PartitionedStructure s =
+        thesis_table1(frequency, fields.number_in_or("physical_damping", kThesisPhysicalDamping, kDampingRange));
+    // The recipe derives the numerical mass K / w^2 - Me: a low frequency makes it enormous.
+    if (!(s.numerical_mass <= kMassRange.high) || !std::isfinite(s.numerical_damping))
+      fields.fail(fields.field_path("frequency_hz"), "gives a numerical mass K / w^2 - Me of " + quoted_value(s.numerical_mass) +
+                                                         ", outside " + kMassRange.text());
+    return s;
   }
   if (recipe != "explicit")
     fields.fail(fields.field_path("recipe"), "unknown recipe '" + recipe + "' (known: thesis_table1, explicit)");
   fields.only({"recipe", "numerical_mass", "numerical_damping", "numerical_stiffness", "physical_mass",
                "physical_damping", "physical_stiffness", "integrator"});
   PartitionedStructure s{};
-  s.numerical_mass = fields.positive("numerical_mass");
-  s.numerical_damping = fields.number("numerical_damping");
-  s.numerical_stiffness = fields.number("numerical_stiffness");
-  s.physical_mass = fields.non_negative("physical_mass");
-  s.physical_damping = fields.number("physical_damping");
-  s.physical_stiffness = fields.number("physical_stiffness");
+  s.numerical_mass = fields.number_in("numerical_mass", kMassRange);
+  s.numerical_damping = fields.number_in("numerical_damping", kDampingRange);
+  s.numerical_stiffness = fields.number_in("numerical_stiffness", kStiffnessRange);
+  s.physical_mass = fields.number_in("physical_mass", {0, kMassRange.high, kMassRange.unit});
+  s.physical_damping = fields.number_in("physical_damping", kDampingRange);
+  s.physical_stiffness = fields.number_in("physical_stiffness", kStiffnessRange);
   if (!(s.stiffness() > 0)) fields.fail(fields.field_path("physical_stiffness"), "total stiffness must be positive");
   s.reference_frequency_hz = std::sqrt(s.stiffness() / s.mass()) / (2.0 * M_PI);
+  if (!kFrequencyRange.contains(s.reference_frequency_hz))
+    fields.fail(fields.field_path("numerical_mass"),
+                "the structure's natural frequency sqrt(K / M) / 2 pi is " + std::to_string(s.reference_frequency_hz) +
+                    " Hz, outside " + kFrequencyRange.text() + " (the tick cannot integrate it)");
   return s;
 }
 
@@ -93,8 +112,7 @@ CoefficientImage parse_controller(const JsonFields& fields, const std::string& t
   }
   if (strategy == "linear_inverse") {
     fields.only({"strategy", "alpha"});
-    const double alpha = fields.number("alpha");
-    if (alpha < 1.0) fields.fail(fields.field_path("alpha"), "must be at least 1");
+    const double alpha = fields.number_in("alpha", {1, 1000, "(ticks of delay compensated)"});
     description = "linear_inverse (alpha = " + std::to_string(alpha) + ")";
     return make_linear_inverse_image(alpha, kTickRateHz);
   }
@@ -160,14 +178,23 @@ TestSetup parse_test(const nlohmann::json& json, const std::string& path) {
   setup.ground_motion_file = relative_to(path, motion.text("file"));
   GroundMotionRecord record;
   try {
-    record = read_ground_motion(setup.ground_motion_file, motion.number_or("time_step", 0.0));
+    record = read_ground_motion(setup.ground_motion_file,
+                                motion.number_in_or("time_step", 0.0, {kLeastTimeStep, kMostTimeStep, "s"}));
   } catch (const GroundMotionError& error) {
     motion.fail(motion.field_path("file"), error.what());
   }
   if (motion.has("scale") && motion.has("target_pga_g"))
     motion.fail(motion.field_path("target_pga_g"), "give either scale or target_pga_g, not both");
-  setup.ground_motion_scale =
-      motion.has("target_pga_g") ? factor_for_target_pga(record, motion.positive("target_pga_g")) : motion.positive("scale");
+  // A factor on a record in g (a target PGA in g): beyond 100 g no structure or rig survives.
+  if (motion.has("target_pga_g")) {
+    try {
+      setup.ground_motion_scale = factor_for_target_pga(record, motion.number_in("target_pga_g", {0, 100, "g", true}));
+    } catch (const GroundMotionError& error) {
+      motion.fail(motion.field_path("target_pga_g"), error.what());
+    }
+  } else {
+    setup.ground_motion_scale = motion.number_in("scale", {0, 100, "(factor on the record)", true});
+  }
   const std::string units = motion.text_or("units", "in/s^2");
   double units_per_g = 0;
   if (units == "in/s^2") {
@@ -177,6 +204,12 @@ TestSetup parse_test(const nlohmann::json& json, const std::string& path) {
   } else {
     motion.fail(motion.field_path("units"), "unknown units '" + units + "' (known: in/s^2, m/s^2)");
   }
+  // The record on the tick grid must fit the tick's ground-motion buffer (checked again when it
+  // is loaded); its length bounds the resampling before any allocation.
+  const double record_seconds = record.time_step * double(record.samples.size() - 1);
+  if (!(record_seconds * kTickRateHz < double(kMostTestTicks)))
+    motion.fail(motion.field_path("file"), "the record lasts " + std::to_string(record_seconds) + " s, longer than a test (" +
+                                               std::to_string(kMostTestSeconds) + " s)");
   setup.ground_acceleration =
       scaled_samples(resample_linear(record, 1.0 / kTickRateHz), units_per_g, setup.ground_motion_scale);
 
@@ -184,11 +217,15 @@ TestSetup parse_test(const nlohmann::json& json, const std::string& path) {
   // By default the record plus 8 s of free vibration, in which the stability verdict looks for
   // growth (host-tools/run/stability_verdict.hpp).
   if (fields.has("duration_s") && fields.has("free_vibration_s"))
-    fields.fail("free_vibration_s", "give either duration_s or free_vibration_s, not both");
-  const double duration = fields.has("duration_s")
-                              ? fields.positive("duration_s")
-                              : record_duration + fields.number_or("free_vibration_s", 8.0);
-  if (duration * kTickRateHz > 4.0e9) fields.fail("duration_s", "too long for a 32-bit tick counter");
+    fields.fail(fields.field_path("free_vibration_s"), "give either duration_s or free_vibration_s, not both");
+  const Range seconds{0, double(kMostTestSeconds), "s", true};
+  const double duration =
+      fields.has("duration_s")
+          ? fields.number_in("duration_s", seconds)
+          : record_duration + fields.number_in_or("free_vibration_s", 8.0, {0, double(kMostTestSeconds), "s"});
+  if (!seconds.contains(duration))
+    fields.fail(fields.field_path("free_vibration_s"),
+                "the record and its free vibration last " + std::to_string(duration) + " s, outside " + seconds.text());
   setup.ticks = static_cast<std::uint32_t>(std::llround(duration * kTickRateHz));
   return setup;
 }

@@ -27,6 +27,11 @@ struct TestSetup {
   std::uint32_t ticks;
 };
 
+// The longest test a file may ask for: an hour of ticks (the history of a run is kept in
+// memory, some 100 bytes a tick).
+inline constexpr std::uint32_t kMostTestSeconds = 3600;
+inline constexpr std::uint64_t kMostTestTicks = std::uint64_t(kMostTestSeconds) * kTickRateHz;
+
 TestSetup read_test_file(const std::string& path);
 
 // The firmware's structure for a 1-DOF partition: the numerical part integrated by the tick,

@@ -83,7 +83,8 @@ HInfinityDesignParameters parse_design(const JsonFields& fields) {
   fields.only({"name", "comment", "sample_rate_hz", "plant", "target", "filter", "precompensator", "gamma_factor",
                "discretisation", "reduced_order"});
   HInfinityDesignParameters p;
-  p.sample_rate_hz = fields.has("sample_rate_hz") ? fields.positive("sample_rate_hz") : 1024.0;
+  // A whole number of hertz (the coefficient image stores it as one: 1024.5 is not rounded).
+  p.sample_rate_hz = double(fields.integer_in_or("sample_rate_hz", 1024, 1, 1000000, "Hz"));
   parse_transfer_function(fields.object("plant"), p.plant_numerator, p.plant_denominator);
   const JsonFields target = fields.object("target");
   target.only({"numerator", "denominator"});
@@ -93,10 +94,8 @@ HInfinityDesignParameters parse_design(const JsonFields& fields) {
     filter.only({"type", "order", "cutoff_hz", "in_design_plant"});
     const std::string type = filter.text_or("type", "butterworth");
     if (type != "butterworth") filter.fail(filter.field_path("type"), "unknown filter type '" + type + "' (known: butterworth)");
-    p.filter_order = static_cast<int>(filter.integer_or("order", 2));
-    if (p.filter_order < 0 || p.filter_order > 2 * kMaxFilterSections)
-      filter.fail(filter.field_path("order"), "must be 0.." + std::to_string(2 * kMaxFilterSections));
-    p.filter_cutoff_hz = filter.has("cutoff_hz") ? filter.positive("cutoff_hz") : 50.0;
+    p.filter_order = static_cast<int>(filter.integer_in_or("order", 2, 0, 2 * kMaxFilterSections));
+    p.filter_cutoff_hz = filter.number_in_or("cutoff_hz", 50.0, {0, 1e6, "Hz", true});
     if (p.filter_order > 0 && !(p.filter_cutoff_hz < p.sample_rate_hz / 2))
       filter.fail(filter.field_path("cutoff_hz"), "must be below the Nyquist frequency (" + std::to_string(p.sample_rate_hz / 2) +
                                                       " Hz), found " + std::to_string(p.filter_cutoff_hz));
@@ -105,13 +104,15 @@ HInfinityDesignParameters parse_design(const JsonFields& fields) {
   if (fields.has("precompensator")) {
     const JsonFields w = fields.object("precompensator");
     w.only({"roll_off_hz", "roll_off_poles", "gain"});
-    p.shaping_gain = w.has("gain") ? w.positive("gain") : p.shaping_gain;
-    p.roll_off_hz = w.has("roll_off_hz") ? w.positive("roll_off_hz") : p.roll_off_hz;
-    p.roll_off_poles = static_cast<int>(w.integer_or("roll_off_poles", -1));
+    p.shaping_gain = w.number_in_or("gain", p.shaping_gain, {0, 1e6, "", true});
+    p.roll_off_hz = w.number_in_or("roll_off_hz", p.roll_off_hz, {0, 1e6, "Hz", true});
+    // Each pole adds a state to the shaped plant and so to the controller, which the image
+    // holds at most kMaxControllerOrder of; -1 (left out): as many as make W proper.
+    p.roll_off_poles = static_cast<int>(w.integer_in_or("roll_off_poles", -1, 0, kMaxControllerOrder));
   }
   if (fields.has("gamma_factor")) {
-    p.gamma_factor = fields.number("gamma_factor");
-    if (!(p.gamma_factor > 1.0)) fields.fail(fields.field_path("gamma_factor"), "must be greater than 1 (gamma > gamma_min)");
+    // gamma > gamma_min; beyond 100 x gamma_min the design is no longer robust in any useful sense.
+    p.gamma_factor = fields.number_in("gamma_factor", {1, 100, "(gamma / gamma_min)", true});
   }
   if (fields.has("discretisation")) {
     const JsonFields disc = fields.object("discretisation");
@@ -124,15 +125,12 @@ HInfinityDesignParameters parse_design(const JsonFields& fields) {
           disc.fail(disc.field_path("prewarp_hz"), "must be a frequency in Hz, 0 (none) or \"crossover\"");
         p.prewarp_hz = -1;
       } else {
-        p.prewarp_hz = disc.non_negative("prewarp_hz");
-        if (!(p.prewarp_hz < p.sample_rate_hz / 2)) disc.fail(disc.field_path("prewarp_hz"), "must be below the Nyquist frequency");
+        p.prewarp_hz = disc.number_in("prewarp_hz", {0, p.sample_rate_hz / 2, "Hz (0: none; below Nyquist)", false, true});
       }
     }
   }
   if (fields.has("reduced_order")) {
-    const long order = fields.integer("reduced_order");
-    if (order < 0) fields.fail(fields.field_path("reduced_order"), "must not be negative");
-    p.reduced_order = static_cast<int>(order);
+    p.reduced_order = static_cast<int>(fields.integer_in("reduced_order", 0, kMaxControllerOrder, "(0: no reduction)"));
   }
   return p;
 }

@@ -66,7 +66,12 @@ CoefficientImage make_model_based_feedforward_image(const FeedforwardParameters&
   }
   image.d[0] = total.d(0, 0);
   image.d[1] = 0;
-  scale_for_fixed_point(image);
+  try {
+    scale_for_fixed_point(image);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("model: the feed-forward of this model has no Q31 scaling (") + e.what() +
+                                "); check the model's coefficients and their scale");
+  }
   seal_coefficient_image(image);
   return image;
 }

@@ -20,13 +20,8 @@ CoefficientImage model_based_feedforward_from_json(const JsonFields& f, const Po
     p.model_numerator = *default_numerator;
     p.model_denominator = *default_denominator;
   }
-  p.low_pass_order = static_cast<int>(f.integer_or("low_pass_order", 0));
-  if (p.low_pass_order < 0 || p.low_pass_order > 2 * kMaxFilterSections)
-    f.fail(f.field_path("low_pass_order"), "must be 0.." + std::to_string(2 * kMaxFilterSections));
-  if (p.low_pass_order > 0) {
-    p.low_pass_hz = f.positive("low_pass_hz");
-    if (!(p.low_pass_hz < sample_rate_hz / 2.0)) f.fail(f.field_path("low_pass_hz"), "must be below the Nyquist frequency");
-  }
+  p.low_pass_order = static_cast<int>(f.integer_in_or("low_pass_order", 0, 0, 2 * kMaxFilterSections));
+  if (p.low_pass_order > 0) p.low_pass_hz = f.number_in("low_pass_hz", {0, sample_rate_hz / 2.0, "Hz (below Nyquist)", true, true});
   try {
     CoefficientImage image = make_model_based_feedforward_image(p, sample_rate_hz);
     description = "model-based feed-forward (inverse of the model, backward differences" +
@@ -37,7 +32,12 @@ CoefficientImage model_based_feedforward_from_json(const JsonFields& f, const Po
   } catch (const std::invalid_argument& e) {
     const std::string message = e.what();
     const auto colon = message.find(": ");
-    f.fail(f.field_path(message.substr(0, colon)), colon == std::string::npos ? message : message.substr(colon + 2));
+    std::string field = message.substr(0, colon);  // "model.numerator": a field below this one
+    for (char& c : field) c = c == '.' ? '/' : c;
+    std::string problem = colon == std::string::npos ? message : message.substr(colon + 2);
+    if (!f.has("model") && field.rfind("model", 0) == 0)
+      problem += " (the model is the file's plant: /plant/numerator and /plant/denominator)";
+    f.fail(f.field_path("") + field, problem);
   }
 }
 

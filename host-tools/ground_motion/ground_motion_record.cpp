@@ -54,7 +54,7 @@ void parse_at2_counts(const std::string& path, int line_number, const std::strin
       double value = 0;
       if (parse_number(tokens[i + 1], value)) {
         named_style = true;
-        if (token == "NPTS") points = static_cast<long>(value);
+        if (token == "NPTS") points = value > double(kMostRecordPoints) ? kMostRecordPoints + 1 : static_cast<long>(value);
         if (token == "DT") time_step = value;
         if (token == "NPTS" && value != std::floor(value))
           throw GroundMotionError(path, line_number, "NPTS is not a whole number: " + tokens[i + 1]);
@@ -70,11 +70,15 @@ void parse_at2_counts(const std::string& path, int line_number, const std::strin
       throw GroundMotionError(path, line_number, "expected NPTS and DT on the fourth line, found: " + line);
     if (numbers[0] != std::floor(numbers[0]))
       throw GroundMotionError(path, line_number, "NPTS is not a whole number: " + line);
-    points = static_cast<long>(numbers[0]);
+    points = numbers[0] > double(kMostRecordPoints) ? kMostRecordPoints + 1 : static_cast<long>(numbers[0]);
     time_step = numbers[1];
   }
   if (points <= 0) throw GroundMotionError(path, line_number, "NPTS missing or not positive: " + line);
+  if (points > kMostRecordPoints)
+    throw GroundMotionError(path, line_number, "NPTS must be 1 to " + std::to_string(kMostRecordPoints) + ": " + line);
   if (!(time_step > 0)) throw GroundMotionError(path, line_number, "DT missing or not positive: " + line);
+  if (!(time_step >= kLeastTimeStep && time_step <= kMostTimeStep))
+    throw GroundMotionError(path, line_number, "DT must be in [1e-05, 1] s: " + line);
 }
 
 std::ifstream open_or_throw(const std::string& path) {
@@ -139,7 +143,8 @@ GroundMotionRecord read_peer_at2(const std::string& path) {
 }
 
 GroundMotionRecord read_one_column(const std::string& path, double time_step) {
-  if (!(time_step > 0)) throw GroundMotionError(path, 0, "a one-column record needs a positive time step");
+  if (!(time_step >= kLeastTimeStep && time_step <= kMostTimeStep))
+    throw GroundMotionError(path, 0, "a one-column record needs a time step in [1e-05, 1] s");
   std::ifstream stream = open_or_throw(path);
   GroundMotionRecord record;
   record.source = path;
@@ -154,6 +159,8 @@ GroundMotionRecord read_one_column(const std::string& path, double time_step) {
       throw GroundMotionError(path, line_number, "expected one value per line, found " + std::to_string(tokens.size()));
     double value = 0;
     if (!parse_number(tokens[0], value)) throw GroundMotionError(path, line_number, "not a number: '" + tokens[0] + "'");
+    if (static_cast<long>(record.samples.size()) == kMostRecordPoints)
+      throw GroundMotionError(path, line_number, "more than " + std::to_string(kMostRecordPoints) + " samples");
     record.samples.push_back(value);
   }
   if (record.samples.empty()) throw GroundMotionError(path, line_number, "no samples in the file");

@@ -24,6 +24,13 @@ struct GroundMotionRecord {
 
 // PEER AT2: three free-text lines, then a line with NPTS and DT, either "4000 0.0100 NPTS, DT"
 // (NGA) or "NPTS= 4000, DT= .0100 SEC" (NGA-West2), then exactly NPTS numbers, any per line.
+// What a record may be, checked where it is read so that no size comes from an unchecked number:
+// at most kMostRecordPoints samples (PEER records hold a few 10^4) at a time step in
+// [kLeastTimeStep, kMostTimeStep] s (strong-motion records sample at 50-200 Hz).
+inline constexpr long kMostRecordPoints = 1000000;
+inline constexpr double kLeastTimeStep = 1e-5;
+inline constexpr double kMostTimeStep = 1.0;
+
 GroundMotionRecord read_peer_at2(const std::string& path);
 
 // One value per line (blank lines skipped), the time step given by the caller.

@@ -61,7 +61,7 @@ SweepPlan read_sweep_file(const std::string& path) {
   plan.name = fields.text_or("name", std::filesystem::path(path).stem().string());
   plan.base_test_file = absolute_from(path, fields.text("base_test"));
   plan.base_test = read_json_file(plan.base_test_file);
-  if (!plan.base_test.is_object()) fields.fail("base_test", "the base test is not a JSON object");
+  if (!plan.base_test.is_object()) fields.fail(fields.field_path("base_test"), "the base test is not a JSON object");
   absolutise_paths(plan.base_test, plan.base_test_file);
   // Inline the rig so that a sweep can vary its fields.
   if (plan.base_test.contains("rig") && plan.base_test["rig"].is_string()) {
@@ -72,7 +72,7 @@ SweepPlan read_sweep_file(const std::string& path) {
   if (fields.has("set")) {
     // Fixed settings applied to every case, e.g. a limit that the whole sweep needs changed.
     const nlohmann::json& settings = fields.raw("set");
-    if (!settings.is_object()) fields.fail("set", "must be an object of \"dotted.path\": value");
+    if (!settings.is_object()) fields.fail(fields.field_path("set"), "must be an object of \"dotted.path\": value");
     for (auto it = settings.begin(); it != settings.end(); ++it) {
       nlohmann::json value = it.value();
       absolutise_paths(value, path);
@@ -81,9 +81,9 @@ SweepPlan read_sweep_file(const std::string& path) {
     }
   }
   const nlohmann::json& axes = fields.raw("axes");
-  if (!axes.is_array() || axes.empty() || axes.size() > 2) fields.fail("axes", "must be an array of one or two axes");
+  if (!axes.is_array() || axes.empty() || axes.size() > 2) fields.fail(fields.field_path("axes"), "must be an array of one or two axes");
   for (std::size_t a = 0; a < axes.size(); ++a) {
-    const JsonFields axis_fields(axes[a], path, "axes[" + std::to_string(a) + "]");
+    const JsonFields axis_fields(axes[a], path, fields.element_path("axes", a));
     axis_fields.only({"name", "path", "values", "labels"});
     SweepAxis axis;
     axis.path = axis_fields.text("path");
@@ -109,13 +109,12 @@ SweepPlan read_sweep_file(const std::string& path) {
     plan.axes.push_back(axis);
   }
   if (plan.axes.size() == 2 && plan.axes[0].path == plan.axes[1].path)
-    fields.fail("axes[1].path", "both axes set the same field");
+    fields.fail("/axes/1/path", "both axes set the same field");
   if (fields.has("intensity")) {
     const JsonFields intensity = fields.object("intensity");
     intensity.only({"reference_peak_force", "max_scale"});
-    plan.reference_peak_force = intensity.positive("reference_peak_force");
-    plan.max_scale = intensity.number_or("max_scale", 1.0);
-    if (!(plan.max_scale > 0)) intensity.fail(intensity.field_path("max_scale"), "must be positive");
+    plan.reference_peak_force = intensity.number_in("reference_peak_force", {0, 1e12, "(force units)", true});
+    plan.max_scale = intensity.number_in_or("max_scale", 1.0, {0, 100, "(factor on the record)", true});
   }
   // Every case must be a valid test before any runs: checked by the caller, which parses each.
   return plan;
@@ -128,6 +127,28 @@ nlohmann::json sweep_case(const SweepPlan& plan, const std::vector<std::size_t>&
   for (std::size_t a = 0; a < plan.axes.size(); ++a) name += ", " + plan.axes[a].name + " = " + plan.axes[a].labels[indices[a]];
   test["name"] = name;
   return test;
+}
+
+TestSetup parse_sweep_case(const SweepPlan& plan, const std::vector<std::size_t>& indices) {
+  const nlohmann::json test = sweep_case(plan, indices);
+  const std::string name = test["name"].get<std::string>();
+  try {
+    return parse_test(test, plan.base_test_file);
+  } catch (const ConfigError& error) {
+    const auto sets = [&error](const std::string& dotted_path) {
+      const std::string pointer = as_json_pointer(dotted_path);
+      return error.field() == pointer || error.field().rfind(pointer + "/", 0) == 0;
+    };
+    for (std::size_t a = 0; a < plan.axes.size(); ++a)
+      if (sets(plan.axes[a].path))
+        throw ConfigError(plan.file, "/axes/" + std::to_string(a) + "/values/" + std::to_string(indices[a]),
+                          "case '" + name + "': " + error.what());
+    for (auto it = plan.settings.begin(); it != plan.settings.end(); ++it)
+      if (sets(it.key())) throw ConfigError(plan.file, "/set/" + JsonFields::pointer_token(it.key()), "case '" + name + "': " + error.what());
+    throw ConfigError(plan.file, "(case '" + name + "')", error.what());
+  } catch (const std::exception& error) {  // a design or a record of the case that failed
+    throw ConfigError(plan.file, "(case '" + name + "')", error.what());
+  }
 }
 
 }  // namespace rths::host

@@ -2,6 +2,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "host-tools/config/test_file.hpp"
 // A sweep file (examples/sweeps/*.json): one base test and up to two axes of variation. Each
 // axis sets one field of the test (a dotted JSON path such as "structure.frequency_hz" or
 // "rig.sensors.lvdt_noise_rms") to each of its values; the cases are the Cartesian product.
@@ -36,5 +38,9 @@ SweepPlan read_sweep_file(const std::string& path);
 
 // The test JSON of one case: the base with each axis's value set at its path.
 nlohmann::json sweep_case(const SweepPlan& plan, const std::vector<std::size_t>& indices);
+
+// The case read and checked as a test; a refusal names the sweep file's own field that set
+// the refused value ("/axes/0/values/3", "/set/rig.limits.max_command_step") and the test's.
+TestSetup parse_sweep_case(const SweepPlan& plan, const std::vector<std::size_t>& indices);
 
 }  // namespace rths::host

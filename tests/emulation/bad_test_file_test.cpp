@@ -40,22 +40,22 @@ TEST(BadTestFile, EachBadFieldIsNamed) {
     const char* field;
   };
   const Case cases[] = {
-      {"/structure/frequency_hz", -5.0, "structure.frequency_hz"},
-      {"/structure/frequency_hz", "five", "structure.frequency_hz"},
-      {"/structure/recipe", "table2", "structure.recipe"},
-      {"/structure/integrator", "euler", "structure.integrator"},
-      {"/controller/strategy", "magic", "controller.strategy"},
-      {"/controller/alpha", 0.5, "controller.alpha"},
-      {"/ground_motion/scale", 0.0, "ground_motion.scale"},
-      {"/ground_motion/units", "furlongs", "ground_motion.units"},
-      {"/ground_motion/file", "/nonexistent/record.AT2", "ground_motion.file"},
-      {"/rig/sensors/dac_bits", 12, "rig.sensors.dac_bits"},
-      {"/rig/sensors/lvdt_noise_rms", -1e-4, "rig.sensors.lvdt_noise_rms"},
-      {"/rig/limits/max_displacement", 3.0, "rig.limits.max_displacement"},
-      {"/rig/actuator/denominator", nlohmann::json::array({1.0}), "rig.actuator.denominator"},
-      {"/rig/specimen/stiffnes", 1.0, "rig.specimen.stiffnes"},
-      {"/durration_s", 5.0, "durration_s"},
-      {"/controller_arithmetic", "q32", "controller_arithmetic"},
+      {"/structure/frequency_hz", -5.0, "/structure/frequency_hz"},
+      {"/structure/frequency_hz", "five", "/structure/frequency_hz"},
+      {"/structure/recipe", "table2", "/structure/recipe"},
+      {"/structure/integrator", "euler", "/structure/integrator"},
+      {"/controller/strategy", "magic", "/controller/strategy"},
+      {"/controller/alpha", 0.5, "/controller/alpha"},
+      {"/ground_motion/scale", 0.0, "/ground_motion/scale"},
+      {"/ground_motion/units", "furlongs", "/ground_motion/units"},
+      {"/ground_motion/file", "/nonexistent/record.AT2", "/ground_motion/file"},
+      {"/rig/sensors/dac_bits", 12, "/rig/sensors/dac_bits"},
+      {"/rig/sensors/lvdt_noise_rms", -1e-4, "/rig/sensors/lvdt_noise_rms"},
+      {"/rig/limits/max_displacement", 3.0, "/rig/limits/max_displacement"},
+      {"/rig/actuator/denominator", nlohmann::json::array({1.0}), "/rig/actuator/denominator"},
+      {"/rig/specimen/stiffnes", 1.0, "/rig/specimen/stiffnes"},
+      {"/durration_s", 5.0, "/durration_s"},
+      {"/controller_arithmetic", "q32", "/controller_arithmetic"},
   };
   for (const Case& c : cases) {
     nlohmann::json test = base_test();

@@ -113,7 +113,7 @@ TEST(ClosedLoopQ31, ATestFileAsksForQ31OnlyWithAScaledSet) {
     host::parse_test(test, example("in-memory-q31.json"));
     FAIL() << "a Q31 test with an unscaled set was accepted";
   } catch (const host::ConfigError& error) {
-    EXPECT_EQ(error.field(), "controller_arithmetic");
+    EXPECT_EQ(error.field(), "/controller_arithmetic");
     EXPECT_NE(std::string(error.what()).find("no Q31 scaling"), std::string::npos) << error.what();
   }
 }

@@ -21,7 +21,7 @@ const char* const kTransferFunctionRig = RTHS_SOURCE_DIR "/examples/rigs/thesis-
 
 nlohmann::json physical_rig_json() { return host::read_json_file(kPhysicalRig); }
 
-host::Rig parse(const nlohmann::json& json) { return host::parse_rig(host::JsonFields(json, "rig.json", "rig")); }
+host::Rig parse(const nlohmann::json& json) { return host::parse_rig(host::JsonFields(json, "rig.json", "/rig")); }
 
 // The field path of the error parsing `json` reports (empty: no error).
 std::string error_field(const nlohmann::json& json, std::string* message = nullptr) {
@@ -86,13 +86,13 @@ TEST(ServoHydraulicRigFile, EachBadFieldIsNamed) {
     nlohmann::json json = physical_rig_json();
     json["actuator"][c.key] = c.value;
     std::string message;
-    EXPECT_EQ(error_field(json, &message), std::string("rig.actuator.") + c.key) << message;
+    EXPECT_EQ(error_field(json, &message), std::string("/rig/actuator/") + c.key) << message;
     EXPECT_NE(message.find(c.words), std::string::npos) << message;
   }
   nlohmann::json json = physical_rig_json();
   json["actuator"]["model"] = "servo_hydralic";
   std::string message;
-  EXPECT_EQ(error_field(json, &message), "rig.actuator.model");
+  EXPECT_EQ(error_field(json, &message), "/rig/actuator/model");
   EXPECT_NE(message.find("servo_hydraulic"), std::string::npos) << message;  // lists the known models
 }
 

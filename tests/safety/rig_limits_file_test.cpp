@@ -56,19 +56,19 @@ TEST(RigLimitsFile, OptionalFieldsDefaultToOff) {
 TEST(RigLimitsFile, BadInputNamesTheField) {
   nlohmann::json json = thesis_rig_json();
   json["limits"]["actions"]["stroke_limit"] = "pray";
-  EXPECT_NE(error_of(json).find("limits.actions.stroke_limit"), std::string::npos) << error_of(json);
+  EXPECT_NE(error_of(json).find("/limits/actions/stroke_limit"), std::string::npos) << error_of(json);
   json = thesis_rig_json();
   json["limits"]["actions"]["emergency_stop"] = "indicate";
-  EXPECT_NE(error_of(json).find("limits.actions.emergency_stop"), std::string::npos) << error_of(json);
+  EXPECT_NE(error_of(json).find("/limits/actions/emergency_stop"), std::string::npos) << error_of(json);
   json = thesis_rig_json();
   json["limits"]["actions"]["stroke_limt"] = "hold";
   EXPECT_NE(error_of(json).find("stroke_limt"), std::string::npos) << error_of(json);
   json = thesis_rig_json();
   json["limits"]["max_force"] = 2300;  // above the 2200 lb capacity
-  EXPECT_NE(error_of(json).find("limits.max_force"), std::string::npos) << error_of(json);
+  EXPECT_NE(error_of(json).find("/limits/max_force"), std::string::npos) << error_of(json);
   json = thesis_rig_json();
   json["limits"]["safe_ramp_step"] = 0.05;  // faster than the rate limit
-  EXPECT_NE(error_of(json).find("limits.safe_ramp_step"), std::string::npos) << error_of(json);
+  EXPECT_NE(error_of(json).find("/limits/safe_ramp_step"), std::string::npos) << error_of(json);
 }
 
 }  // namespace

@@ -96,22 +96,22 @@ TEST(BadAnalysis, EachProblemNamesItsField) {
   };
   nlohmann::json j = thesis;
   j["plant"]["denominator"] = {1, -2, 3, 4, 5};
-  expect_refused("unstable-plant", j, "plant.denominator");
+  expect_refused("unstable-plant", j, "/plant/denominator");
   j = thesis;
   j["plant"]["numerator"] = {1, 2, 3};
-  expect_refused("relative-degree", j, "plant.numerator");
+  expect_refused("relative-degree", j, "/plant/numerator");
   j = thesis;
   j["strategies"][1]["strategy"] = "smith_predictor";
-  expect_refused("strategy", j, "strategies[1].strategy");
+  expect_refused("strategy", j, "/strategies/1/strategy");
   j = thesis;
   j["strategies"][2]["low_pass_hz"] = 700;
-  expect_refused("low-pass", j, "strategies[2].low_pass_hz");
+  expect_refused("low-pass", j, "/strategies/2/low_pass_hz");
   j = thesis;
   j["structure"]["sweep_hz"]["to"] = 60;  // Mn = K/w^2 - Me < 0 there
-  expect_refused("sweep", j, "structure.sweep_hz.to");
+  expect_refused("sweep", j, "/structure/sweep_hz/to");
   j = thesis;
   j["io_latency_ticks"] = -1;
-  expect_refused("latency", j, "io_latency_ticks");
+  expect_refused("latency", j, "/io_latency_ticks");
 }
 
 }  // namespace

@@ -152,38 +152,38 @@ class BadDesign : public ::testing::Test {
 TEST_F(BadDesign, EachProblemNamesItsField) {
   auto j = thesis();
   j["plant"]["numerator"] = {1, 2, 3, 4, 5, 6};
-  expect_refused("improper", j, "plant.numerator");
+  expect_refused("improper", j, "/plant/numerator");
   j = thesis();
   j["plant"]["denominator"] = {1, -1, 4};
   j["plant"]["numerator"] = {4};
-  expect_refused("unstable", j, "plant.denominator");
+  expect_refused("unstable", j, "/plant/denominator");
   j = thesis();
   j["plant"]["numerator"] = {-1, 1e3};  // zero at s = +1000
-  expect_refused("non-minimum-phase", j, "plant.numerator");
+  expect_refused("non-minimum-phase", j, "/plant/numerator");
   j = thesis();
   j["filter"]["cutoff_hz"] = 512;
-  expect_refused("nyquist", j, "filter.cutoff_hz");
+  expect_refused("nyquist", j, "/filter/cutoff_hz");
   j = thesis();
   j["filter"]["order"] = 12;
-  expect_refused("filter-order", j, "filter.order");
+  expect_refused("filter-order", j, "/filter/order");
   j = thesis();
   j["gamma_factor"] = 0.9;
-  expect_refused("gamma", j, "gamma_factor");
+  expect_refused("gamma", j, "/gamma_factor");
   j = thesis();
   j["plant"] = {{"a", {{-1, 0}, {0, -2}}}, {"b", {{1}, {1}, {1}}}, {"c", {{1, 1}}}};
-  expect_refused("dimensions", j, "plant.b");
+  expect_refused("dimensions", j, "/plant/b");
   j = thesis();
   j["target"]["denominator"] = {1, "x", 3};
-  expect_refused("not-a-number", j, "target.denominator[1]");
+  expect_refused("not-a-number", j, "/target/denominator/1");
   j = thesis();
   j["discretisation"]["prewarp_hz"] = 600;
-  expect_refused("prewarp", j, "discretisation.prewarp_hz");
+  expect_refused("prewarp", j, "/discretisation/prewarp_hz");
   j = thesis();
   j["precompensator"]["roll_off_poles"] = 1;
-  expect_refused("roll-off", j, "precompensator.roll_off_poles");
+  expect_refused("roll-off", j, "/precompensator/roll_off_poles");
   j = thesis();
   j["filtre"] = j["filter"];
-  expect_refused("misspelt", j, "filtre");
+  expect_refused("misspelt", j, "/filtre");
 }
 
 TEST_F(BadDesign, NanInAFileIsRefused) {

@@ -35,7 +35,7 @@ const Subcommand kSubcommands[] = {
     {"bus-time", "bus-time CANDUMP_LOG [--bitrate BPS] [--payload BYTES]: frames and bus time of a CAN log", rths::host::bus_time_command},
     {"export-target", "export-target TEST.json OUT.cpp: the test as C++ source for the QEMU image", rths::host::export_target_command},
     {"target-summary", "target-summary TEST.json: the host run of a test, printed as the QEMU image prints it", rths::host::target_summary_command},
-    {"seal-image", "seal-image IMAGE.bin HEADER.bin: length and CRC-32 header of a flashable target image", rths::host::seal_image_command},
+    {"seal-image", "seal-image IMAGE.bin [HEADER.bin]: length and CRC-32 header of a flashable target image (in place, or to HEADER.bin)", rths::host::seal_image_command},
     {"design", "design DESIGN.json [--image P] [--report P]: H-infinity loop-shaping controller -> coefficient image", rths::host::design_command},
     {"analyze", "analyze ANALYSIS.json: RTHS stability and accuracy of each strategy over a sweep", rths::host::analysis_command},
     {"identify", "identify LOG.csv: fit a transfer function to a command/displacement log", rths::host::identify_command},

@@ -37,6 +37,14 @@ CoefficientImage read_coefficient_image(const std::string& path) {
     throw std::runtime_error(path + ": coefficient image is longer than " + std::to_string(sizeof(image)) + " bytes");
   const Status status = check_coefficient_image(image, kTickRateHz);
   if (status != Status::ok) throw std::runtime_error(path + ": invalid coefficient image: " + describe(status));
+  // As the firmware's activation check: a set asking for a flag this build does not know was
+  // made for another firmware, and running it here would half-honour it.
+  if ((image.flags & ~kKnownCoefficientFlags) != 0) {
+    char text[96];
+    std::snprintf(text, sizeof text, ": coefficient image has unknown flags 0x%08x (known: 0x%08x)",
+                  static_cast<unsigned>(image.flags), static_cast<unsigned>(kKnownCoefficientFlags));
+    throw std::runtime_error(path + text);
+  }
   return image;
 }
 

@@ -40,6 +40,7 @@ void filter_l1(const CoefficientImage& image, double& output_l1, double& largest
   double state[kMaxFilterSections][2] = {};
   double sums[kMaxFilterSections][3] = {};
   double peak = 0;
+  bool decayed = false;
   for (int k = 0; k < kMaxTicks; ++k) {
     double signal = k == 0 ? 1.0 : 0.0;
     double largest_now = 0;
@@ -56,8 +57,14 @@ void filter_l1(const CoefficientImage& image, double& output_l1, double& largest
       signal = output;
     }
     peak = std::fmax(peak, largest_now);
-    if (k > kMinTicks && largest_now < kDecayed * peak) break;
+    if (k > kMinTicks && largest_now <= kDecayed * peak) {
+      decayed = true;
+      break;
+    }
   }
+  // A bound from a response cut off before it decayed is no bound (a pole near the unit circle).
+  if (!decayed) throw std::invalid_argument("fixed-point scaling: the feedback filter's impulse response has not decayed in " +
+                                            std::to_string(kMaxTicks) + " ticks");
   output_l1 = sums[sections - 1][0];
   for (int s = 0; s < sections; ++s)
     for (double sum : sums[s]) largest_signal_l1 = std::fmax(largest_signal_l1, sum);
@@ -89,14 +96,21 @@ FixedPointBounds fixed_point_bounds(const CoefficientImage& image, double displa
     double output_l1 = std::fabs(image.d[j]);
     Eigen::VectorXd x = b.col(j);  // the state one tick after the impulse
     double peak = 0;
+    bool decayed = n == 0;
     for (int k = 1; k < kMaxTicks && n > 0; ++k) {
       state_l1 += x.cwiseAbs();
       output_l1 += std::fabs(c.dot(x));
       const double size = x.cwiseAbs().maxCoeff();
       peak = std::fmax(peak, size);
-      if (k > kMinTicks && size <= kDecayed * peak) break;
+      if (k > kMinTicks && size <= kDecayed * peak) {
+        decayed = true;
+        break;
+      }
       x = a * x;
     }
+    if (!decayed)
+      throw std::invalid_argument("fixed-point scaling: the controller's impulse response has not decayed in " +
+                                  std::to_string(kMaxTicks) + " ticks");
     state_bounds += state_l1 * input_full_scale[j];
     bounds.output_bound += output_l1 * input_full_scale[j];
   }

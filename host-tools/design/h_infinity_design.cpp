@@ -62,6 +62,10 @@ HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
   check_stable_minimum_phase(p.plant_numerator, p.plant_denominator, "plant");
   for (const auto& r : roots(p.target_denominator))
     if (!(r.real() < 0)) bad("target.denominator", "has a pole at or right of the imaginary axis");
+  // The target is the loop shape the actuator is to follow: a negative (or zero) DC gain asks
+  // for a loop that turns the command round, and the synthesis returns a degenerate controller.
+  if (!(p.target_numerator.back() / p.target_denominator.back() > 0))
+    bad("target.numerator", "the target's DC gain (numerator / denominator constant terms) must be positive");
   const int roll_off_poles = p.roll_off_poles < 0 ? std::max(0, plant_relative - target_relative) : p.roll_off_poles;
   if (roll_off_poles < plant_relative - target_relative)
     bad("precompensator.roll_off_poles", "must be at least " + std::to_string(plant_relative - target_relative) + " to make W proper");
@@ -83,8 +87,15 @@ HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
   d.shaped_plant = realise(scale(p.target_numerator, p.shaping_gain), multiply(p.target_denominator, roll));
   if (p.filter_in_design_plant) d.shaped_plant = balance_diagonally(series(d.shaped_plant, d.filter.continuous));
 
-  d.ncf = ncf_synthesis(d.shaped_plant, p.gamma_factor);
-  d.sign_route_gamma_min = ncf_gamma_min_sign_route(d.shaped_plant);
+  // The synthesis sees only the shaped plant (target x precompensator gain and roll-off, with
+  // the filter): when its Riccati equations have no solution, that is what to look at.
+  try {
+    d.ncf = ncf_synthesis(d.shaped_plant, p.gamma_factor);
+    d.sign_route_gamma_min = ncf_gamma_min_sign_route(d.shaped_plant);
+  } catch (const std::runtime_error& e) {
+    bad("target", std::string("the synthesis of the shaped plant (target x precompensator) failed: ") + e.what() +
+                      "; check the target's and the precompensator's scale");
+  }
   StateSpace controller = balance_diagonally(series(d.ncf.controller, d.precompensator));
   d.full_order = controller.states();
   if (p.reduced_order > 0 && p.reduced_order < d.full_order) {
@@ -117,6 +128,12 @@ HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
            at_hz_discrete(d.filter.discrete, hz, period);
   };
   d.discrete_margins = loop_margins(discrete_loop, 0.01, 0.999 * p.sample_rate_hz / 2, 4000);
+  // A loop whose gain never crosses 1 has no bandwidth to track with (an "infinite" phase
+  // margin), and gamma_min = 1 means the shaped plant carries no gain: both are degenerate.
+  if (!std::isfinite(d.discrete_margins.phase_margin_deg) || !std::isfinite(d.continuous_margins.phase_margin_deg))
+    bad("target", "degenerate design: the loop gain never crosses 1 (no phase margin); check the target and the gain");
+  if (!(d.ncf.gamma_min > 1.0 + 1e-9) || !std::isfinite(d.ncf.gamma_min))
+    bad("target", "degenerate design: gamma_min is " + std::to_string(d.ncf.gamma_min) + " (the shaped plant carries no gain)");
 
   const StateSpace loop_c = close_tracking_loop(d.plant, error_feedback_form(controller), d.filter.continuous);
   d.closed_loop_poles_continuous = poles(loop_c);

@@ -47,8 +47,19 @@ StateSpace balance_diagonally(const StateSpace& system) {
   StateSpace s = system;
   const int n = s.states();
   if (n == 0) return s;
+  // A non-finite entry (coefficients so large or small that the realisation overflowed) would
+  // spin the power-of-two search below for ever (inf / 2 is inf).
+  if (!s.a.allFinite() || !s.b.allFinite() || !s.c.allFinite() || !s.d.allFinite())
+    throw std::invalid_argument("balancing: the state-space model is not finite (coefficients out of range?)");
+  // Finite row and column sums differ by at most 2^2100, so the factor is found in fewer than
+  // kMostFactorSteps halvings; 100 sweeps are far more than balancing needs (each sweep that
+  // changes something lowers the norm by 5 %).
+  constexpr int kMostSweeps = 100;
+  constexpr int kMostFactorSteps = 1100;
   Eigen::VectorXd t = Eigen::VectorXd::Ones(n);
-  for (int sweep = 0; sweep < 100; ++sweep) {
+  for (int sweep = 0;; ++sweep) {
+    if (sweep == kMostSweeps)
+      throw std::runtime_error("balancing did not converge in " + std::to_string(kMostSweeps) + " sweeps");
     bool changed = false;
     for (int i = 0; i < n; ++i) {
       double row = 0, column = 0;
@@ -58,10 +69,12 @@ StateSpace balance_diagonally(const StateSpace& system) {
         column += std::abs(s.a(j, i));
       }
       if (row == 0 || column == 0) continue;
+      if (!std::isfinite(row) || !std::isfinite(column))
+        throw std::invalid_argument("balancing: a row or column sum of the state matrix overflows");
       double f = 1.0;
       const double target = row + column;
-      while (column < row / 2) { column *= 2; row /= 2; f *= 2; }
-      while (column >= row * 2) { column /= 2; row *= 2; f /= 2; }
+      for (int step = 0; column < row / 2 && step < kMostFactorSteps; ++step) { column *= 2; row /= 2; f *= 2; }
+      for (int step = 0; column >= row * 2 && step < kMostFactorSteps; ++step) { column /= 2; row *= 2; f /= 2; }
       if ((row + column) < 0.95 * target) {
         changed = true;
         t(i) *= f;
@@ -74,6 +87,8 @@ StateSpace balance_diagonally(const StateSpace& system) {
     }
     if (!changed) break;
   }
+  if (!s.a.allFinite() || !s.b.allFinite() || !s.c.allFinite())
+    throw std::invalid_argument("balancing: the balanced model is not finite (coefficients out of range?)");
   return s;
 }
 

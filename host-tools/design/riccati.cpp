@@ -92,7 +92,9 @@ RiccatiSolution solve_riccati_sign(const Eigen::MatrixXd& a, const Eigen::Matrix
   const int n = static_cast<int>(a.rows());
   Eigen::MatrixXd z = hamiltonian(a, g, q);
   RiccatiSolution s;
-  for (int iteration = 1; iteration <= 100; ++iteration) {
+  constexpr int kMostIterations = 100;  // quadratic convergence takes ~10-20 from a scaled start
+  bool converged = false;
+  for (int iteration = 1; iteration <= kMostIterations; ++iteration) {
     const Eigen::PartialPivLU<Eigen::MatrixXd> lu(z);
     const double log_det = lu.matrixLU().diagonal().array().abs().log().sum();
     if (!std::isfinite(log_det)) throw std::runtime_error("riccati (sign): singular iterate (eigenvalues on the imaginary axis)");
@@ -101,8 +103,14 @@ RiccatiSolution solve_riccati_sign(const Eigen::MatrixXd& a, const Eigen::Matrix
     const double change = (next - z).norm() / std::max(1.0, next.norm());
     z = next;
     s.iterations = iteration;
-    if (change < 1e-13) break;
+    if (!std::isfinite(change)) throw std::runtime_error("riccati (sign): the iteration overflowed");
+    if (change < 1e-13) {
+      converged = true;
+      break;
+    }
   }
+  if (!converged)
+    throw std::runtime_error("riccati (sign): did not converge in " + std::to_string(kMostIterations) + " iterations");
   Eigen::MatrixXd left(2 * n, n), right(2 * n, n);
   left << z.topRightCorner(n, n), z.bottomRightCorner(n, n) + Eigen::MatrixXd::Identity(n, n);
   right << -(z.topLeftCorner(n, n) + Eigen::MatrixXd::Identity(n, n)), -z.bottomLeftCorner(n, n);

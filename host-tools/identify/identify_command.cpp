@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "host-tools/report/atomic_file.hpp"
+
 namespace rths::host {
 namespace {
 
@@ -109,6 +111,11 @@ int identify_command(const std::vector<std::string>& arguments) {
   }
   const CommandLog log = read_command_log(path, command_column, displacement_column, rate);
   const FitResult fit = fit_transfer_function(log.command, log.displacement, log.sample_rate_hz, options);
+  if (!(fit.relative_error < kMostUsefulFitError)) {
+    std::fprintf(stderr, "rths identify: %s: relative fit error %.3g over the band (limit %.2g): no model with %d poles and %d zeros fits\n",
+                 path.c_str(), fit.relative_error, kMostUsefulFitError, options.poles, options.zeros);
+    return 1;
+  }
   std::printf("identified from %s (%zu samples at %.4g Hz, band %.3g-%.3g Hz): %d poles, %d zeros\n", path.c_str(),
               log.command.size(), log.sample_rate_hz, options.band_low_hz, options.band_high_hz, options.poles, options.zeros);
   std::printf("numerator:  ");
@@ -118,9 +125,7 @@ int identify_command(const std::vector<std::string>& arguments) {
   std::printf("\nDC gain %.4f, relative fit error %.3e over the band, %d iterations\n",
               fit.numerator.back() / fit.denominator.back(), fit.relative_error, fit.iterations);
   if (!out.empty()) {
-    std::ofstream stream(out);
-    if (!stream) throw std::runtime_error(out + ": cannot write");
-    stream << nlohmann::json{{"numerator", fit.numerator}, {"denominator", fit.denominator}}.dump(2) << "\n";
+    write_file_atomically(out, nlohmann::json{{"numerator", fit.numerator}, {"denominator", fit.denominator}}.dump(2) + "\n");
   }
   return 0;
 }

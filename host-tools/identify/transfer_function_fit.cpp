@@ -18,10 +18,20 @@ FitResult fit_transfer_function(const std::vector<double>& command, const std::v
   for (std::size_t i = 0; i < samples; ++i)
     if (!std::isfinite(command[i]) || !std::isfinite(displacement[i]))
       throw std::invalid_argument("non-finite sample at row " + std::to_string(i));
-  if (!(sample_rate_hz > 0)) throw std::invalid_argument("sample rate must be positive");
+  if (!(sample_rate_hz > 0) || !(sample_rate_hz <= kMostSampleRateHz))
+    throw std::invalid_argument("sample rate must be in (0, " + std::to_string(int(kMostSampleRateHz)) + "] Hz, found " +
+                                std::to_string(sample_rate_hz));
   if (!(o.band_low_hz > 0) || !(o.band_high_hz > o.band_low_hz) || !(o.band_high_hz < sample_rate_hz / 2))
     throw std::invalid_argument("band must satisfy 0 < low < high < Nyquist");
-  if (o.poles < 1 || o.zeros < 0 || o.zeros > o.poles) throw std::invalid_argument("need poles >= 1 and 0 <= zeros <= poles");
+  // More poles than this is no actuator model the emulation can take (kMaxPlantOrder), and a
+  // least-squares problem that size on a log grid is ill-conditioned past any meaning.
+  if (o.poles < 1 || o.poles > kMostFitPoles || o.zeros < 0 || o.zeros > o.poles)
+    throw std::invalid_argument("need 1 <= poles <= " + std::to_string(kMostFitPoles) + " and 0 <= zeros <= poles");
+  if (o.iterations < 1 || o.iterations > 1000 || o.frequencies < 2 * (o.poles + o.zeros + 1) || o.frequencies > 100000)
+    throw std::invalid_argument("fit iterations must be 1..1000 and frequencies enough for the unknowns (at most 100000)");
+  double command_range = 0;
+  for (double value : command) command_range = std::max(command_range, std::fabs(value - command[0]));
+  if (!(command_range > 0)) throw std::invalid_argument("the command is constant: nothing excites the actuator to identify");
 
   // 1. Empirical response by DFT sums (a rotating phasor, renormalised now and then).
   const double period = 1.0 / sample_rate_hz;
@@ -112,6 +122,11 @@ FitResult fit_transfer_function(const std::vector<double>& command, const std::v
     total += weight[f];
   }
   r.relative_error = std::sqrt(error / total);
+  for (double c : r.numerator)
+    if (!std::isfinite(c)) throw std::runtime_error("the fit diverged: a numerator coefficient is not finite");
+  for (double c : r.denominator)
+    if (!std::isfinite(c)) throw std::runtime_error("the fit diverged: a denominator coefficient is not finite");
+  if (!std::isfinite(r.relative_error)) throw std::runtime_error("the fit error is not finite (no response in the band?)");
   return r;
 }
 

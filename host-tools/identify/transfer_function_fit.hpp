@@ -16,6 +16,12 @@
 //    frequency axis is scaled by the band's upper edge for conditioning.
 namespace rths::host {
 
+inline constexpr double kMostSampleRateHz = 1e6;
+inline constexpr int kMostFitPoles = 12;
+// A fit whose weighted relative error over the band is this or more explains less than half of
+// the measured response: `rths identify` refuses it rather than print a model.
+inline constexpr double kMostUsefulFitError = 0.5;
+
 struct FitOptions {
   int poles = 4;
   int zeros = 0;

@@ -1,5 +1,6 @@
 #include "host-tools/report/gnuplot_plot.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <stdexcept>
@@ -21,10 +22,12 @@ void plot(const PlotRequest& request) {
   if (!gnuplot_available())
     throw std::runtime_error(request.png_path + ": gnuplot not found (install gnuplot-nox: host-tools/setup-debian.sh)");
   const std::string script_path = request.png_path.substr(0, request.png_path.rfind('.')) + ".gp";
+  // gnuplot draws under a temporary name, renamed into place only when it succeeded.
+  const std::string partial = request.png_path + ".partial-plot";
   {
     std::ofstream script(script_path);
     script << "set terminal pngcairo size " << request.width << "," << request.height << " font 'sans,10'\n"
-           << "set output " << quoted(request.png_path) << "\n"
+           << "set output " << quoted(partial) << "\n"
            << "set datafile separator ','\n"
            << "set key autotitle columnhead\n"
            << "set termoption noenhanced\n"
@@ -41,10 +44,16 @@ void plot(const PlotRequest& request) {
              << " with " << s.style << " title " << quoted(s.label);
     }
     script << "\n";
+    script.close();
+    if (!script) throw std::runtime_error(script_path + ": write failed");
   }
   const std::string command = "gnuplot " + quoted(script_path) + " 2>" + quoted(script_path + ".log");
-  if (std::system(command.c_str()) != 0)
+  if (std::system(command.c_str()) != 0) {
+    std::remove(partial.c_str());
     throw std::runtime_error(request.png_path + ": gnuplot failed (see " + script_path + ".log)");
+  }
+  if (std::rename(partial.c_str(), request.png_path.c_str()) != 0)
+    throw std::runtime_error(request.png_path + ": cannot rename the plot into place");
 }
 
 }  // namespace rths::host

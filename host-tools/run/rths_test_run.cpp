@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <unistd.h>
 
+#include "host-tools/report/atomic_file.hpp"
 #include "host-tools/report/gnuplot_plot.hpp"
 #include "host-tools/run/reference_solution.hpp"
 
@@ -20,6 +21,68 @@ void print_progress(std::uint32_t tick, std::uint32_t ticks, void*) {
   std::fprintf(stderr, "\r[%-*s] %5.1f%%", width, std::string(filled, '#').c_str(),
                ticks ? 100.0 * tick / ticks : 100.0);
   std::fflush(stderr);
+}
+
+bool finite(double value) { return std::isfinite(value); }
+
+// The tick at k computes x(k+1): the structure's displacement at step k came from tick k-1.
+std::vector<double> rths_displacement(const std::vector<TickRecord>& history) {
+  std::vector<double> rths(history.size(), 0.0);
+  for (std::size_t k = 1; k < history.size(); ++k) rths[k] = double(history[k - 1].desired_displacement);
+  return rths;
+}
+
+// Where the first non-finite value of a run arose, or "" when every result is finite: the
+// simulated plant, the numerical substructure, the reference solution, or a metric.
+std::string non_finite_origin(const TestSetup& setup, const TestOutcome& outcome) {
+  const double period = 1.0 / kTickRateHz;
+  char text[320];
+  if (outcome.emulation.plant_diverged_tick >= 0) {
+    std::snprintf(text, sizeof text,
+                  "the simulated plant diverged at t = %.4f s (tick %lld): the %s actuator model's state is not finite "
+                  "(check the rig's parameters and their units); its sensors then read as broken and the safety "
+                  "supervisor tripped",
+                  outcome.emulation.plant_diverged_tick * period, static_cast<long long>(outcome.emulation.plant_diverged_tick),
+                  setup.rig.emulated.actuator_model == ActuatorModel::servo_hydraulic ? "servo-hydraulic" : "transfer-function");
+    return text;
+  }
+  const std::vector<TickRecord>& history = outcome.emulation.history;
+  for (std::size_t k = 0; k < history.size(); ++k) {
+    if (!finite(double(history[k].desired_displacement))) {
+      std::snprintf(text, sizeof text,
+                    "the numerical substructure's displacement is not finite from t = %.4f s (tick %zu): check the "
+                    "structure's mass, damping and stiffness",
+                    k * period, k);
+      return text;
+    }
+  }
+  for (std::size_t k = 0; k < outcome.reference.size(); ++k) {
+    if (!finite(outcome.reference[k])) {
+      std::snprintf(text, sizeof text,
+                    "the reference solution is not finite from t = %.4f s (tick %zu): check the structure's "
+                    "parameters and the ground motion's scale",
+                    k * period, k);
+      return text;
+    }
+  }
+  const RthsMetrics& m = outcome.metrics;
+  const std::pair<const char*, double> metrics[] = {
+      {"reference peak displacement", m.reference_peak},
+      {"RTHS peak displacement", m.rths_peak},
+      {"normalised RMS RTHS error", m.normalised_rms_rths_error},
+      {"normalised peak RTHS error", m.normalised_peak_rths_error},
+      {"RMS tracking error", m.rms_tracking_error},
+      {"peak tracking error", m.peak_tracking_error},
+      {"normalised RMS tracking error", m.normalised_rms_tracking_error},
+      {"delay", m.delay_s},
+  };
+  for (const auto& [name, value] : metrics) {
+    if (!finite(value)) {
+      std::snprintf(text, sizeof text, "the %s is not finite (%g)", name, value);
+      return text;
+    }
+  }
+  return "";
 }
 
 std::string checksum_text(std::uint64_t checksum) {
@@ -66,20 +129,33 @@ TestOutcome run_test(const TestSetup& setup, const TestRunOptions& options) {
 
   const std::vector<TickRecord>& history = outcome.emulation.history;
   const std::size_t count = history.size();
-  outcome.rths.assign(count, 0.0);
-  outcome.desired.assign(count, 0.0);
+  outcome.rths = rths_displacement(history);
+  outcome.desired = outcome.rths;
   outcome.measured.assign(count, 0.0);
-  for (std::size_t k = 0; k < count; ++k) {
-    // The tick at k computes x(k+1); the structure's displacement at step k came from tick k-1.
-    outcome.rths[k] = k ? double(history[k - 1].desired_displacement) : 0.0;
-    outcome.desired[k] = outcome.rths[k];
-    outcome.measured[k] = double(history[k].measured_displacement);
-  }
+  for (std::size_t k = 0; k < count; ++k) outcome.measured[k] = double(history[k].measured_displacement);
   outcome.reference.resize(count);
   outcome.metrics = compute_rths_metrics(outcome.rths, outcome.reference, outcome.desired, outcome.measured, period);
+  // A non-finite value is never a result: say where it arose instead.
+  const std::string non_finite = non_finite_origin(setup, outcome);
+  if (!non_finite.empty()) throw std::runtime_error(setup.file + ": no result: " + non_finite);
   const bool tripped = outcome.emulation.summary.final_safety_state != SafetyState::running;
+  const SensorModel& sensors = setup.rig.emulated.sensors;
+  StabilityCriteria criteria;
+  criteria.displacement_noise_rms = sensors.displacement_noise_rms;
   outcome.verdict = judge_stability(outcome.rths, outcome.reference, setup.ground_acceleration.size(), period, tripped,
-                                    outcome.emulation.aborted);
+                                    outcome.emulation.aborted, criteria);
+  if (growth_may_be_noise(outcome.verdict, criteria) && (sensors.displacement_noise_rms > 0 || sensors.force_noise_rms > 0)) {
+    // The same test with the sensor noise alone (same seed, no ground motion): what the tail's
+    // level would be without any response to the record.
+    const std::vector<double> still(setup.ground_acceleration.size(), 0.0);
+    EmulationInputs noise_only = emulation_inputs(setup);
+    noise_only.ground_acceleration = still.data();
+    noise_only.keep_history = true;
+    noise_only.ticks = static_cast<std::uint32_t>(count);
+    const EmulationResult noise_run = run_lockstep_emulation(noise_only);
+    if (noise_run.status == Status::ok && noise_run.plant_diverged_tick < 0)
+      judge_against_noise_floor(outcome.verdict, rths_displacement(noise_run.history), period, criteria);
+  }
   if (!options.keep_history) outcome.emulation.history.clear();
   return outcome;
 }
@@ -89,7 +165,7 @@ std::vector<std::string> write_test_outputs(const TestSetup& setup, const TestOu
   std::filesystem::create_directories(directory);
   const std::string csv = directory + "/history.csv";
   {
-    std::ofstream out(csv);
+    AtomicFile out(csv);
     out << "time_s,ground_acceleration,reference_displacement,rths_displacement,desired_displacement,"
            "measured_displacement,filtered_displacement,measured_force,command,dac_counts,safety_state,"
            "true_displacement,rths_error,tracking_error\n";
@@ -105,6 +181,7 @@ std::vector<std::string> write_test_outputs(const TestSetup& setup, const TestOu
                     outcome.rths[k] - outcome.reference[k], outcome.measured[k] - outcome.desired[k]);
       out << line;
     }
+    out.commit();
   }
   const RthsMetrics& m = outcome.metrics;
   const RunSummary& s = outcome.emulation.summary;
@@ -118,7 +195,9 @@ std::vector<std::string> write_test_outputs(const TestSetup& setup, const TestOu
       {"ground_motion_scale", setup.ground_motion_scale},
       {"ticks_requested", setup.ticks},
       {"ticks_run", outcome.emulation.ticks_run},
-      {"stable", outcome.verdict.stable},
+      // null when there was not enough signal to judge ("verdict" says so).
+      {"stable", outcome.verdict.enough_signal ? nlohmann::json(outcome.verdict.stable) : nlohmann::json(nullptr)},
+      {"verdict", verdict_word(outcome.verdict)},
       {"instability_reason", outcome.verdict.reason},
       {"diverging_at_s", outcome.verdict.diverging_at_s},
       {"tail_growth_ratio", outcome.verdict.tail_growth_ratio},
@@ -135,7 +214,7 @@ std::vector<std::string> write_test_outputs(const TestSetup& setup, const TestOu
       {"peak_command", s.peak_command},
       {"history_checksum", checksum_text(s.checksum)},
   };
-  std::ofstream(directory + "/summary.json") << summary.dump(2) << "\n";
+  write_file_atomically(directory + "/summary.json", summary.dump(2) + "\n");
 
   std::vector<std::string> written;
   if (!plots) return written;
@@ -148,7 +227,7 @@ std::vector<std::string> write_test_outputs(const TestSetup& setup, const TestOu
                     {{6, 8, "load cell vs LVDT", "lines"}}};
   PlotRequest command{csv, directory + "/command.png", title, "time (s)", "actuator command",
                       {{1, 9, "command x_c"}, {1, 5, "desired x_d"}}};
-  std::ofstream report(directory + "/report.md");
+  AtomicFile report(directory + "/report.md");
   report << "# " << setup.name << "\n\nTest file: `" << setup.file << "`. Run on the host-emulation board in lockstep "
          << "virtual time (`rths run`).\n\n```\n" << summary_text(setup, outcome) << "```\n\n";
   for (const PlotRequest& request : {displacement, error, force, command}) {
@@ -158,6 +237,7 @@ std::vector<std::string> write_test_outputs(const TestSetup& setup, const TestOu
     report << "![" << file << "](" << file << ")\n\n";
   }
   report << "Time histories: `history.csv`; metrics: `summary.json`.\n";
+  report.commit();
   return written;
 }
 
@@ -188,8 +268,8 @@ std::string summary_text(const TestSetup& setup, const TestOutcome& outcome) {
       setup.partition.numerical_damping, setup.partition.numerical_stiffness, setup.partition.physical_mass,
       setup.partition.physical_damping, setup.partition.physical_stiffness, setup.controller_description.c_str(),
       setup.ground_motion_file.c_str(), setup.ground_motion_scale, outcome.emulation.ticks_run, setup.ticks,
-      outcome.emulation.ticks_run / double(kTickRateHz), kTickRateHz, outcome.verdict.stable ? "stable" : "UNSTABLE",
-      outcome.verdict.stable ? "" : ": ", outcome.verdict.reason.c_str(), m.reference_peak, m.rths_peak,
+      outcome.emulation.ticks_run / double(kTickRateHz), kTickRateHz, verdict_word(outcome.verdict),
+      outcome.verdict.reason.empty() ? "" : ": ", outcome.verdict.reason.c_str(), m.reference_peak, m.rths_peak,
       m.normalised_rms_rths_error, m.normalised_peak_rths_error, m.rms_tracking_error, m.normalised_rms_tracking_error,
       m.peak_tracking_error, 1e3 * m.delay_s, s.peak_measured_force, s.peak_command,
       s.final_safety_state == SafetyState::running ? "running" : "tripped",

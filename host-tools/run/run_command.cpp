@@ -6,6 +6,7 @@
 
 #include "bsp/host-emu/realtime_pacer.hpp"
 #include "host-tools/config/test_file.hpp"
+#include "host-tools/report/output_directory.hpp"
 #include "host-tools/run/rths_test_run.hpp"
 
 namespace rths::host {
@@ -13,6 +14,7 @@ namespace rths::host {
 int run_command(const std::vector<std::string>& arguments) {
   std::string test_file, out_directory;
   bool plots = true;
+  bool force = false;  // --force: clear an output folder holding an earlier run's results
   bool realtime = false;  // --realtime: pace the ticks at 1024 Hz of wall-clock time
   RealtimePacingSettings pacing;
   for (std::size_t i = 0; i < arguments.size(); ++i) {
@@ -21,6 +23,8 @@ int run_command(const std::vector<std::string>& arguments) {
       out_directory = arguments[++i];
     } else if (argument == "--no-plots") {
       plots = false;
+    } else if (argument == "--force") {
+      force = true;
     } else if (argument == "--realtime") {
       realtime = true;
     } else if (argument == "--realtime-priority" && i + 1 < arguments.size()) {
@@ -47,14 +51,15 @@ int run_command(const std::vector<std::string>& arguments) {
     }
   }
   if (test_file.empty()) {
-    std::cerr << "usage: rths run TEST.json [--out DIR] [--no-plots] [--realtime [--realtime-priority N]"
+    std::cerr << "usage: rths run TEST.json [--out DIR [--force]] [--no-plots] [--realtime [--realtime-priority N]"
                  " [--allow-degraded-pacing]]\n";
     return 2;
   }
   if (out_directory.empty()) out_directory = "out/" + std::filesystem::path(test_file).stem().string();
 
-  // Everything is read and checked before anything runs.
+  // Everything is read and checked before anything runs, the output folder included.
   const TestSetup setup = read_test_file(test_file);
+  prepare_output_directory(out_directory, force);
   TestRunOptions options;
   options.show_progress = true;
   // Real-time pacing (docs/hydraulics.md): SCHED_FIFO and locked memory, or a clear refusal.

@@ -2,29 +2,58 @@
 
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <iterator>
 #include <stdexcept>
 
 #include "bsp/mps2-an386/image_header.hpp"
+#include "host-tools/report/atomic_file.hpp"
 
 namespace rths::host {
+namespace {
+
+// The board's code memory (linker/mps2-an386.ld: FLASH, 4 MiB): no image is larger, so a file
+// that is (or a device that never ends, /dev/zero) is refused after reading that much.
+constexpr std::size_t kMostImageBytes = 4u << 20;
+
+std::vector<unsigned char> read_image(const std::string& path) {
+  std::ifstream input(path, std::ios::binary);
+  if (!input) throw std::runtime_error(path + ": cannot open");
+  std::vector<unsigned char> image(kMostImageBytes + 1);
+  input.read(reinterpret_cast<char*>(image.data()), static_cast<std::streamsize>(image.size()));
+  if (input.bad()) throw std::runtime_error(path + ": read failed");
+  const auto count = static_cast<std::size_t>(input.gcount());
+  if (count > kMostImageBytes)
+    throw std::runtime_error(path + ": larger than the board's " + std::to_string(kMostImageBytes >> 20) +
+                             " MiB code memory: not an image");
+  image.resize(count);
+  return image;
+}
+
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code error;
+  if (std::filesystem::equivalent(a, b, error)) return true;
+  return std::filesystem::weakly_canonical(a, error) == std::filesystem::weakly_canonical(b, error) && !error;
+}
+
+}  // namespace
 
 int seal_image_command(const std::vector<std::string>& arguments) {
   using namespace rths::target;
-  if (arguments.size() != 2) {
-    std::cerr << "usage: rths seal-image IMAGE.bin HEADER.bin\n";
+  if (arguments.size() != 1 && arguments.size() != 2) {
+    std::cerr << "usage: rths seal-image IMAGE.bin             fill in the image's header in place\n"
+                 "       rths seal-image IMAGE.bin HEADER.bin  write the filled-in header to HEADER.bin\n";
     return 2;
   }
   const std::string& image_path = arguments[0];
-  std::ifstream input(image_path, std::ios::binary);
-  if (!input) throw std::runtime_error(image_path + ": cannot open");
-  std::vector<unsigned char> image((std::istreambuf_iterator<char>(input)), std::istreambuf_iterator<char>());
+  // Writing the header over the image it was computed from would replace the image by 16 bytes.
+  if (arguments.size() == 2 && same_file(image_path, arguments[1]))
+    throw std::runtime_error(arguments[1] + ": is the image itself; give another file for the header, or only the image to seal it in place");
+  std::vector<unsigned char> image = read_image(image_path);
   if (image.size() < kImageHeaderOffset + sizeof(ImageHeader))
     throw std::runtime_error(image_path + ": " + std::to_string(image.size()) + " bytes, too short to hold an image header at offset " +
                              std::to_string(kImageHeaderOffset));
-  if (image.size() > 0xFFFFFFFFu) throw std::runtime_error(image_path + ": larger than 4 GiB");
 
   ImageHeader header;
   std::memcpy(&header, image.data() + kImageHeaderOffset, sizeof header);
@@ -40,11 +69,16 @@ int seal_image_command(const std::vector<std::string>& arguments) {
   std::memcpy(image.data() + kImageHeaderOffset, &header, sizeof header);  // the length is covered too
   header.crc32 = image_crc(image.data(), header.length);
 
-  const std::string& header_path = arguments[1];
-  std::ofstream output(header_path, std::ios::binary | std::ios::trunc);
-  output.write(reinterpret_cast<const char*>(&header), sizeof header);
-  output.close();
-  if (!output) throw std::runtime_error(header_path + ": write failed");
+  if (arguments.size() == 2) {
+    AtomicFile output(arguments[1], std::ios::binary);
+    output.stream().write(reinterpret_cast<const char*>(&header), sizeof header);
+    output.commit();
+  } else {
+    std::memcpy(image.data() + kImageHeaderOffset, &header, sizeof header);
+    AtomicFile output(image_path, std::ios::binary);
+    output.stream().write(reinterpret_cast<const char*>(image.data()), static_cast<std::streamsize>(image.size()));
+    output.commit();
+  }
   std::printf("rths seal-image: %s: %u bytes, CRC-32 0x%08x\n", image_path.c_str(), header.length, header.crc32);
   return 0;
 }

@@ -10,7 +10,10 @@
 #include <thread>
 
 #include "host-tools/config/test_file.hpp"
+#include "host-tools/report/atomic_file.hpp"
+#include "host-tools/report/csv_field.hpp"
 #include "host-tools/report/gnuplot_plot.hpp"
+#include "host-tools/report/output_directory.hpp"
 #include "host-tools/run/reference_solution.hpp"
 #include "host-tools/run/rths_test_run.hpp"
 #include "host-tools/sweep/sweep_file.hpp"
@@ -49,6 +52,7 @@ std::string number_text(double value) {
 
 double metric_of(const CaseResult& result, const std::string& metric) {
   const RthsMetrics& m = result.outcome.metrics;
+  if (!result.outcome.verdict.enough_signal) return NAN;  // neither stable nor unstable
   if (metric == "stable") return result.outcome.verdict.stable ? 1.0 : 0.0;
   if (!result.outcome.verdict.stable) return NAN;  // an unstable case has no accuracy to plot
   if (metric == "normalised_rms_rths_error") return m.normalised_rms_rths_error;
@@ -63,20 +67,23 @@ double metric_of(const CaseResult& result, const std::string& metric) {
 int sweep_command(const std::vector<std::string>& arguments) {
   std::string sweep_file, out_directory;
   bool plots = true;
+  bool force = false;  // --force: clear an output folder holding an earlier sweep's results
   for (std::size_t i = 0; i < arguments.size(); ++i) {
     if (arguments[i] == "--out" && i + 1 < arguments.size()) {
       out_directory = arguments[++i];
     } else if (arguments[i] == "--no-plots") {
       plots = false;
+    } else if (arguments[i] == "--force") {
+      force = true;
     } else if (sweep_file.empty() && !arguments[i].empty() && arguments[i][0] != '-') {
       sweep_file = arguments[i];
     } else {
-      std::cerr << "usage: rths sweep SWEEP.json [--out DIR] [--no-plots]\n";
+      std::cerr << "usage: rths sweep SWEEP.json [--out DIR [--force]] [--no-plots]\n";
       return 2;
     }
   }
   if (sweep_file.empty()) {
-    std::cerr << "usage: rths sweep SWEEP.json [--out DIR] [--no-plots]\n";
+    std::cerr << "usage: rths sweep SWEEP.json [--out DIR [--force]] [--no-plots]\n";
     return 2;
   }
   if (out_directory.empty()) out_directory = "out/" + std::filesystem::path(sweep_file).stem().string();
@@ -91,17 +98,14 @@ int sweep_command(const std::vector<std::string>& arguments) {
     for (std::size_t i = 0; i < first_count; ++i) {
       CaseResult result;
       result.indices = plan.axes.size() > 1 ? std::vector<std::size_t>{i, j} : std::vector<std::size_t>{i};
-      const nlohmann::json test = sweep_case(plan, result.indices);
-      std::string where = plan.file + " (case " + test["name"].get<std::string>() + ")";
-      try {
-        result.setup = parse_test(test, plan.base_test_file);
-      } catch (const std::exception& error) {
-        throw std::runtime_error(where + ": " + error.what());
-      }
+      result.setup = parse_sweep_case(plan, result.indices);
       apply_intensity(plan, result.setup);
       results.push_back(std::move(result));
     }
   }
+
+  // The output folder is checked before any case runs too.
+  prepare_output_directory(out_directory, force);
 
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
@@ -122,24 +126,26 @@ int sweep_command(const std::vector<std::string>& arguments) {
   for (const CaseResult& result : results)
     if (!result.error.empty()) throw std::runtime_error(result.setup.name + ": " + result.error);
 
-  std::filesystem::create_directories(out_directory);
   {
-    std::ofstream csv(out_directory + "/results.csv");
-    csv << plan.axes[0].name;
-    if (plan.axes.size() > 1) csv << "," << plan.axes[1].name;
+    AtomicFile csv(out_directory + "/results.csv");
+    csv << csv_field(plan.axes[0].name);
+    if (plan.axes.size() > 1) csv << "," << csv_field(plan.axes[1].name);
     csv << ",stable,reason,ground_motion_scale,reference_peak_displacement,normalised_rms_rths_error,"
            "normalised_peak_rths_error,rms_tracking_error,normalised_rms_tracking_error,delay_ms,peak_measured_force\n";
     for (const CaseResult& r : results) {
-      csv << plan.axes[0].labels[r.indices[0]];
-      if (plan.axes.size() > 1) csv << ",\"" << plan.axes[1].labels[r.indices[1]] << "\"";
+      csv << csv_field(plan.axes[0].labels[r.indices[0]]);
+      if (plan.axes.size() > 1) csv << "," << csv_field(plan.axes[1].labels[r.indices[1]]);
       const RthsMetrics& m = r.outcome.metrics;
-      csv << "," << (r.outcome.verdict.stable ? 1 : 0) << ",\"" << r.outcome.verdict.reason << "\","
+      // stable: 1, 0, or empty when there was not enough signal to judge (the reason says so).
+      csv << "," << (r.outcome.verdict.enough_signal ? (r.outcome.verdict.stable ? "1" : "0") : "") << ","
+          << csv_field(r.outcome.verdict.reason) << ","
           << number_text(r.setup.ground_motion_scale) << "," << number_text(m.reference_peak) << ","
           << number_text(m.normalised_rms_rths_error) << "," << number_text(m.normalised_peak_rths_error) << ","
           << number_text(m.rms_tracking_error) << "," << number_text(m.normalised_rms_tracking_error) << ","
           << number_text(1e3 * m.delay_s) << "," << number_text(r.outcome.emulation.summary.peak_measured_force)
           << "\n";
     }
+    csv.commit();
   }
 
   // Stability limit of each series: the last value of the first axis before the first unstable
@@ -154,13 +160,15 @@ int sweep_command(const std::vector<std::string>& arguments) {
            << plan.reference_peak_force << ", scale at most " << plan.max_scale << ".\n";
   report << "\n";
   report << "## Stability\n\n| " << (plan.axes.size() > 1 ? plan.axes[1].name : std::string("series"))
-         << " | last stable " << plan.axes[0].name << " before the first unstable case | first unstable |\n|---|---|---|\n";
+         << " | last stable " << plan.axes[0].name << " before the first unstable case | first unstable (or not judged) |\n|---|---|---|\n";
   for (std::size_t j = 0; j < second_count; ++j) {
     std::string last_stable = "none", first_unstable = "none";
     for (std::size_t i = 0; i < first_count; ++i) {
       const CaseResult& r = results[j * first_count + i];
       if (!r.outcome.verdict.stable) {
-        first_unstable = plan.axes[0].labels[i] + " (" + r.outcome.verdict.reason + ")";
+        first_unstable = plan.axes[0].labels[i] + " (" +
+                         (r.outcome.verdict.enough_signal ? "" : "not enough signal to judge: ") +
+                         r.outcome.verdict.reason + ")";
         break;
       }
       last_stable = plan.axes[0].labels[i];
@@ -175,7 +183,10 @@ int sweep_command(const std::vector<std::string>& arguments) {
     const RthsMetrics& m = r.outcome.metrics;
     report << "| " << plan.axes[0].labels[r.indices[0]]
            << (plan.axes.size() > 1 ? " | " + plan.axes[1].labels[r.indices[1]] : "") << " | "
-           << (r.outcome.verdict.stable ? "yes" : "**no**: " + r.outcome.verdict.reason) << " | "
+           << (r.outcome.verdict.stable ? "yes"
+               : r.outcome.verdict.enough_signal ? "**no**: " + r.outcome.verdict.reason
+                                                 : "not enough signal to judge: " + r.outcome.verdict.reason)
+           << " | "
            << number_text(r.setup.ground_motion_scale) << " | " << number_text(m.normalised_rms_rths_error) << " | "
            << number_text(m.normalised_rms_tracking_error) << " | " << number_text(1e3 * m.delay_s) << " |\n";
   }
@@ -190,19 +201,21 @@ int sweep_command(const std::vector<std::string>& arguments) {
     for (const auto& [metric, title] : metrics) {
       const std::string csv_path = out_directory + "/" + metric + ".csv";
       {
-        std::ofstream csv(csv_path);
-        csv << plan.axes[0].name;
+        AtomicFile csv(csv_path);
+        csv << csv_field(plan.axes[0].name);
         for (std::size_t j = 0; j < second_count; ++j)
-          csv << ",\"" << (plan.axes.size() > 1 ? plan.axes[1].labels[j] : plan.name) << "\"";
+          csv << "," << csv_field(plan.axes.size() > 1 ? plan.axes[1].labels[j] : plan.name);
         csv << "\n";
         for (std::size_t i = 0; i < first_count; ++i) {
-          csv << plan.axes[0].labels[i];
+          csv << csv_field(plan.axes[0].labels[i]);
           for (std::size_t j = 0; j < second_count; ++j) {
+            // An empty field: no value (an unstable or unjudged case has no accuracy to plot).
             const double value = metric_of(results[j * first_count + i], metric);
-            csv << "," << (std::isnan(value) ? std::string("NaN") : number_text(value));
+            csv << "," << (std::isfinite(value) ? number_text(value) : std::string());
           }
           csv << "\n";
         }
+        csv.commit();
       }
       PlotRequest request{csv_path, out_directory + "/" + metric + ".png", plan.name + ": " + title,
                           plan.axes[0].name, title, {}};
@@ -214,7 +227,7 @@ int sweep_command(const std::vector<std::string>& arguments) {
       report << "![" << title << "](" << metric << ".png)\n\n";
     }
   }
-  std::ofstream(out_directory + "/report.md") << report.str();
+  write_file_atomically(out_directory + "/report.md", report.str());
   std::cout << report.str().substr(0, report.str().find("## All cases"));
   std::cout << "report: " << out_directory << "/report.md\nresults: " << out_directory << "/results.csv\n";
   return 0;

@@ -1,6 +1,8 @@
 #include "host-tools/upload/can_bus_time.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -12,6 +14,8 @@
 
 namespace rths::host {
 namespace {
+
+constexpr long kMostPayloadBytes = 16L << 20;
 
 // The stuffed part of the frame (SOF .. CRC sequence) as bits, most significant first.
 std::vector<int> stuffed_field_bits(const CanFrame& frame) {
@@ -86,15 +90,28 @@ std::vector<LoggedCanFrame> read_candump_log(std::istream& log, const std::strin
     if (!(fields >> stamp >> interface >> body) || stamp.size() < 3 || stamp.front() != '(' || stamp.back() != ')')
       throw bad("not a candump -L line");
     LoggedCanFrame entry;
-    entry.time_s = std::stod(stamp.substr(1, stamp.size() - 2));
+    // The time stamp: seconds, finite, not negative, never going back (candump -L writes them so).
+    const std::string seconds = stamp.substr(1, stamp.size() - 2);
+    char* end = nullptr;
+    entry.time_s = std::strtod(seconds.c_str(), &end);
+    if (seconds.empty() || *end != '\0' || !std::isfinite(entry.time_s) || entry.time_s < 0)
+      throw bad("the time stamp must be a finite, non-negative number of seconds");
+    if (!frames.empty() && entry.time_s < frames.back().time_s) throw bad("the time stamp goes back");
     entry.interface = interface;
     const std::size_t hash = body.find('#');
     if (hash == std::string::npos || (hash != 3 && hash != 8)) throw bad("identifier must have 3 or 8 hex digits");
+    const auto hex_only = [](const std::string& text) {
+      return text.find_first_not_of("0123456789abcdefABCDEF") == std::string::npos;
+    };
+    if (!hex_only(body.substr(0, hash))) throw bad("the identifier must be hex digits");
     entry.frame.extended = hash == 8;
     entry.frame.id = std::uint32_t(std::stoul(body.substr(0, hash), nullptr, 16));
+    if (entry.frame.id > (entry.frame.extended ? 0x1FFFFFFFu : 0x7FFu))
+      throw bad(entry.frame.extended ? "an extended identifier has 29 bits (at most 1FFFFFFF)"
+                                     : "a standard identifier has 11 bits (at most 7FF)");
     const std::string data = body.substr(hash + 1);
     if (!data.empty() && (data[0] == 'R' || data[0] == '#')) throw bad("remote and CAN FD frames are not counted here");
-    if (data.size() % 2 != 0 || data.size() > 16) throw bad("data must be 0 to 8 bytes in hex");
+    if (data.size() % 2 != 0 || data.size() > 16 || !hex_only(data)) throw bad("data must be 0 to 8 bytes in hex");
     entry.frame.length = std::uint8_t(data.size() / 2);
     for (std::size_t i = 0; i < entry.frame.length; ++i)
       entry.frame.data[i] = std::uint8_t(std::stoul(data.substr(2 * i, 2), nullptr, 16));
@@ -125,7 +142,17 @@ int bus_time_command(const std::vector<std::string>& arguments) {
     } else if (arguments[i] == "--command-id" && i + 1 < arguments.size()) {
       command_id = std::uint32_t(std::stoul(arguments[++i], nullptr, 0));
     } else if (arguments[i] == "--payload" && i + 1 < arguments.size()) {
-      payload = std::stol(arguments[++i]);
+      // Bounded so that the frame and bit counts below cannot overflow (a coefficient image is
+      // 2,664 bytes; a whole flash image 4 MiB).
+      const std::string& value = arguments[++i];
+      char* end = nullptr;
+      errno = 0;
+      payload = std::strtol(value.c_str(), &end, 10);
+      if (value.empty() || *end != '\0' || errno != 0 || payload < 1 || payload > kMostPayloadBytes) {
+        std::cerr << "rths bus-time: --payload must be a whole number of bytes, 1 to " << kMostPayloadBytes << ", found '"
+                  << value << "'\n";
+        return 2;
+      }
     } else if (path.empty() && arguments[i][0] != '-') {
       path = arguments[i];
     } else {
@@ -133,13 +160,15 @@ int bus_time_command(const std::vector<std::string>& arguments) {
       return 2;
     }
   }
-  if (path.empty() || !(bitrate > 0)) {
+  if (path.empty() || !(bitrate >= 1e3 && bitrate <= 1e7)) {
+    if (!path.empty()) std::cerr << "rths bus-time: --bitrate must be 1000 to 10000000 bit/s\n";
     std::cerr << "usage: rths bus-time CANDUMP_LOG [--bitrate BPS] [--payload BYTES] [--command-id ID]\n";
     return 2;
   }
   std::ifstream log(path);
   if (!log) throw std::runtime_error(path + ": cannot open the log");
   const std::vector<LoggedCanFrame> frames = read_candump_log(log, path);
+  if (frames.empty()) throw std::runtime_error(path + ": no frames in the log: nothing to time");
   std::map<std::uint32_t, std::vector<LoggedCanFrame>> by_id;
   for (const LoggedCanFrame& f : frames) by_id[f.frame.id].push_back(f);
   const BusTimeReport total = bus_time(frames);

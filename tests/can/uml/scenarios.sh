@@ -116,10 +116,10 @@ for name, controller in (("run-from-store", {"store": store}), ("run-from-image"
     test["controller"] = controller
     json.dump(test, open(os.path.join(session, name + ".json"), "w"), indent=1)
 PY
-"$R" run "$S/run-from-store.json" > "$S/run-from-store.out" 2>&1
+"$R" run "$S/run-from-store.json" --out "$S/run-from-store" --force > "$S/run-from-store.out" 2>&1
 check "rths run with the store exits 0" test $? = 0
 check "rths run uses the stored set" grep -q "^controller: .* from the store $store/active.img" "$S/run-from-store.out"
-"$R" run "$S/run-from-image.json" > "$S/run-from-image.out" 2>&1
+"$R" run "$S/run-from-image.json" --out "$S/run-from-image" --force > "$S/run-from-image.out" 2>&1
 check "the run from the store equals the run from the image file" \
   test "$(grep '^history checksum' "$S/run-from-store.out")" = "$(grep '^history checksum' "$S/run-from-image.out")"
 finish

@@ -29,9 +29,9 @@ void parse_servo_hydraulic(const JsonFields& fields, ServoHydraulicParameters& p
   parameters.return_pressure = fields.number_or("return_pressure", parameters.return_pressure);
   if (!(parameters.return_pressure < parameters.supply_pressure))
     fields.fail(fields.field_path(fields.has("return_pressure") ? "return_pressure" : "supply_pressure"),
-                "supply_pressure must be above return_pressure (supply " +
+                "the supply pressure (supply_pressure) must be above the return pressure (return_pressure): supply " +
                     std::to_string(parameters.supply_pressure) + ", return " +
-                    std::to_string(parameters.return_pressure) + ")");
+                    std::to_string(parameters.return_pressure));
   positive("bulk_modulus", parameters.bulk_modulus);
   positive("piston_area", parameters.piston_area);
   positive("stroke", parameters.stroke);

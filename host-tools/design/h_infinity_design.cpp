@@ -1,15 +1,25 @@
 #include "host-tools/design/h_infinity_design.hpp"
 #include "host-tools/design/fixed_point_scaling.hpp"
 
+#include "firmware/core/status.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
 namespace rths::host {
 namespace {
 
-[[noreturn]] void bad(const std::string& field, const std::string& problem) {
-  throw std::invalid_argument(field + ": " + problem);
-}
+// A refusal that names its field; anything else that fails inside the design is reported with
+// the inputs it comes from (design_h_infinity below).
+struct FieldError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+[[noreturn]] void bad(const std::string& field, const std::string& problem) { throw FieldError(field + ": " + problem); }
+
+constexpr const char* kDesignInputs =
+    "plant/numerator, plant/denominator, target/numerator, target/denominator, precompensator/gain, "
+    "precompensator/roll_off_hz and filter/cutoff_hz";
 
 void check_polynomial(const Polynomial& p, const std::string& field) {
   if (p.empty()) bad(field, "is empty");
@@ -45,7 +55,9 @@ void transfer_function_of(const StateSpace& s, Polynomial& numerator, Polynomial
   numerator = add(scale(denominator, s.d(0, 0)), add(from_roots(shifted), scale(denominator, -1.0)));
 }
 
-HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
+namespace {
+
+HInfinityDesign design_steps(const HInfinityDesignParameters& parameters) {
   HInfinityDesign d;
   d.parameters = parameters;
   const HInfinityDesignParameters& p = parameters;
@@ -60,6 +72,9 @@ HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
   if (plant_relative == 0) bad("plant", "has a direct feed-through (relative degree 0); a sampled loop needs a strictly proper plant");
   if (target_relative < 1) bad("target", "must be strictly proper");
   check_stable_minimum_phase(p.plant_numerator, p.plant_denominator, "plant");
+  // The actuator moves the way it is commanded: a negative DC gain is a sign error in the file.
+  if (!(p.plant_numerator.back() / p.plant_denominator.back() > 0))
+    bad("plant.numerator", "the plant's DC gain (numerator / denominator constant terms) must be positive");
   for (const auto& r : roots(p.target_denominator))
     if (!(r.real() < 0)) bad("target.denominator", "has a pole at or right of the imaginary axis");
   // The target is the loop shape the actuator is to follow: a negative (or zero) DC gain asks
@@ -68,7 +83,9 @@ HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
     bad("target.numerator", "the target's DC gain (numerator / denominator constant terms) must be positive");
   const int roll_off_poles = p.roll_off_poles < 0 ? std::max(0, plant_relative - target_relative) : p.roll_off_poles;
   if (roll_off_poles < plant_relative - target_relative)
-    bad("precompensator.roll_off_poles", "must be at least " + std::to_string(plant_relative - target_relative) + " to make W proper");
+    bad("precompensator.roll_off_poles", "must be at least " + std::to_string(plant_relative - target_relative) +
+                                             " to make W = Gd / G proper (the plant's relative degree less the "
+                                             "target's, from plant/denominator and target/denominator)");
   if (roll_off_poles > 0 && !(p.roll_off_hz > 0)) bad("precompensator.roll_off_hz", "must be positive");
   if (!(p.gamma_factor > 1.0) || !std::isfinite(p.gamma_factor)) bad("gamma_factor", "must be greater than 1");
   const double period = 1.0 / p.sample_rate_hz;
@@ -87,15 +104,8 @@ HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
   d.shaped_plant = realise(scale(p.target_numerator, p.shaping_gain), multiply(p.target_denominator, roll));
   if (p.filter_in_design_plant) d.shaped_plant = balance_diagonally(series(d.shaped_plant, d.filter.continuous));
 
-  // The synthesis sees only the shaped plant (target x precompensator gain and roll-off, with
-  // the filter): when its Riccati equations have no solution, that is what to look at.
-  try {
-    d.ncf = ncf_synthesis(d.shaped_plant, p.gamma_factor);
-    d.sign_route_gamma_min = ncf_gamma_min_sign_route(d.shaped_plant);
-  } catch (const std::runtime_error& e) {
-    bad("target", std::string("the synthesis of the shaped plant (target x precompensator) failed: ") + e.what() +
-                      "; check the target's and the precompensator's scale");
-  }
+  d.ncf = ncf_synthesis(d.shaped_plant, p.gamma_factor);
+  d.sign_route_gamma_min = ncf_gamma_min_sign_route(d.shaped_plant);
   StateSpace controller = balance_diagonally(series(d.ncf.controller, d.precompensator));
   d.full_order = controller.states();
   if (p.reduced_order > 0 && p.reduced_order < d.full_order) {
@@ -164,8 +174,23 @@ HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
   for (std::size_t s = 0; s < d.filter.sections.size(); ++s) image.feedback_filter[s] = d.filter.sections[s];
   scale_for_fixed_point(image);
   seal_coefficient_image(image);
+  const Status status = check_coefficient_image(image, image.sample_rate_hz);
+  if (status != Status::ok) throw std::runtime_error(std::string("the designed controller fails the image check: ") + describe(status));
   d.image = image;
   return d;
+}
+
+}  // namespace
+
+HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
+  try {
+    return design_steps(parameters);
+  } catch (const FieldError&) {
+    throw;
+  } catch (const std::exception& error) {
+    throw std::invalid_argument(std::string("(design): ") + error.what() + " (the design's inputs: " + kDesignInputs +
+                                "; check their values and scale)");
+  }
 }
 
 }  // namespace rths::host

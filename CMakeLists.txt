@@ -33,5 +33,11 @@ add_subdirectory(bsp)
 if(NOT RTHS_TARGET_BUILD)
   add_subdirectory(host-tools)
   enable_testing()
+  # The sanitizer presets (asan, tsan) label every test with the sanitizer too, so that CTest's
+  # label summary shows what ran under it.
+  set(RTHS_SANITIZER_LABEL "" CACHE STRING "extra label of every test: the sanitizer of this build (asan, tsan)")
+  if(RTHS_SANITIZER_LABEL)
+    set_property(DIRECTORY APPEND PROPERTY LABELS ${RTHS_SANITIZER_LABEL})
+  endif()
   add_subdirectory(tests)
 endif()

@@ -14,3 +14,10 @@ add_test(NAME main_job_runs_and_writes_results
   COMMAND ${CMAKE_COMMAND} -DRTHS=$<TARGET_FILE:rths> -DSOURCE=${PROJECT_SOURCE_DIR}
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/main-job -P ${CMAKE_CURRENT_SOURCE_DIR}/main_job_check.cmake)
 set_tests_properties(main_job_runs_and_writes_results PROPERTIES LABELS emulation)
+
+# `rths sweep` on two threads (label threads: the tsan preset runs it under ThreadSanitizer),
+# RFC 4180 labels in results.csv, and an output folder refused unless --force.
+add_test(NAME sweep_runs_cases_on_two_threads
+  COMMAND ${CMAKE_COMMAND} -DRTHS=$<TARGET_FILE:rths> -DSOURCE=${PROJECT_SOURCE_DIR}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/two-threads-sweep -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_threads_check.cmake)
+set_tests_properties(sweep_runs_cases_on_two_threads PROPERTIES LABELS "emulation;threads" TIMEOUT 300)

@@ -2,6 +2,11 @@
 # project builds with whatever compiler CMake found, so the fuzzer is compiled by a custom
 # command that calls clang++ directly on the few sources it needs. Skipped (with a message)
 # when clang++ or its fuzzer runtime (libclang-rt-14-dev) is missing.
+# The sanitizer builds (presets asan, tsan) leave it out: it is sanitized already, by clang.
+option(RTHS_BUILD_FUZZER "build and register the XCP libFuzzer test" ON)
+if(NOT RTHS_BUILD_FUZZER)
+  return()
+endif()
 find_program(RTHS_CLANGXX NAMES clang++-14 clang++)
 if(NOT RTHS_CLANGXX)
   message(STATUS "tests/fuzz: clang++ not found; the XCP fuzz test is not built (install clang libclang-rt-14-dev)")

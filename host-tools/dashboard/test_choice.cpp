@@ -50,6 +50,14 @@ std::string page_field_for(const std::string& path) {
   return best;
 }
 
+// A reader's field (a JSON pointer, "/rig/sensors/dac_bits") as the page spells its fields.
+std::string dotted(const std::string& pointer) {
+  if (pointer.empty() || pointer[0] != '/') return pointer;
+  std::string path = pointer.substr(1);
+  for (char& c : path) c = c == '/' ? '.' : c;
+  return path;
+}
+
 // The file a reader's error names: its message is "FILE: FIELD: PROBLEM".
 std::string file_of(const ConfigError& error) {
   const std::string message = error.what();
@@ -80,7 +88,7 @@ ChoiceResult read_test_choice(const nlohmann::json& request, const AllowedFolder
   std::string rig_file_read;
   const auto record = [&](const std::string& file, const std::string& field, const std::string& message) {
     // Any other file is the controller's (its design or image file).
-    const std::string path = file == test_path ? field : (file == rig_file_read ? "rig." : "controller.") + field;
+    const std::string path = file == test_path ? dotted(field) : (file == rig_file_read ? "rig." : "controller.") + dotted(field);
     result.errors.push_back({page_field_for(path), field, message});
   };
   try {

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -15,6 +16,8 @@
 
 namespace rths::host {
 namespace {
+
+constexpr long kMostPayloadBytes = 16L << 20;
 
 // The stuffed part of the frame (SOF .. CRC sequence) as bits, most significant first.
 std::vector<int> stuffed_field_bits(const CanFrame& frame) {
@@ -89,15 +92,28 @@ std::vector<LoggedCanFrame> read_candump_log(std::istream& log, const std::strin
     if (!(fields >> stamp >> interface >> body) || stamp.size() < 3 || stamp.front() != '(' || stamp.back() != ')')
       throw bad("not a candump -L line");
     LoggedCanFrame entry;
-    entry.time_s = std::stod(stamp.substr(1, stamp.size() - 2));
+    // The time stamp: seconds, finite, not negative, never going back (candump -L writes them so).
+    const std::string seconds = stamp.substr(1, stamp.size() - 2);
+    char* end = nullptr;
+    entry.time_s = std::strtod(seconds.c_str(), &end);
+    if (seconds.empty() || *end != '\0' || !std::isfinite(entry.time_s) || entry.time_s < 0)
+      throw bad("the time stamp must be a finite, non-negative number of seconds");
+    if (!frames.empty() && entry.time_s < frames.back().time_s) throw bad("the time stamp goes back");
     entry.interface = interface;
     const std::size_t hash = body.find('#');
     if (hash == std::string::npos || (hash != 3 && hash != 8)) throw bad("identifier must have 3 or 8 hex digits");
+    const auto hex_only = [](const std::string& text) {
+      return text.find_first_not_of("0123456789abcdefABCDEF") == std::string::npos;
+    };
+    if (!hex_only(body.substr(0, hash))) throw bad("the identifier must be hex digits");
     entry.frame.extended = hash == 8;
     entry.frame.id = std::uint32_t(std::stoul(body.substr(0, hash), nullptr, 16));
+    if (entry.frame.id > (entry.frame.extended ? 0x1FFFFFFFu : 0x7FFu))
+      throw bad(entry.frame.extended ? "an extended identifier has 29 bits (at most 1FFFFFFF)"
+                                     : "a standard identifier has 11 bits (at most 7FF)");
     const std::string data = body.substr(hash + 1);
     if (!data.empty() && (data[0] == 'R' || data[0] == '#')) throw bad("remote and CAN FD frames are not counted here");
-    if (data.size() % 2 != 0 || data.size() > 16) throw bad("data must be 0 to 8 bytes in hex");
+    if (data.size() % 2 != 0 || data.size() > 16 || !hex_only(data)) throw bad("data must be 0 to 8 bytes in hex");
     entry.frame.length = std::uint8_t(data.size() / 2);
     for (std::size_t i = 0; i < entry.frame.length; ++i)
       entry.frame.data[i] = std::uint8_t(std::stoul(data.substr(2 * i, 2), nullptr, 16));
@@ -134,9 +150,11 @@ SubcommandAction add_bus_time_subcommand(CLI::App& rths) {
   auto arguments = std::make_shared<BusTimeArguments>();
   CLI::App* bus_time_app = rths.add_subcommand("bus-time", "frames and bus time of a logged CAN session (candump -L log)");
   bus_time_app->add_option("CANDUMP_LOG", arguments->path, "the log (candump -L format)")->required();
-  bus_time_app->add_option("--bitrate", arguments->bitrate, "the bus bit rate (bit/s)")->check(CLI::PositiveNumber);
+  bus_time_app->add_option("--bitrate", arguments->bitrate, "the bus bit rate (bit/s)")->check(CLI::Range(1e3, 1e7));
+  // Bounded so that the frame and bit counts cannot overflow (a coefficient image is 2,664
+  // bytes, a whole flash image 4 MiB; 2^63 - 1 was a signed overflow).
   bus_time_app->add_option("--payload", arguments->payload, "bytes the session moved: efficiency against the physical limit (0: none)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0L, kMostPayloadBytes));
   bus_time_app->add_option("--command-id", arguments->command_id, "the XCP command identifier (master -> node)");
   return [arguments] { return report_bus_time(*arguments); };
 }
@@ -153,6 +171,7 @@ int report_bus_time(const BusTimeArguments& arguments) {
   std::ifstream log(path);
   if (!log) throw std::runtime_error(path + ": cannot open the log");
   const std::vector<LoggedCanFrame> frames = read_candump_log(log, path);
+  if (frames.empty()) throw std::runtime_error(path + ": no frames in the log: nothing to time");
   std::map<std::uint32_t, std::vector<LoggedCanFrame>> by_id;
   for (const LoggedCanFrame& f : frames) by_id[f.frame.id].push_back(f);
   const BusTimeReport total = bus_time(frames);

@@ -1,6 +1,7 @@
 #include "host-tools/design/design_command.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -105,8 +106,10 @@ int design(const DesignArguments& arguments) {
 
   const HInfinityDesign d = design_h_infinity_from_file(design_path);
   std::printf("design: %s\n", design_path.c_str());
-  std::printf("gamma_min = %.4f (sign route %.4f), gamma = %.4f, epsilon = %.4f\n", d.ncf.gamma_min, d.sign_route_gamma_min,
-              d.ncf.gamma, 1.0 / d.ncf.gamma);
+  char sign_route[48] = "sign route did not converge";
+  if (std::isfinite(d.sign_route_gamma_min)) std::snprintf(sign_route, sizeof sign_route, "sign route %.4f", d.sign_route_gamma_min);
+  std::printf("gamma_min = %.4f (%s), gamma = %.4f, epsilon = %.4f\n", d.ncf.gamma_min, sign_route, d.ncf.gamma,
+              1.0 / d.ncf.gamma);
   std::printf("riccati relative residuals: X %.2e, Z %.2e\n", d.ncf.control.relative_residual, d.ncf.filter.relative_residual);
   std::printf("orders: shaped plant %d, K_inf %d, W %d, C %d (full %d)\n", d.shaped_plant.states(), d.ncf.controller.states(),
               d.precompensator.states(), d.controller_continuous.states(), d.full_order);

@@ -105,7 +105,13 @@ HInfinityDesign design_steps(const HInfinityDesignParameters& parameters) {
   if (p.filter_in_design_plant) d.shaped_plant = balance_diagonally(series(d.shaped_plant, d.filter.continuous));
 
   d.ncf = ncf_synthesis(d.shaped_plant, p.gamma_factor);
-  d.sign_route_gamma_min = ncf_gamma_min_sign_route(d.shaped_plant);
+  // The sign-function route is a cross-check of gamma_min, not the design: when its iteration
+  // does not converge, the check is reported as not made (NaN, printed as such), never as a value.
+  try {
+    d.sign_route_gamma_min = ncf_gamma_min_sign_route(d.shaped_plant);
+  } catch (const std::runtime_error&) {
+    d.sign_route_gamma_min = NAN;
+  }
   StateSpace controller = balance_diagonally(series(d.ncf.controller, d.precompensator));
   d.full_order = controller.states();
   if (p.reduced_order > 0 && p.reduced_order < d.full_order) {

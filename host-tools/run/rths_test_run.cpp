@@ -26,7 +26,7 @@ void print_progress(std::uint32_t tick, std::uint32_t ticks, void*) {
 bool finite(double value) { return std::isfinite(value); }
 
 // The tick at k computes x(k+1): the structure's displacement at step k came from tick k-1.
-std::vector<double> rths_displacement(const std::vector<TickRecord>& history) {
+std::vector<double> structure_displacements(const std::vector<TickRecord>& history) {
   std::vector<double> rths(history.size(), 0.0);
   for (std::size_t k = 1; k < history.size(); ++k) rths[k] = double(history[k - 1].desired_displacement);
   return rths;
@@ -137,7 +137,7 @@ TestOutcome SteppableTestRun::finish() {
   outcome.reference = std::move(reference_);
   const std::vector<TickRecord>& history = outcome.emulation.history;
   const std::size_t count = history.size();
-  outcome.rths = rths_displacement(history);
+  outcome.rths = structure_displacements(history);
   outcome.desired = outcome.rths;
   outcome.measured.assign(count, 0.0);
   for (std::size_t k = 0; k < count; ++k) outcome.measured[k] = double(history[k].measured_displacement);
@@ -162,7 +162,7 @@ TestOutcome SteppableTestRun::finish() {
     noise_only.ticks = static_cast<std::uint32_t>(count);
     const EmulationResult noise_run = run_lockstep_emulation(noise_only);
     if (noise_run.status == Status::ok && noise_run.plant_diverged_tick < 0)
-      judge_against_noise_floor(outcome.verdict, rths_displacement(noise_run.history), period, criteria);
+      judge_against_noise_floor(outcome.verdict, structure_displacements(noise_run.history), period, criteria);
   }
   if (!options_.keep_history) outcome.emulation.history.clear();
   if (options_.noise_free_companion && (sensors.displacement_noise_rms > 0 || sensors.force_noise_rms > 0)) {

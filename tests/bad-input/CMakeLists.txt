@@ -14,4 +14,6 @@ target_compile_definitions(rths_bad_input_tests PRIVATE
   RTHS_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
 add_dependencies(rths_bad_input_tests rths)
 include(GoogleTest)
-gtest_discover_tests(rths_bad_input_tests PROPERTIES LABELS bad_input TIMEOUT 240 DISCOVERY_TIMEOUT 60)
+# 600 s: the generated sweeps run some 400 full tests each, three times slower under ASan on a
+# loaded 2-core machine; a hang still fails, it only fails later.
+gtest_discover_tests(rths_bad_input_tests PROPERTIES LABELS bad_input TIMEOUT 600 DISCOVERY_TIMEOUT 60)

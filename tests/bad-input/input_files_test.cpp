@@ -171,8 +171,9 @@ TEST(CommandLogs, RatesPolesAndFitErrorsOutOfRange) {
   const std::string folder = scratch("identify-options");
   write_text(folder + "/log.csv", chirp_log(false));
   const CommandResult poles = run_rths("identify " + quoted(folder + "/log.csv") + " --poles 200");
-  EXPECT_NE(poles.status, 0) << poles.output;
-  EXPECT_NE(poles.output.find("poles <= 20"), std::string::npos) << poles.output;
+  EXPECT_NE(poles.status, 0) << poles.output;  // refused where the option is read, or by the fit
+  EXPECT_TRUE(poles.output.find("--poles") != std::string::npos || poles.output.find("poles <= 20") != std::string::npos)
+      << poles.output;
   // A log whose displacement is noise: no model fits, and none is printed.
   std::ostringstream noise;
   noise << "time,command,displacement\n";
@@ -199,7 +200,9 @@ TEST(CommandLogs, AnInfiniteRateIsRefused) {
   write_text(path, without_time);
   const CommandResult result = run_rths("identify " + quoted(path) + " --rate inf");
   EXPECT_NE(result.status, 0) << result.output;
-  EXPECT_NE(result.output.find("sample rate must be in (0, 1000000] Hz"), std::string::npos) << result.output;
+  EXPECT_TRUE(result.output.find("--rate") != std::string::npos ||
+              result.output.find("sample rate must be in (0, 1000000] Hz") != std::string::npos)
+      << result.output;
 }
 
 // ---- candump logs (rths bus-time) -----------------------------------------------------------

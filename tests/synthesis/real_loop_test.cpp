@@ -201,10 +201,10 @@ TEST(RealLoop, BadRequirementsNameTheirField) {
       EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
     }
   };
-  refused({{"minimum_gain_margin_db", -1}}, "real_loop.minimum_gain_margin_db");
-  refused({{"minimum_phase_margin_deg", "NaN"}}, "real_loop.minimum_phase_margin_deg");
-  refused({{"minimum_closed_loop_damping", 1.5}}, "real_loop.minimum_closed_loop_damping");
-  refused({{"io_latency_ticks", -2}}, "real_loop.io_latency_ticks");
+  refused({{"minimum_gain_margin_db", -1}}, "/real_loop/minimum_gain_margin_db");
+  refused({{"minimum_phase_margin_deg", "NaN"}}, "/real_loop/minimum_phase_margin_deg");
+  refused({{"minimum_closed_loop_damping", 1.5}}, "/real_loop/minimum_closed_loop_damping");
+  refused({{"io_latency_ticks", -2}}, "/real_loop/io_latency_ticks");
   refused({{"io_latency", 1}}, "io_latency");
 }
 

@@ -10,7 +10,7 @@
 namespace rths::host {
 namespace {
 
-void parse_transfer_function(const JsonFields& fields, TransferFunction& plant) {
+void parse_transfer_function(const JsonFields& fields, std::uint32_t tick_rate_hz, TransferFunction& plant) {
   fields.only({"model", "numerator", "denominator"});
   const std::vector<double> numerator = fields.numbers("numerator");
   const std::vector<double> denominator = fields.numbers("denominator");
@@ -25,6 +25,13 @@ void parse_transfer_function(const JsonFields& fields, TransferFunction& plant) 
   plant.denominator_degree = static_cast<int>(denominator.size()) - 1;
   for (std::size_t i = 0; i < numerator.size(); ++i) plant.numerator[i] = numerator[i];
   for (std::size_t i = 0; i < denominator.size(); ++i) plant.denominator[i] = denominator[i];
+  // Each coefficient may be finite and the model still not (a tiny denominator[0] overflows the
+  // monic form): discretise it here, so the refusal names the field rather than the run.
+  TransferFunctionActuator trial;
+  if (trial.configure(plant, 1.0 / double(tick_rate_hz)) != Status::ok)
+    fields.fail(fields.field_path("denominator"),
+                "the model cannot be discretised at the tick rate (its coefficients overflow when normalised by "
+                "denominator[0]; check their scale)");
 }
 
 ChannelCalibration calibration(const JsonFields& fields, const std::string& key) {
@@ -174,7 +181,7 @@ Rig parse_rig(const JsonFields& fields) {
   const std::string model = actuator.text("model");
   if (model == "transfer_function") {
     rig.emulated.actuator_model = ActuatorModel::transfer_function;
-    parse_transfer_function(actuator, rig.emulated.actuator);
+    parse_transfer_function(actuator, rig.firmware.tick_rate_hz, rig.emulated.actuator);
   } else if (model == "servo_hydraulic") {
     rig.emulated.actuator_model = ActuatorModel::servo_hydraulic;
     parse_servo_hydraulic(actuator, rig.emulated.servo_hydraulic);
@@ -222,11 +229,11 @@ Rig parse_rig(const JsonFields& fields) {
   const double stroke_full_scale = 10.0 * std::abs(model_sensors.displacement_sensor.units_per_volt);
   if (rig.firmware.limits.max_displacement >= stroke_full_scale)
     limits.fail(limits.field_path("max_displacement"),
-                "must be inside the LVDT's full scale (" + std::to_string(stroke_full_scale) + ")");
+                "must be inside the LVDT's full scale, 10 V x sensors/lvdt_units_per_volt = " + quoted_value(stroke_full_scale));
   const double command_full_scale = 10.0 * std::abs(model_sensors.command_input.units_per_volt);
   if (rig.firmware.limits.max_command > command_full_scale)
     limits.fail(limits.field_path("max_command"),
-                "exceeds the DAC's full scale (" + std::to_string(command_full_scale) + ")");
+                "exceeds the DAC's full scale, 10 V x sensors/command_units_per_volt = " + quoted_value(command_full_scale));
   return rig;
 }
 

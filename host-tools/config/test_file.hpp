@@ -33,6 +33,10 @@ struct TestSetup {
   std::uint32_t rate_hz() const { return rig.firmware.tick_rate_hz; }
 };
 
+// The longest test a file may ask for: an hour (the history of a run is kept in memory, some
+// 100 bytes a tick).
+inline constexpr std::uint32_t kMostTestSeconds = 3600;
+
 TestSetup read_test_file(const std::string& path);
 
 // The ground-motion samples a run of the test reads: up to tick `ticks` (the last tick's

@@ -1,6 +1,7 @@
 #include "host-tools/identify/identify_command.hpp"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -11,6 +12,7 @@
 #include <stdexcept>
 
 #include "host-tools/command_line/usage_error.hpp"
+#include "host-tools/report/atomic_file.hpp"
 
 namespace rths::host {
 namespace {
@@ -173,6 +175,10 @@ int identify(IdentifyArguments arguments) {
   const double rate = arguments.rate;
   FitOptions& options = arguments.options;
   const CommandLog log = read_command_log(path, command_column, displacement_column, rate);
+  double command_range = 0;
+  for (double value : log.command) command_range = std::max(command_range, std::fabs(value - log.command.front()));
+  if (!(command_range > 0))
+    throw std::runtime_error(path + ": the command is constant: nothing excites the actuator to identify");
   if (!band_given) {
     band_with_energy(log.command, log.sample_rate_hz, options.band_low_hz, options.band_high_hz);
     std::printf("band from the log: %.3g-%.3g Hz (the command's spectrum within 30 dB of its peak)\n", options.band_low_hz,
@@ -202,10 +208,14 @@ int identify(IdentifyArguments arguments) {
                  path.c_str(), options.poles);
     return 3;
   }
+  if (!(fit.relative_error < kMostUsefulFitError)) {
+    std::fprintf(stderr, "rths identify: %s: refused: relative fit error %.3g over the band (limit %.2g): no model with %d poles "
+                         "and %d zeros fits; nothing written\n",
+                 path.c_str(), fit.relative_error, kMostUsefulFitError, options.poles, options.zeros);
+    return 3;
+  }
   if (!out.empty()) {
-    std::ofstream stream(out);
-    if (!stream) throw std::runtime_error(out + ": cannot write");
-    stream << nlohmann::json{{"numerator", fit.numerator}, {"denominator", fit.denominator}}.dump(2) << "\n";
+    write_file_atomically(out, nlohmann::json{{"numerator", fit.numerator}, {"denominator", fit.denominator}}.dump(2) + "\n");
   }
   return 0;
 }

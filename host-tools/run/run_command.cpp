@@ -7,6 +7,7 @@
 
 #include "bsp/host-emu/realtime_pacer.hpp"
 #include "host-tools/config/test_file.hpp"
+#include "host-tools/report/output_directory.hpp"
 #include "host-tools/run/rths_test_run.hpp"
 
 namespace rths::host {
@@ -16,6 +17,7 @@ namespace {
 struct RunArguments {
   std::string test_file, out_directory;
   bool plots = true;
+  bool force = false;     // --force: clear an output folder holding an earlier run's results
   bool realtime = false;  // --realtime: pace the ticks at the rig's rate of wall-clock time
   RealtimePacingSettings pacing;
 };
@@ -31,6 +33,8 @@ SubcommandAction add_run_subcommand(CLI::App& rths) {
   run_app->add_option("--out", arguments->out_directory, "where the history, summary, plots and report go")
       ->default_str("out/<TEST's stem>");
   run_app->add_flag("--no-plots", "no PNG plots and no report.md (the CSV and JSON only)");
+  run_app->add_flag("--force", arguments->force,
+                    "clear an output folder that holds an earlier run's results (only results are ever removed)");
   run_app->add_flag("--realtime", arguments->realtime, "pace the ticks in wall-clock time (SCHED_FIFO, locked memory)");
   run_app->add_option("--realtime-priority", arguments->pacing.fifo_priority, "SCHED_FIFO priority (implies --realtime)")
       ->check(CLI::Range(1, 99));
@@ -54,8 +58,9 @@ int run(const RunArguments& arguments) {
   std::string out_directory = arguments.out_directory;
   if (out_directory.empty()) out_directory = "out/" + std::filesystem::path(test_file).stem().string();
 
-  // Everything is read and checked before anything runs.
+  // Everything is read and checked before anything runs, the output folder included.
   const TestSetup setup = read_test_file(test_file);
+  prepare_output_directory(out_directory, arguments.force);
   TestRunOptions options;
   options.show_progress = true;
   options.noise_free_companion = true;

@@ -3,15 +3,43 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <iterator>
 #include <memory>
 #include <stdexcept>
 
 #include "bsp/mps2-an386/image_header.hpp"
+#include "host-tools/report/atomic_file.hpp"
 
 namespace rths::host {
+namespace {
+
+// The board's code memory (linker/mps2-an386.ld: FLASH, 4 MiB): no image is larger, so a file
+// that is (or a device that never ends, /dev/zero) is refused after reading that much.
+constexpr std::size_t kMostImageBytes = 4u << 20;
+
+std::vector<unsigned char> read_image(const std::string& path) {
+  std::ifstream input(path, std::ios::binary);
+  if (!input) throw std::runtime_error(path + ": cannot open");
+  std::vector<unsigned char> image(kMostImageBytes + 1);
+  input.read(reinterpret_cast<char*>(image.data()), static_cast<std::streamsize>(image.size()));
+  if (input.bad()) throw std::runtime_error(path + ": read failed");
+  const auto count = static_cast<std::size_t>(input.gcount());
+  if (count > kMostImageBytes)
+    throw std::runtime_error(path + ": larger than the board's " + std::to_string(kMostImageBytes >> 20) +
+                             " MiB code memory: not an image");
+  image.resize(count);
+  return image;
+}
+
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code error;
+  if (std::filesystem::equivalent(a, b, error)) return true;
+  return std::filesystem::weakly_canonical(a, error) == std::filesystem::weakly_canonical(b, error) && !error;
+}
+
+}  // namespace
 
 namespace {
 
@@ -25,9 +53,10 @@ int seal_image(const SealImageArguments& arguments);
 
 SubcommandAction add_seal_image_subcommand(CLI::App& rths) {
   auto arguments = std::make_shared<SealImageArguments>();
-  CLI::App* seal_app = rths.add_subcommand("seal-image", "length and CRC-32 header of a flashable target image");
+  CLI::App* seal_app = rths.add_subcommand("seal-image", "length and CRC-32 header of a flashable target image (in place, or to HEADER.bin)");
   seal_app->add_option("IMAGE.bin", arguments->image_path, "the linked flat binary")->required();
-  seal_app->add_option("HEADER.bin", arguments->header_path, "the 16 header bytes to write")->required();
+  seal_app->add_option("HEADER.bin", arguments->header_path,
+                       "where the 16 header bytes go (not the image itself); left out: the image is sealed in place");
   return [arguments] { return seal_image(*arguments); };
 }
 
@@ -38,13 +67,14 @@ namespace {
 int seal_image(const SealImageArguments& arguments) {
   using namespace rths::target;
   const std::string& image_path = arguments.image_path;
-  std::ifstream input(image_path, std::ios::binary);
-  if (!input) throw std::runtime_error(image_path + ": cannot open");
-  std::vector<unsigned char> image((std::istreambuf_iterator<char>(input)), std::istreambuf_iterator<char>());
+  const std::string& header_path = arguments.header_path;
+  // Writing the header over the image it was computed from would replace the image by 16 bytes.
+  if (!header_path.empty() && same_file(image_path, header_path))
+    throw std::runtime_error(header_path + ": is the image itself; give another file for the header, or only the image to seal it in place");
+  std::vector<unsigned char> image = read_image(image_path);
   if (image.size() < kImageHeaderOffset + sizeof(ImageHeader))
     throw std::runtime_error(image_path + ": " + std::to_string(image.size()) + " bytes, too short to hold an image header at offset " +
                              std::to_string(kImageHeaderOffset));
-  if (image.size() > 0xFFFFFFFFu) throw std::runtime_error(image_path + ": larger than 4 GiB");
 
   ImageHeader header;
   std::memcpy(&header, image.data() + kImageHeaderOffset, sizeof header);
@@ -60,11 +90,16 @@ int seal_image(const SealImageArguments& arguments) {
   std::memcpy(image.data() + kImageHeaderOffset, &header, sizeof header);  // the length is covered too
   header.crc32 = image_crc(image.data(), header.length);
 
-  const std::string& header_path = arguments.header_path;
-  std::ofstream output(header_path, std::ios::binary | std::ios::trunc);
-  output.write(reinterpret_cast<const char*>(&header), sizeof header);
-  output.close();
-  if (!output) throw std::runtime_error(header_path + ": write failed");
+  if (!header_path.empty()) {
+    AtomicFile output(header_path, std::ios::binary);
+    output.stream().write(reinterpret_cast<const char*>(&header), sizeof header);
+    output.commit();
+  } else {
+    std::memcpy(image.data() + kImageHeaderOffset, &header, sizeof header);
+    AtomicFile output(image_path, std::ios::binary);
+    output.stream().write(reinterpret_cast<const char*>(image.data()), static_cast<std::streamsize>(image.size()));
+    output.commit();
+  }
   std::printf("rths seal-image: %s: %u bytes, CRC-32 0x%08x\n", image_path.c_str(), header.length, header.crc32);
   return 0;
 }

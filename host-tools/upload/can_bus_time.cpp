@@ -16,6 +16,10 @@
 namespace rths::host {
 namespace {
 
+// Bounded so that the frame and bit counts cannot overflow (a coefficient image is a few KiB,
+// a whole flash image 4 MiB; 2^63 - 1 was a signed overflow).
+constexpr long kMostPayloadBytes = 16L << 20;
+
 double data_rate(const BusTimeOptions& options) {
   return options.data_bit_rate > 0 ? options.data_bit_rate : options.nominal_bit_rate;
 }
@@ -193,13 +197,13 @@ SubcommandAction add_bus_time_subcommand(CLI::App& rths) {
       rths.add_subcommand("bus-time", "frames, bus time and download efficiency of a logged CAN session (candump -L log)");
   bus_time_app->add_option("CANDUMP_LOG", arguments->path, "the log (candump -L format, classic and CAN FD frames)")->required();
   bus_time_app->add_option("--bitrate", arguments->options.nominal_bit_rate, "the nominal (arbitration) bit rate (bit/s)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1e3, 1e7));
   bus_time_app->add_option("--data-bitrate", arguments->options.data_bit_rate,
                            "CAN FD with BRS: the data-phase bit rate (bit/s; default: the nominal rate)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1e3, 1e7));
   bus_time_app->add_option("--payload", arguments->options.payload,
                            "bytes the session downloaded: its efficiency like for like and the XCP ceiling (0: none)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0L, kMostPayloadBytes));
   bus_time_app->add_option("--command-id", arguments->command_id, "the XCP command identifier (master -> node)");
   bus_time_app->add_option("--response-id", arguments->response_id, "the XCP response identifier (node -> master)");
   return [arguments] { return report_bus_time(*arguments); };
@@ -217,6 +221,7 @@ int report_bus_time(BusTimeArguments arguments) {
   std::ifstream log(path);
   if (!log) throw std::runtime_error(path + ": cannot open the log");
   const std::vector<LoggedCanFrame> frames = read_candump_log(log, path);
+  if (frames.empty()) throw std::runtime_error(path + ": no frames in the log: nothing to time");
   const BusTimeReport total = bus_time(frames, options);
   const double rate = data_rate(options);
   std::printf("frames: %d, data bytes: %d, bits: %ld (of which stuff bits: %ld)\n", total.frames, total.data_bytes,

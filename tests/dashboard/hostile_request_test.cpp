@@ -187,7 +187,7 @@ TEST_F(DashboardServerTest, ABadFieldIsNamedBesideItsPageField) {
   json answer = body_of(result);
   ASSERT_EQ(answer["errors"].size(), 1u);
   EXPECT_EQ(answer["errors"][0]["page_field"], "structure.frequency_hz");
-  EXPECT_NE(answer["errors"][0]["message"].get<std::string>().find("structure.frequency_hz"), std::string::npos);
+  EXPECT_NE(answer["errors"][0]["message"].get<std::string>().find("/structure/frequency_hz"), std::string::npos);
 
   choice["edits"] = {{"rig.sensors.lvdt_noise_rms", "loud"}};
   result = post("/api/validate", choice);

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 # One list, one place: add a package here, with the reason in docs/packages.md.
-PACKAGES="cmake ninja-build g++ make git libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib binutils-arm-none-eabi qemu-system-arm gdb-multiarch user-mode-linux can-utils kmod iproute2 gnuplot-nox clang libclang-rt-14-dev python3 libcli11-dev"
+PACKAGES="cmake ninja-build g++ make git libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib binutils-arm-none-eabi qemu-system-arm gdb-multiarch user-mode-linux can-utils kmod iproute2 gnuplot-nox clang libclang-rt-14-dev python3 libcli11-dev libslicot-dev"
 
 missing=""
 for package in $PACKAGES; do

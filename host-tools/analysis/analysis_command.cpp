@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "host-tools/analysis/gnuplot_figure.hpp"
+#include "host-tools/command_line/build_identity.hpp"
+#include "host-tools/command_line/out_directory.hpp"
 #include "host-tools/design/design_file.hpp"
 
 namespace rths::host {
@@ -45,7 +47,7 @@ std::string limit_text(const StabilityLimit& l) {
   return buffer;
 }
 
-void write_figures(const AnalysisSetup& setup, const std::vector<StrategySweep>& sweeps, const std::string& out) {
+void write_figures(const AnalysisSetup& setup, const std::vector<StrategySweep>& sweeps, const std::string& out, std::FILE* text) {
   const double period = 1.0 / setup.sample_rate_hz;
   // Figure 9: RTHS and reference transfer functions at one w.
   {
@@ -149,8 +151,8 @@ void write_figures(const AnalysisSetup& setup, const std::vector<StrategySweep>&
                              "title 'S', '' using 1:5 with lines title 'T'\n";
     ok = run_gnuplot_script(out + "/fig5.gp", fig5, problem);
   }
-  if (!ok) std::printf("figures: %s\n", problem.c_str());
-  else std::printf("figures: %s/fig{5,7,8,9,10}*.png\n", out.c_str());
+  if (!ok) std::fprintf(text, "figures: %s\n", problem.c_str());
+  else std::fprintf(text, "figures: %s/fig{5,7,8,9,10}*.png\n", out.c_str());
 }
 
 }  // namespace
@@ -188,6 +190,7 @@ namespace {
 
 struct AnalyzeArguments {
   std::string path, out;
+  bool json = false;
 };
 
 int analyze(const AnalyzeArguments& arguments);
@@ -198,7 +201,8 @@ SubcommandAction add_analyze_subcommand(CLI::App& rths) {
   auto arguments = std::make_shared<AnalyzeArguments>();
   CLI::App* analyze_app = rths.add_subcommand("analyze", "RTHS stability and accuracy of each strategy over a sweep (frequency domain)");
   analyze_app->add_option("ANALYSIS.json", arguments->path, "the analysis file")->required();
-  analyze_app->add_option("--out", arguments->out, "where the tables, summary and figures go")->default_str("analysis-<ANALYSIS's stem>");
+  add_out_option(*analyze_app, arguments->out, "the tables, summary and figures");
+  analyze_app->add_flag("--json", arguments->json, "print summary.json's content (for scripts) instead of text");
   return [arguments] { return analyze(*arguments); };
 }
 
@@ -208,18 +212,19 @@ namespace {
 
 int analyze(const AnalyzeArguments& arguments) {
   const std::string& path = arguments.path;
-  std::string out = arguments.out;
+  const std::string out = out_directory_for(arguments.out, path);
+  // With --json, stdout holds the JSON alone and the text goes to stderr.
+  std::FILE* const text = arguments.json ? stderr : stdout;
   const AnalysisSetup setup = read_analysis_file(path);
-  if (out.empty()) out = "analysis-" + std::filesystem::path(path).stem().string();
   std::filesystem::create_directories(out);
   const std::vector<StrategySweep> sweeps = run_analysis(setup);
 
-  std::printf("analysis: %s (%s), %zu sweep points, %g Hz tick, I/O latency %d ticks\n", path.c_str(), setup.name.c_str(),
+  std::fprintf(text, "analysis: %s (%s), %zu sweep points, %g Hz tick, I/O latency %d ticks\n", path.c_str(), setup.name.c_str(),
               setup.sweep_hz.size(), setup.sample_rate_hz, setup.io_latency_ticks);
   for (const auto& strategy : setup.strategies) {
     if (!strategy.design) continue;
     const HInfinityDesign& d = *strategy.design;
-    std::printf("%s: gamma_min %.4f, gamma %.4f (epsilon %.4f), controller order %d; discrete loop: GM %.2f dB at %.1f Hz, "
+    std::fprintf(text, "%s: gamma_min %.4f, gamma %.4f (epsilon %.4f), controller order %d; discrete loop: GM %.2f dB at %.1f Hz, "
                 "PM %.1f deg at %.1f Hz; second closed-loop mode %.1f Hz (damping %.3f)\n",
                 strategy.model.name.c_str(), d.ncf.gamma_min, d.ncf.gamma, 1 / d.ncf.gamma, d.controller_continuous.states(),
                 d.discrete_margins.gain_margin_db, d.discrete_margins.phase_crossover_hz, d.discrete_margins.phase_margin_deg,
@@ -231,6 +236,8 @@ int analyze(const AnalyzeArguments& arguments) {
          "tracking_delay_continuous_ms,second_mode_hz,delay_bound_ms,exact_delay_bound_ms,second_mode_damping\n";
   nlohmann::json summary;
   summary["analysis"] = path;
+  summary["rths_version"] = rths_version();
+  summary["rths_commit"] = rths_commit();
   for (const auto& sweep : sweeps) {
     for (const AnalysisPoint& p : sweep.points)
       csv << number(p.frequency_hz) << "," << sweep.name << "," << p.stable_discrete << "," << number(p.spectral_radius) << ","
@@ -251,11 +258,11 @@ int analyze(const AnalyzeArguments& arguments) {
     if (setup.sweep) {
       entry["discrete_limit"] = limit_json(sweep.discrete_limit);
       entry["continuous_limit"] = limit_json(sweep.continuous_limit);
-      std::printf("%-26s discrete (tick-exact): %s\n%-26s continuous (ideal):    %s\n", sweep.name.c_str(),
+      std::fprintf(text, "%-26s discrete (tick-exact): %s\n%-26s continuous (ideal):    %s\n", sweep.name.c_str(),
                   limit_text(sweep.discrete_limit).c_str(), "", limit_text(sweep.continuous_limit).c_str());
     } else {
       const AnalysisPoint& p = sweep.points[0];
-      std::printf("%-26s w = %.3f Hz: discrete %s (radius %.6f), continuous %s; Es %.4f\n", sweep.name.c_str(), p.frequency_hz,
+      std::fprintf(text, "%-26s w = %.3f Hz: discrete %s (radius %.6f), continuous %s; Es %.4f\n", sweep.name.c_str(), p.frequency_hz,
                   p.stable_discrete ? "stable" : "UNSTABLE", p.spectral_radius, p.stable_continuous ? "stable" : "UNSTABLE",
                   p.es_discrete);
     }
@@ -263,8 +270,12 @@ int analyze(const AnalyzeArguments& arguments) {
   }
   write_text(out + "/sweep.csv", csv.str());
   write_text(out + "/summary.json", summary.dump(2) + "\n");
-  std::printf("tables: %s/sweep.csv, %s/summary.json\n", out.c_str(), out.c_str());
-  write_figures(setup, sweeps, out);
+  std::fprintf(text, "tables: %s/sweep.csv, %s/summary.json\n", out.c_str(), out.c_str());
+  write_figures(setup, sweeps, out, text);
+  if (arguments.json) {
+    summary["out"] = out;
+    std::cout << summary.dump(2) << "\n";
+  }
   return 0;
 }
 

@@ -7,7 +7,7 @@
 // `rths analyze ANALYSIS.json [--out DIR]`: for each strategy over the sweep: stability
 // (discrete, tick-exact; continuous), Es, tracking amplitude and delay, delay bounds, the
 // stability limit; CSV tables, a JSON summary and PNG figures like the thesis's Figures 5, 7,
-// 8, 9 and 10 in DIR (default: analysis-<stem>).
+// 8, 9 and 10 in DIR (default: out/<stem>).
 namespace rths::host {
 
 struct StrategySweep {

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <fstream>
 #include <iostream>
@@ -10,6 +11,7 @@
 
 #include "host-tools/arithmetic/arithmetic_comparison.hpp"
 #include "host-tools/command_line/exit_status.hpp"
+#include "host-tools/command_line/out_directory.hpp"
 #include "host-tools/design/coefficient_image_file.hpp"
 #include "host-tools/design/design_file.hpp"
 
@@ -47,7 +49,7 @@ nlohmann::json print_and_report(const char* part, const char* arithmetic, const 
 }
 
 struct ArithmeticArguments {
-  std::string source, report_path;
+  std::string source, out, report_path;
 };
 
 int compare_arithmetic(const ArithmeticArguments& arguments);
@@ -60,7 +62,9 @@ SubcommandAction add_arithmetic_subcommand(CLI::App& rths) {
       rths.add_subcommand("arithmetic", "the set's controller and filter in Q31 and float vs double (SNR); exit 3 when Q31 is below the threshold");
   arithmetic_app->add_option("SET", arguments->source, "a design file (DESIGN.json, designed on the spot) or a coefficient image")
       ->required();
-  arithmetic_app->add_option("--report", arguments->report_path, "write the comparison as JSON here")->default_str("none");
+  add_out_option(*arithmetic_app, arguments->out, "arithmetic.json, the comparison");
+  arithmetic_app->add_option("--report", arguments->report_path, "the comparison's JSON, elsewhere than in --out")
+      ->default_str("DIR/arithmetic.json");
   return [arguments] { return compare_arithmetic(*arguments); };
 }
 
@@ -72,7 +76,8 @@ namespace {
 
 int compare_arithmetic(const ArithmeticArguments& arguments) {
   const std::string& source = arguments.source;
-  const std::string& report_path = arguments.report_path;
+  const std::string out = out_directory_for(arguments.out, arguments.source);
+  const std::string report_path = arguments.report_path.empty() ? out + "/arithmetic.json" : arguments.report_path;
   // A design file is designed on the spot; anything else is read as an image file.
   const CoefficientImage image = ends_with(source, ".json") ? design_from_file(source) : read_coefficient_image(source);
   if (!(image.flags & kFlagFixedPointScaled))
@@ -92,7 +97,8 @@ int compare_arithmetic(const ArithmeticArguments& arguments) {
   compare_part(ComparedPart::controller, "controller");
   if (image.filter_sections > 0) compare_part(ComparedPart::feedback_filter, "feedback filter");
 
-  if (!report_path.empty()) {
+  {
+    if (arguments.report_path.empty()) std::filesystem::create_directories(out);
     std::ofstream stream(report_path);
     if (!stream) throw std::runtime_error(report_path + ": cannot create the report");
     stream << report.dump(2) << "\n";

@@ -8,6 +8,8 @@
 #include <iostream>
 #include <memory>
 
+#include "host-tools/command_line/build_identity.hpp"
+#include "host-tools/command_line/out_directory.hpp"
 #include "host-tools/design/coefficient_image_file.hpp"
 #include "host-tools/design/design_file.hpp"
 
@@ -16,7 +18,8 @@ namespace rths::host {
 namespace {
 
 struct DesignArguments {
-  std::string design_path, image_path, report_path;
+  std::string design_path, out, image_path, report_path;
+  bool json = false;
 };
 
 int design(const DesignArguments& arguments);
@@ -27,9 +30,12 @@ SubcommandAction add_design_subcommand(CLI::App& rths) {
   auto arguments = std::make_shared<DesignArguments>();
   CLI::App* design_app = rths.add_subcommand("design", "H-infinity loop-shaping controller -> coefficient image (examples/designs/)");
   design_app->add_option("DESIGN.json", arguments->design_path, "the design file")->required();
-  design_app->add_option("--image", arguments->image_path, "the coefficient image to write")->default_str("<DESIGN's stem>.rthsc");
-  design_app->add_option("--report", arguments->report_path, "the JSON design report to write")
-      ->default_str("<DESIGN's stem>-report.json");
+  add_out_option(*design_app, arguments->out, "the coefficient image and the design report");
+  design_app->add_option("--image", arguments->image_path, "the coefficient image, elsewhere than in --out")
+      ->default_str("DIR/<DESIGN's stem>.rthsc");
+  design_app->add_option("--report", arguments->report_path, "the JSON design report, elsewhere than in --out")
+      ->default_str("DIR/<DESIGN's stem>-report.json");
+  design_app->add_flag("--json", arguments->json, "print the design's summary as JSON (for scripts) instead of text");
   return [arguments] { return design(*arguments); };
 }
 
@@ -41,11 +47,15 @@ int design(const DesignArguments& arguments) {
   const std::string& design_path = arguments.design_path;
   std::string image_path = arguments.image_path, report_path = arguments.report_path;
   const std::string stem = std::filesystem::path(design_path).stem().string();
-  if (image_path.empty()) image_path = stem + ".rthsc";
-  if (report_path.empty()) report_path = stem + "-report.json";
+  const std::string out = out_directory_for(arguments.out, design_path);
+  if (image_path.empty()) image_path = out + "/" + stem + ".rthsc";
+  if (report_path.empty()) report_path = out + "/" + stem + "-report.json";
 
   const HInfinityDesign d = design_h_infinity_from_file(design_path);
-  const nlohmann::json report = design_report(d);
+  nlohmann::json report = design_report(d);
+  report["rths_version"] = rths_version();
+  report["rths_commit"] = rths_commit();
+  if (arguments.image_path.empty() || arguments.report_path.empty()) std::filesystem::create_directories(out);
   // Write the report first beside, then the image; the image write is atomic (rename).
   {
     const std::string temporary = report_path + ".partial";
@@ -56,6 +66,26 @@ int design(const DesignArguments& arguments) {
     stream.close();
     write_coefficient_image(image_path, d.image);
     std::filesystem::rename(temporary, report_path);
+  }
+  if (arguments.json) {
+    std::cout << nlohmann::json{{"design", design_path},
+                                {"rths_version", rths_version()},
+                                {"rths_commit", rths_commit()},
+                                {"gamma_min", d.ncf.gamma_min},
+                                {"gamma_min_sign_route", d.sign_route_gamma_min},
+                                {"gamma", d.ncf.gamma},
+                                {"epsilon", 1.0 / d.ncf.gamma},
+                                {"controller_order", d.image.controller_order},
+                                {"filter_sections", d.image.filter_sections},
+                                {"discrete_gain_margin_db", d.discrete_margins.gain_margin_db},
+                                {"discrete_phase_margin_deg", d.discrete_margins.phase_margin_deg},
+                                {"continuous_gain_margin_db", d.continuous_margins.gain_margin_db},
+                                {"continuous_phase_margin_deg", d.continuous_margins.phase_margin_deg},
+                                {"image", image_path},
+                                {"report", report_path}}
+                     .dump(2)
+              << "\n";
+    return 0;
   }
   std::printf("design: %s\n", design_path.c_str());
   std::printf("gamma_min = %.4f (sign route %.4f), gamma = %.4f, epsilon = %.4f\n", d.ncf.gamma_min, d.sign_route_gamma_min,

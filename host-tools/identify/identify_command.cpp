@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -10,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "host-tools/command_line/out_directory.hpp"
 #include "host-tools/command_line/usage_error.hpp"
 
 namespace rths::host {
@@ -86,6 +88,7 @@ struct IdentifyArguments {
   FitOptions options;
   std::vector<double> band;
   double rate = 1024;
+  bool json = false;
 };
 
 int identify(IdentifyArguments arguments);
@@ -107,7 +110,8 @@ SubcommandAction add_identify_subcommand(CLI::App& rths) {
   identify_app->add_option("--command", arguments->command_column, "the column the DAC sent");
   identify_app->add_option("--displacement", arguments->displacement_column,
                            "the column the LVDT read (\"measured_displacement\" is taken too)");
-  identify_app->add_option("--out", arguments->out, "write the fit as JSON (the plant format of design files)")->default_str("none");
+  add_out_option(*identify_app, arguments->out, "fit.json, the fit in the plant format of design files");
+  identify_app->add_flag("--json", arguments->json, "print the fit as JSON (for scripts) instead of text");
   return [arguments] { return identify(*arguments); };
 }
 
@@ -127,13 +131,37 @@ int identify(IdentifyArguments arguments) {
     throw UsageError("--zeros: at most as many as --poles (" + std::to_string(arguments.options.poles) + "), found " +
                      std::to_string(arguments.options.zeros));
   const std::string& path = arguments.path;
-  const std::string& out = arguments.out;
   const std::string& command_column = arguments.command_column;
   const std::string& displacement_column = arguments.displacement_column;
   const double rate = arguments.rate;
   FitOptions& options = arguments.options;
   const CommandLog log = read_command_log(path, command_column, displacement_column, rate);
   const FitResult fit = fit_transfer_function(log.command, log.displacement, log.sample_rate_hz, options);
+  const nlohmann::json fit_json{{"numerator", fit.numerator}, {"denominator", fit.denominator}};
+  const std::string out = out_directory_for(arguments.out, path);
+  std::filesystem::create_directories(out);
+  {
+    std::ofstream stream(out + "/fit.json");
+    stream << fit_json.dump(2) << "\n";
+    if (!stream) throw std::runtime_error(out + "/fit.json: cannot write");
+  }
+  if (arguments.json) {
+    std::cout << nlohmann::json{{"log", path},
+                                {"samples", log.command.size()},
+                                {"sample_rate_hz", log.sample_rate_hz},
+                                {"band_hz", {options.band_low_hz, options.band_high_hz}},
+                                {"poles", options.poles},
+                                {"zeros", options.zeros},
+                                {"numerator", fit.numerator},
+                                {"denominator", fit.denominator},
+                                {"dc_gain", fit.numerator.back() / fit.denominator.back()},
+                                {"relative_error", fit.relative_error},
+                                {"iterations", fit.iterations},
+                                {"fit_file", out + "/fit.json"}}
+                     .dump(2)
+              << "\n";
+    return 0;
+  }
   std::printf("identified from %s (%zu samples at %.4g Hz, band %.3g-%.3g Hz): %d poles, %d zeros\n", path.c_str(),
               log.command.size(), log.sample_rate_hz, options.band_low_hz, options.band_high_hz, options.poles, options.zeros);
   std::printf("numerator:  ");
@@ -142,11 +170,7 @@ int identify(IdentifyArguments arguments) {
   for (double c : fit.denominator) std::printf(" %.6g", c);
   std::printf("\nDC gain %.4f, relative fit error %.3e over the band, %d iterations\n",
               fit.numerator.back() / fit.denominator.back(), fit.relative_error, fit.iterations);
-  if (!out.empty()) {
-    std::ofstream stream(out);
-    if (!stream) throw std::runtime_error(out + ": cannot write");
-    stream << nlohmann::json{{"numerator", fit.numerator}, {"denominator", fit.denominator}}.dump(2) << "\n";
-  }
+  std::printf("fit: %s/fit.json\n", out.c_str());
   return 0;
 }
 

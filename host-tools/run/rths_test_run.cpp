@@ -1,5 +1,7 @@
 #include "host-tools/run/rths_test_run.hpp"
 
+#include "host-tools/command_line/build_identity.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -106,9 +108,38 @@ std::vector<std::string> write_test_outputs(const TestSetup& setup, const TestOu
       out << line;
     }
   }
+  std::ofstream(directory + "/summary.json") << summary_json(setup, outcome).dump(2) << "\n";
+
+  std::vector<std::string> written;
+  if (!plots) return written;
+  const std::string title = setup.name + " — " + setup.controller_description;
+  PlotRequest displacement{csv, directory + "/displacement.png", title, "time (s)", "displacement",
+                           {{1, 3, "reference"}, {1, 4, "RTHS"}, {1, 6, "measured (LVDT)"}}};
+  PlotRequest error{csv, directory + "/errors.png", title, "time (s)", "error",
+                    {{1, 13, "RTHS error (x - x_ref)"}, {1, 14, "tracking error (x_m - x_d)"}}};
+  PlotRequest force{csv, directory + "/force.png", title, "measured displacement", "measured force",
+                    {{6, 8, "load cell vs LVDT", "lines"}}};
+  PlotRequest command{csv, directory + "/command.png", title, "time (s)", "actuator command",
+                      {{1, 9, "command x_c"}, {1, 5, "desired x_d"}}};
+  std::ofstream report(directory + "/report.md");
+  report << "# " << setup.name << "\n\nTest file: `" << setup.file << "`. Run on the host-emulation board in lockstep "
+         << "virtual time (`rths run`) by " << rths_version_line() << ".\n\n```\n" << summary_text(setup, outcome) << "```\n\n";
+  for (const PlotRequest& request : {displacement, error, force, command}) {
+    plot(request);
+    written.push_back(request.png_path);
+    const std::string file = std::filesystem::path(request.png_path).filename().string();
+    report << "![" << file << "](" << file << ")\n\n";
+  }
+  report << "Time histories: `history.csv`; metrics: `summary.json`.\n";
+  return written;
+}
+
+nlohmann::json summary_json(const TestSetup& setup, const TestOutcome& outcome) {
   const RthsMetrics& m = outcome.metrics;
   const RunSummary& s = outcome.emulation.summary;
-  nlohmann::json summary = {
+  return nlohmann::json{
+      {"rths_version", rths_version()},
+      {"rths_commit", rths_commit()},
       {"test", setup.name},
       {"test_file", setup.file},
       {"controller", setup.controller_description},
@@ -135,30 +166,6 @@ std::vector<std::string> write_test_outputs(const TestSetup& setup, const TestOu
       {"peak_command", s.peak_command},
       {"history_checksum", checksum_text(s.checksum)},
   };
-  std::ofstream(directory + "/summary.json") << summary.dump(2) << "\n";
-
-  std::vector<std::string> written;
-  if (!plots) return written;
-  const std::string title = setup.name + " — " + setup.controller_description;
-  PlotRequest displacement{csv, directory + "/displacement.png", title, "time (s)", "displacement",
-                           {{1, 3, "reference"}, {1, 4, "RTHS"}, {1, 6, "measured (LVDT)"}}};
-  PlotRequest error{csv, directory + "/errors.png", title, "time (s)", "error",
-                    {{1, 13, "RTHS error (x - x_ref)"}, {1, 14, "tracking error (x_m - x_d)"}}};
-  PlotRequest force{csv, directory + "/force.png", title, "measured displacement", "measured force",
-                    {{6, 8, "load cell vs LVDT", "lines"}}};
-  PlotRequest command{csv, directory + "/command.png", title, "time (s)", "actuator command",
-                      {{1, 9, "command x_c"}, {1, 5, "desired x_d"}}};
-  std::ofstream report(directory + "/report.md");
-  report << "# " << setup.name << "\n\nTest file: `" << setup.file << "`. Run on the host-emulation board in lockstep "
-         << "virtual time (`rths run`).\n\n```\n" << summary_text(setup, outcome) << "```\n\n";
-  for (const PlotRequest& request : {displacement, error, force, command}) {
-    plot(request);
-    written.push_back(request.png_path);
-    const std::string file = std::filesystem::path(request.png_path).filename().string();
-    report << "![" << file << "](" << file << ")\n\n";
-  }
-  report << "Time histories: `history.csv`; metrics: `summary.json`.\n";
-  return written;
 }
 
 std::string summary_text(const TestSetup& setup, const TestOutcome& outcome) {

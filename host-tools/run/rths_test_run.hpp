@@ -2,6 +2,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "bsp/host-emu/lockstep_emulation.hpp"
 #include "host-tools/config/test_file.hpp"
 #include "host-tools/run/rths_metrics.hpp"
@@ -44,6 +46,9 @@ TestOutcome run_test(const TestSetup& setup, const TestRunOptions& options = {})
 // Returns the paths of the plots written.
 std::vector<std::string> write_test_outputs(const TestSetup& setup, const TestOutcome& outcome,
                                             const std::string& directory, bool plots);
+
+// summary.json: the metrics, the verdict and the rths version and commit that made them.
+nlohmann::json summary_json(const TestSetup& setup, const TestOutcome& outcome);
 
 // The human summary `rths run` prints.
 std::string summary_text(const TestSetup& setup, const TestOutcome& outcome);

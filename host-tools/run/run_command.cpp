@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "bsp/host-emu/realtime_pacer.hpp"
+#include "host-tools/command_line/out_directory.hpp"
 #include "host-tools/config/test_file.hpp"
 #include "host-tools/run/rths_test_run.hpp"
 
@@ -16,6 +17,7 @@ namespace {
 struct RunArguments {
   std::string test_file, out_directory;
   bool plots = true;
+  bool json = false;
   bool realtime = false;  // --realtime: pace the ticks at the tick rate of wall-clock time
   RealtimePacingSettings pacing;
 };
@@ -28,9 +30,9 @@ SubcommandAction add_run_subcommand(CLI::App& rths) {
   auto arguments = std::make_shared<RunArguments>();
   CLI::App* run_app = rths.add_subcommand("run", "one RTHS test on the host-emulation board (examples/tests/)");
   run_app->add_option("TEST.json", arguments->test_file, "the test file")->required();
-  run_app->add_option("--out", arguments->out_directory, "where the history, summary, plots and report go")
-      ->default_str("out/<TEST's stem>");
+  add_out_option(*run_app, arguments->out_directory, "the history, summary, plots and report");
   run_app->add_flag("--no-plots", "no PNG plots and no report.md (the CSV and JSON only)");
+  run_app->add_flag("--json", arguments->json, "print the summary as JSON (summary.json's content, for scripts) instead of text");
   run_app->add_flag("--realtime", arguments->realtime, "pace the ticks in wall-clock time (SCHED_FIFO, locked memory)");
   run_app->add_option("--realtime-priority", arguments->pacing.fifo_priority, "SCHED_FIFO priority (implies --realtime)")
       ->check(CLI::Range(1, 99));
@@ -51,8 +53,7 @@ int run(const RunArguments& arguments) {
   const std::string& test_file = arguments.test_file;
   const bool plots = arguments.plots, realtime = arguments.realtime;
   const RealtimePacingSettings& pacing = arguments.pacing;
-  std::string out_directory = arguments.out_directory;
-  if (out_directory.empty()) out_directory = "out/" + std::filesystem::path(test_file).stem().string();
+  const std::string out_directory = out_directory_for(arguments.out_directory, test_file);
 
   // Everything is read and checked before anything runs.
   const TestSetup setup = read_test_file(test_file);
@@ -71,12 +72,18 @@ int run(const RunArguments& arguments) {
     options.pacer = &pacer;
   }
   const TestOutcome outcome = run_test(setup, options);
-  if (realtime) {
-    pacer.stop();
-    std::cout << pacer.describe();
-  }
-  std::cout << summary_text(setup, outcome);
+  if (realtime) pacer.stop();
   const std::vector<std::string> written = write_test_outputs(setup, outcome, out_directory, plots);
+  if (arguments.json) {
+    nlohmann::json summary = summary_json(setup, outcome);
+    summary["out"] = out_directory;
+    summary["plots"] = written;
+    if (realtime) summary["pacing"] = pacer.describe();
+    std::cout << summary.dump(2) << "\n";
+    return 0;
+  }
+  if (realtime) std::cout << pacer.describe();
+  std::cout << summary_text(setup, outcome);
   std::cout << "results: " << out_directory << "/history.csv, " << out_directory << "/summary.json\n";
   for (const std::string& path : written) std::cout << "plot: " << path << "\n";
   if (!written.empty()) std::cout << "report: " << out_directory << "/report.md\n";

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <thread>
 
+#include "host-tools/command_line/build_identity.hpp"
+#include "host-tools/command_line/out_directory.hpp"
 #include "host-tools/config/test_file.hpp"
 #include "host-tools/report/gnuplot_plot.hpp"
 #include "host-tools/run/reference_solution.hpp"
@@ -67,6 +69,7 @@ namespace {
 struct SweepArguments {
   std::string sweep_file, out_directory;
   bool plots = true;
+  bool json = false;
 };
 
 int sweep(const SweepArguments& arguments);
@@ -77,8 +80,9 @@ SubcommandAction add_sweep_subcommand(CLI::App& rths) {
   auto arguments = std::make_shared<SweepArguments>();
   CLI::App* sweep_app = rths.add_subcommand("sweep", "a matrix of RTHS tests in host emulation with a Markdown report (examples/sweeps/)");
   sweep_app->add_option("SWEEP.json", arguments->sweep_file, "the sweep file")->required();
-  sweep_app->add_option("--out", arguments->out_directory, "where the results, plots and report go")->default_str("out/<SWEEP's stem>");
+  add_out_option(*sweep_app, arguments->out_directory, "the results, plots and report");
   sweep_app->add_flag("--no-plots", "no PNG plots");
+  sweep_app->add_flag("--json", arguments->json, "print every case's verdict and metrics as JSON (for scripts) instead of text");
   return [arguments, sweep_app] {
     arguments->plots = sweep_app->count("--no-plots") == 0;
     return sweep(*arguments);
@@ -91,9 +95,8 @@ namespace {
 
 int sweep(const SweepArguments& arguments) {
   const std::string& sweep_file = arguments.sweep_file;
-  std::string out_directory = arguments.out_directory;
+  const std::string out_directory = out_directory_for(arguments.out_directory, sweep_file);
   const bool plots = arguments.plots;
-  if (out_directory.empty()) out_directory = "out/" + std::filesystem::path(sweep_file).stem().string();
   const SweepPlan plan = read_sweep_file(sweep_file);
 
   // Build and check every case before running any: a bad value in case 57 must not cost the
@@ -160,7 +163,8 @@ int sweep(const SweepArguments& arguments) {
   // case (the axis is taken in the order given, which for w is ascending).
   std::ostringstream report;
   report << "# " << plan.name << "\n\nSweep file: `" << plan.file << "`; base test: `" << plan.base_test_file
-         << "`.\nAll cases run on the host-emulation board in lockstep virtual time (`rths sweep`).\n";
+         << "`.\nAll cases run on the host-emulation board in lockstep virtual time (`rths sweep`) by "
+         << rths_version_line() << ".\n";
   for (auto it = plan.settings.begin(); it != plan.settings.end(); ++it)
     report << "Set for every case: `" << it.key() << "` = `" << it.value().dump() << "`.\n";
   if (plan.reference_peak_force > 0)
@@ -229,6 +233,23 @@ int sweep(const SweepArguments& arguments) {
     }
   }
   std::ofstream(out_directory + "/report.md") << report.str();
+  if (arguments.json) {
+    nlohmann::json cases = nlohmann::json::array();
+    for (const CaseResult& r : results) {
+      nlohmann::json entry = summary_json(r.setup, r.outcome);
+      entry[plan.axes[0].name] = plan.axes[0].labels[r.indices[0]];
+      if (plan.axes.size() > 1) entry[plan.axes[1].name] = plan.axes[1].labels[r.indices[1]];
+      cases.push_back(entry);
+    }
+    std::cout << nlohmann::json{{"sweep", plan.file},
+                                {"rths_version", rths_version()},
+                                {"rths_commit", rths_commit()},
+                                {"out", out_directory},
+                                {"cases", cases}}
+                     .dump(2)
+              << "\n";
+    return 0;
+  }
   std::cout << report.str().substr(0, report.str().find("## All cases"));
   std::cout << "report: " << out_directory << "/report.md\nresults: " << out_directory << "/results.csv\n";
   return 0;

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -124,6 +125,7 @@ struct BusTimeArguments {
   double bitrate = 1e6;
   long payload = 0;
   std::string command_id = "0x7F0";
+  bool json = false;
 };
 
 int report_bus_time(const BusTimeArguments& arguments);
@@ -138,6 +140,7 @@ SubcommandAction add_bus_time_subcommand(CLI::App& rths) {
   bus_time_app->add_option("--payload", arguments->payload, "bytes the session moved: efficiency against the physical limit (0: none)")
       ->check(CLI::NonNegativeNumber);
   bus_time_app->add_option("--command-id", arguments->command_id, "the XCP command identifier (master -> node)");
+  bus_time_app->add_flag("--json", arguments->json, "print the totals and the share of each XCP command as JSON (for scripts)");
   return [arguments] { return report_bus_time(*arguments); };
 }
 
@@ -150,19 +153,21 @@ int report_bus_time(const BusTimeArguments& arguments) {
   const double bitrate = arguments.bitrate;
   const long payload = arguments.payload;
   const std::uint32_t command_id = parse_can_identifier("--command-id", arguments.command_id, true);
+  // With --json, stdout holds the JSON alone and the text goes to stderr.
+  std::FILE* const text = arguments.json ? stderr : stdout;
   std::ifstream log(path);
   if (!log) throw std::runtime_error(path + ": cannot open the log");
   const std::vector<LoggedCanFrame> frames = read_candump_log(log, path);
   std::map<std::uint32_t, std::vector<LoggedCanFrame>> by_id;
   for (const LoggedCanFrame& f : frames) by_id[f.frame.id].push_back(f);
   const BusTimeReport total = bus_time(frames);
-  std::printf("frames: %d, data bytes: %d, bits: %ld (of which stuff bits: %ld)\n", total.frames, total.data_bytes,
+  std::fprintf(text, "frames: %d, data bytes: %d, bits: %ld (of which stuff bits: %ld)\n", total.frames, total.data_bytes,
               total.bits, total.stuff_bits);
   for (const auto& [id, list] : by_id) {
     const BusTimeReport part = bus_time(list);
-    std::printf("  id 0x%X: %d frames, %d data bytes, %ld bits\n", id, part.frames, part.data_bytes, part.bits);
+    std::fprintf(text, "  id 0x%X: %d frames, %d data bytes, %ld bits\n", id, part.frames, part.data_bytes, part.bits);
   }
-  std::printf("bus time at %.0f bit/s: %.3f ms\n", bitrate, 1e3 * double(total.bits) / bitrate);
+  std::fprintf(text, "bus time at %.0f bit/s: %.3f ms\n", bitrate, 1e3 * double(total.bits) / bitrate);
 
   // Per XCP command: its frames and its answers. SET_MTA is charged to the command it prepares
   // (the next one), so that "DOWNLOAD" below is the whole cost of moving the bytes.
@@ -200,14 +205,14 @@ int report_bus_time(const BusTimeArguments& arguments) {
       share.bits += can_frame_bits(f.frame);
     }
   }
-  std::printf("by command (SET_MTA charged to the command it prepares; DOWNLOAD includes DOWNLOAD_NEXT):\n");
+  std::fprintf(text, "by command (SET_MTA charged to the command it prepares; DOWNLOAD includes DOWNLOAD_NEXT):\n");
   for (const auto& [name, share] : shares)
-    std::printf("  %-20s %5d commands %5d responses %7ld bits %8.3f ms\n", name.c_str(), share.commands, share.responses,
+    std::fprintf(text, "  %-20s %5d commands %5d responses %7ld bits %8.3f ms\n", name.c_str(), share.commands, share.responses,
                 share.bits, 1e3 * double(share.bits) / bitrate);
   if (payload > 0 && shares.count("DOWNLOAD")) {
     const Share& download = shares["DOWNLOAD"];
     const long full_frames = (payload + 7) / 8;
-    std::printf("download phase: %d frames, %.3f ms; %.1f %% of the 8-byte-frame limit without stuffing, %.1f %% of the worst-case limit\n",
+    std::fprintf(text, "download phase: %d frames, %.3f ms; %.1f %% of the 8-byte-frame limit without stuffing, %.1f %% of the worst-case limit\n",
                 download.commands + download.responses, 1e3 * double(download.bits) / bitrate,
                 100.0 * double(full_frames * 111) / double(download.bits), 100.0 * double(full_frames * 135) / double(download.bits));
   }
@@ -216,11 +221,35 @@ int report_bus_time(const BusTimeArguments& arguments) {
     const long full_frames = (payload + 7) / 8;
     const double best_ms = 1e3 * double(full_frames * 111) / bitrate;
     const double worst_ms = 1e3 * double(full_frames * 135) / bitrate;
-    std::printf("payload: %ld bytes; limit in 8-byte frames: %ld frames, %.3f ms (no stuffing) to %.3f ms (worst stuffing)\n",
+    std::fprintf(text, "payload: %ld bytes; limit in 8-byte frames: %ld frames, %.3f ms (no stuffing) to %.3f ms (worst stuffing)\n",
                 payload, full_frames, best_ms, worst_ms);
-    std::printf("efficiency: %.1f %% of the limit without stuffing, %.1f %% of the worst-case limit; payload bits / bus bits = %.1f %%\n",
+    std::fprintf(text, "efficiency: %.1f %% of the limit without stuffing, %.1f %% of the worst-case limit; payload bits / bus bits = %.1f %%\n",
                 100.0 * best_ms / (1e3 * double(total.bits) / bitrate), 100.0 * worst_ms / (1e3 * double(total.bits) / bitrate),
                 100.0 * 8.0 * double(payload) / double(total.bits));
+  }
+  if (arguments.json) {
+    nlohmann::json by_command = nlohmann::json::object();
+    for (const auto& [name, share] : shares)
+      by_command[name] = {{"commands", share.commands},
+                          {"responses", share.responses},
+                          {"bits", share.bits},
+                          {"ms", 1e3 * double(share.bits) / bitrate}};
+    nlohmann::json report{{"log", path},
+                          {"bitrate", bitrate},
+                          {"frames", total.frames},
+                          {"data_bytes", total.data_bytes},
+                          {"bits", total.bits},
+                          {"stuff_bits", total.stuff_bits},
+                          {"bus_time_ms", 1e3 * double(total.bits) / bitrate},
+                          {"by_command", by_command}};
+    if (payload > 0) {
+      const long full_frames = (payload + 7) / 8;
+      report["payload_bytes"] = payload;
+      report["limit_frames"] = full_frames;
+      report["efficiency_without_stuffing"] = double(full_frames * 111) / double(total.bits);
+      report["efficiency_worst_stuffing"] = double(full_frames * 135) / double(total.bits);
+    }
+    std::cout << report.dump(2) << "\n";
   }
   return 0;
 }

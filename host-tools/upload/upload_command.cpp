@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "firmware/core/crc32.hpp"
@@ -68,7 +69,12 @@ int upload(const UploadArguments& arguments) {
                       std::cerr);
 }
 
-int status(const CanArguments& arguments);
+struct StatusArguments {
+  CanArguments can;
+  bool json = false;
+};
+
+int status(const StatusArguments& arguments);
 
 }  // namespace
 
@@ -87,10 +93,11 @@ SubcommandAction add_upload_subcommand(CLI::App& rths) {
 int upload_command(const std::vector<std::string>& arguments) { return run_single_subcommand(add_upload_subcommand, arguments); }
 
 SubcommandAction add_status_subcommand(CLI::App& rths) {
-  auto arguments = std::make_shared<CanArguments>();
+  auto arguments = std::make_shared<StatusArguments>();
   CLI::App* status_app =
       rths.add_subcommand("status", "the CAN calibration node's state and active coefficient set; exit 4 no answer");
-  add_can_options(*status_app, *arguments);
+  add_can_options(*status_app, arguments->can);
+  status_app->add_flag("--json", arguments->json, "print the node's state as JSON (for scripts) instead of text");
   return [arguments] { return status(*arguments); };
 }
 
@@ -231,8 +238,8 @@ int upload_image(CanPort& port, const XcpMasterOptions& master_options, const Co
 
 namespace {
 
-int status(const CanArguments& arguments) {
-  const CanOptions options = resolve_can_options(arguments);
+int status(const StatusArguments& arguments) {
+  const CanOptions options = resolve_can_options(arguments.can);
   auto port = open_socketcan_port(options.interface, options.identifiers.response_id, options.identifiers.extended);
   const XcpMasterOptions master_options = master_options_for(options);
   XcpMaster master(*port, master_options);
@@ -242,6 +249,27 @@ int status(const CanArguments& arguments) {
     const std::string a2l = master.get_id(kIdAsamMc2FileName);
     const NodeStatus status = read_node_status(master);
     master.disconnect();
+    if (arguments.json) {
+      const xcp::NodeStatusBlock& b = status.block;
+      std::cout << nlohmann::json{{"node", name},
+                                  {"a2l", a2l},
+                                  {"interface", options.interface},
+                                  {"calibration_locked", (connection.protection & kResourceCalibrationPaging) != 0},
+                                  {"active_crc32", hex32(b.active_crc32)},
+                                  {"active_design_id", hex32(b.active_design_id)},
+                                  {"active_strategy", strategy_name(static_cast<TrackingStrategy>(b.active_strategy))},
+                                  {"active_layout_version", b.active_layout_version},
+                                  {"active_flags", b.active_flags},
+                                  {"activations", b.activations},
+                                  {"test_running", b.test_running != 0},
+                                  {"activation_pending", b.activation_pending != 0},
+                                  {"last_activation_status", describe(static_cast<Status>(b.last_activation_status))},
+                                  {"boot_source", b.boot_source ? "stored set" : "inner-loop-only default"},
+                                  {"staged_crc32", hex32(b.staged_crc32)}}
+                       .dump(2)
+                << "\n";
+      return 0;
+    }
     std::cout << "node: " << name << " (A2L " << a2l << ") on " << options.interface << "\n";
     std::cout << "calibration: " << ((connection.protection & kResourceCalibrationPaging) ? "locked" : "unlocked") << "\n";
     print_node_status(std::cout, status);

@@ -16,7 +16,7 @@ rths_command_line_case(help_lists_subcommands 0 "seal-image" --help)
 rths_command_line_case(version_names_the_commit 0 "(commit " --version)
 rths_command_line_case(no_subcommand 2 "subcommand")
 rths_command_line_case(unknown_subcommand 2 "frobnicate" frobnicate)
-rths_command_line_case(run_help_shows_default 0 "out/<TEST's stem>" run --help)
+rths_command_line_case(run_help_shows_default 0 "--out TEXT=out/<input's stem>" run --help)
 
 # Each subcommand: a missing argument, a missing value, an unknown option, a value out of range.
 rths_command_line_case(run_missing_test 2 "TEST.json is required" run)
@@ -56,3 +56,29 @@ rths_command_line_case(seal_image_missing_header 2 "HEADER.bin is required" seal
 
 # Not usage errors: a file that does not exist is a failure (exit 1) naming the file.
 rths_command_line_case(run_missing_file_fails 1 "${missing}.json" run ${missing}.json --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/unused)
+
+# The README's command-line reference is the binary's own help: regenerate it with
+# `host-tools/command_line/readme_help.py write build/bin/rths README.md` when this fails.
+add_test(NAME cli_readme_help_matches_binary
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/host-tools/command_line/readme_help.py check $<TARGET_FILE:rths>
+                 ${PROJECT_SOURCE_DIR}/README.md)
+set_tests_properties(cli_readme_help_matches_binary PROPERTIES LABELS cli)
+
+# --json: stdout is one JSON document (the text goes to stderr), naming the commit.
+set(RTHS_CHECK_JSON ${CMAKE_CURRENT_SOURCE_DIR}/check_json_output.sh)
+set(json_out ${CMAKE_CURRENT_BINARY_DIR}/json)
+add_test(NAME cli_design_json COMMAND ${RTHS_CHECK_JSON} gamma_min $<TARGET_FILE:rths> design
+         ${PROJECT_SOURCE_DIR}/examples/designs/thesis-hinf.json --out ${json_out}/design --json)
+add_test(NAME cli_analyze_json COMMAND ${RTHS_CHECK_JSON} strategies $<TARGET_FILE:rths> analyze
+         ${PROJECT_SOURCE_DIR}/examples/designs/thesis-analysis.json --out ${json_out}/analyze --json)
+add_test(NAME cli_run_json COMMAND ${RTHS_CHECK_JSON} normalised_rms_rths_error $<TARGET_FILE:rths> run
+         ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case-5hz.json --no-plots --out ${json_out}/run --json)
+set_tests_properties(cli_design_json cli_analyze_json cli_run_json PROPERTIES LABELS cli)
+
+# The --out default: out/<input's stem>/ under the current directory.
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/default-out)
+add_test(NAME cli_design_default_out
+         COMMAND ${CMAKE_COMMAND} -E chdir ${CMAKE_CURRENT_BINARY_DIR}/default-out
+                 ${CMAKE_COMMAND} -DRTHS=$<TARGET_FILE:rths> -DDESIGN=${PROJECT_SOURCE_DIR}/examples/designs/thesis-hinf.json
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_default_out.cmake)
+set_tests_properties(cli_design_default_out PROPERTIES LABELS cli)

@@ -79,7 +79,9 @@ TEST(Identify, CommandReadsALogAndRefusesBadRows) {
   const CommandLog log = read_command_log(path, "command", "displacement", 0);
   EXPECT_NEAR(log.sample_rate_hz, 1024, 1e-3);  // from the printed time column
   EXPECT_EQ(log.command.size(), u.size());
-  EXPECT_EQ(identify_command({path, "--out", path + ".json"}), 0);
+  const std::string out = path + ".fit";
+  EXPECT_EQ(identify_command({path, "--out", out}), 0);
+  EXPECT_TRUE(std::filesystem::exists(out + "/fit.json"));
   {
     std::ofstream stream(path);
     stream << "time,command,measured_displacement\n0,1,2\n0.001,x,3\n";

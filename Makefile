@@ -4,22 +4,28 @@
 #   make test   installs what is needed, builds host and target, runs every test, then every
 #               test that needs neither QEMU nor User-Mode Linux again under AddressSanitizer +
 #               UndefinedBehaviorSanitizer, and the multi-threaded ones under ThreadSanitizer
-.PHONY: main test setup host target sanitizers asan tsan clean
+.PHONY: main test setup host target sanitizers asan tsan configure rths clean
 
 JOBS ?= 2
 
 setup:
 	./host-tools/setup-debian.sh
 
-host: setup
+configure: setup
 	cmake --preset host
+
+# The main job needs the rths binary alone, not the tests and benchmarks of `host`.
+rths: configure
+	cmake --build --preset host -j $(JOBS) --target rths
+
+host: configure
 	cmake --build --preset host -j $(JOBS)
 
 target: host
 	cmake --preset mps2-an386
 	cmake --build --preset mps2-an386 -j $(JOBS)
 
-main: host
+main: rths
 	./build/bin/rths run examples/tests/thesis-worst-case-5hz.json --out out/main --force
 
 test: target

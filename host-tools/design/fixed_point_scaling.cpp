@@ -97,6 +97,7 @@ FixedPointBounds fixed_point_bounds(const CoefficientImage& image, double displa
     Eigen::VectorXd x = b.col(j);  // the state one tick after the impulse
     double peak = 0;
     bool decayed = n == 0;
+    double previous_size = 0, ratio = 0, previous_ratio = 0;
     for (int k = 1; k < kMaxTicks && n > 0; ++k) {
       state_l1 += x.cwiseAbs();
       output_l1 += std::fabs(c.dot(x));
@@ -106,7 +107,21 @@ FixedPointBounds fixed_point_bounds(const CoefficientImage& image, double displa
         decayed = true;
         break;
       }
+      previous_ratio = ratio;
+      ratio = previous_size > 0 ? size / previous_size : 0;
+      previous_size = size;
       x = a * x;
+    }
+    // A leaky integrator (integral action, integrator_leak_s up to 1800 s) decays over hundreds
+    // of millions of ticks. Long before kMaxTicks every other mode has died out and the response
+    // is that one real mode: x(k+1) = ratio x(k) in every element, so the rest of the sum is the
+    // geometric tail |x| ratio / (1 - ratio), exactly. Taken only when the ratio is steady to
+    // 1e-9 over the last ticks and below 1; otherwise (a slow complex pair, or no decay) no bound.
+    if (!decayed && ratio > 0 && ratio < 1 && std::fabs(ratio - previous_ratio) <= 1e-9 * ratio) {
+      const double tail = 1.0 / (1.0 - ratio);  // x is already one tick on: sum_{j>=0} ratio^j
+      state_l1 += x.cwiseAbs() * tail;
+      output_l1 += std::fabs(c.dot(x)) * tail;
+      decayed = true;
     }
     if (!decayed)
       throw std::invalid_argument("fixed-point scaling: the controller's impulse response has not decayed in " +

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <thread>
 
+#include "host-tools/command_line/build_identity.hpp"
+#include "host-tools/command_line/out_directory.hpp"
 #include "host-tools/config/test_file.hpp"
 #include "host-tools/report/atomic_file.hpp"
 #include "host-tools/report/csv_field.hpp"
@@ -122,6 +124,7 @@ struct SweepArguments {
   std::string sweep_file, out_directory;
   bool plots = true;
   bool force = false;  // --force: clear an output folder holding an earlier sweep's results
+  bool json = false;
 };
 
 int sweep(const SweepArguments& arguments);
@@ -132,10 +135,11 @@ SubcommandAction add_sweep_subcommand(CLI::App& rths) {
   auto arguments = std::make_shared<SweepArguments>();
   CLI::App* sweep_app = rths.add_subcommand("sweep", "a matrix of RTHS tests in host emulation with a Markdown report (examples/sweeps/)");
   sweep_app->add_option("SWEEP.json", arguments->sweep_file, "the sweep file")->required();
-  sweep_app->add_option("--out", arguments->out_directory, "where the results, plots and report go")->default_str("out/<SWEEP's stem>");
+  add_out_option(*sweep_app, arguments->out_directory, "the results, plots and report");
   sweep_app->add_flag("--no-plots", "no PNG plots");
   sweep_app->add_flag("--force", arguments->force,
                       "clear an output folder that holds an earlier sweep's results (only results are ever removed)");
+  sweep_app->add_flag("--json", arguments->json, "print every case's verdict and metrics as JSON (for scripts) instead of text");
   return [arguments, sweep_app] {
     arguments->plots = sweep_app->count("--no-plots") == 0;
     return sweep(*arguments);
@@ -148,12 +152,13 @@ namespace {
 
 int sweep(const SweepArguments& arguments) {
   const std::string& sweep_file = arguments.sweep_file;
-  std::string out_directory = arguments.out_directory;
+  const std::string out_directory = out_directory_for(arguments.out_directory, sweep_file);
   const bool plots = arguments.plots;
   const bool force = arguments.force;
-  if (out_directory.empty()) out_directory = "out/" + std::filesystem::path(sweep_file).stem().string();
   const SweepPlan plan = read_sweep_file(sweep_file);
   if (plan.monte_carlo) {
+    if (arguments.json)
+      throw std::runtime_error(sweep_file + ": --json is not available for a Monte Carlo sweep; its draws are in --out (draws.csv)");
     prepare_output_directory(out_directory, force);  // refused unless --force, as a matrix sweep's
     return run_monte_carlo(plan, out_directory, plots);
   }
@@ -221,7 +226,8 @@ int sweep(const SweepArguments& arguments) {
   // case (the axis is taken in the order given, which for w is ascending).
   std::ostringstream report;
   report << "# " << plan.name << "\n\nSweep file: `" << plan.file << "`; base test: `" << plan.base_test_file
-         << "`.\nAll cases run on the host-emulation board in lockstep virtual time (`rths sweep`).\n";
+         << "`.\nAll cases run on the host-emulation board in lockstep virtual time (`rths sweep`) by "
+         << rths_version_line() << ".\n";
   for (auto it = plan.settings.begin(); it != plan.settings.end(); ++it)
     report << "Set for every case: `" << it.key() << "` = `" << it.value().dump() << "`.\n";
   if (plan.reference_peak_force > 0)
@@ -297,6 +303,23 @@ int sweep(const SweepArguments& arguments) {
     }
   }
   write_file_atomically(out_directory + "/report.md", report.str());
+  if (arguments.json) {
+    nlohmann::json cases = nlohmann::json::array();
+    for (const CaseResult& r : results) {
+      nlohmann::json entry = summary_json(r.setup, r.outcome);
+      entry[plan.axes[0].name] = plan.axes[0].labels[r.indices[0]];
+      if (plan.axes.size() > 1) entry[plan.axes[1].name] = plan.axes[1].labels[r.indices[1]];
+      cases.push_back(entry);
+    }
+    std::cout << nlohmann::json{{"sweep", plan.file},
+                                {"rths_version", rths_version()},
+                                {"rths_commit", rths_commit()},
+                                {"out", out_directory},
+                                {"cases", cases}}
+                     .dump(2)
+              << "\n";
+    return 0;
+  }
   std::cout << report.str().substr(0, report.str().find("## All cases"));
   std::cout << "report: " << out_directory << "/report.md\nresults: " << out_directory << "/results.csv\n";
   return 0;

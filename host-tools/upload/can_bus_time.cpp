@@ -1,6 +1,7 @@
 #include "host-tools/upload/can_bus_time.hpp"
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -185,6 +186,7 @@ struct BusTimeArguments {
   std::string path;
   BusTimeOptions options;
   std::string command_id = "0x7F0", response_id = "0x7F1";
+  bool json = false;
 };
 
 int report_bus_time(BusTimeArguments arguments);
@@ -206,6 +208,7 @@ SubcommandAction add_bus_time_subcommand(CLI::App& rths) {
       ->check(CLI::Range(0L, kMostPayloadBytes));
   bus_time_app->add_option("--command-id", arguments->command_id, "the XCP command identifier (master -> node)");
   bus_time_app->add_option("--response-id", arguments->response_id, "the XCP response identifier (node -> master)");
+  bus_time_app->add_flag("--json", arguments->json, "print the totals, each XCP command's share and the efficiency as JSON (for scripts)");
   return [arguments] { return report_bus_time(*arguments); };
 }
 
@@ -218,27 +221,37 @@ int report_bus_time(BusTimeArguments arguments) {
   const std::string& path = arguments.path;
   options.command_id = parse_can_identifier("--command-id", arguments.command_id, true);
   options.response_id = parse_can_identifier("--response-id", arguments.response_id, true);
+  // With --json, stdout holds the JSON alone and the text goes to stderr.
+  std::FILE* const text = arguments.json ? stderr : stdout;
+  nlohmann::json report{{"log", path}, {"nominal_bit_rate", options.nominal_bit_rate}, {"data_bit_rate", 0.0}};
   std::ifstream log(path);
   if (!log) throw std::runtime_error(path + ": cannot open the log");
   const std::vector<LoggedCanFrame> frames = read_candump_log(log, path);
   if (frames.empty()) throw std::runtime_error(path + ": no frames in the log: nothing to time");
   const BusTimeReport total = bus_time(frames, options);
   const double rate = data_rate(options);
-  std::printf("frames: %d, data bytes: %d, bits: %ld (of which stuff bits: %ld)\n", total.frames, total.data_bytes,
+  report["data_bit_rate"] = rate;
+  report["frames"] = total.frames;
+  report["data_bytes"] = total.data_bytes;
+  report["bits"] = total.bits;
+  report["stuff_bits"] = total.stuff_bits;
+  report["bus_time_ms"] = 1e3 * total.seconds;
+  report["by_command"] = nlohmann::json::object();
+  std::fprintf(text, "frames: %d, data bytes: %d, bits: %ld (of which stuff bits: %ld)\n", total.frames, total.data_bytes,
               total.bits, total.stuff_bits);
   std::map<std::uint32_t, std::vector<LoggedCanFrame>> by_id;
   for (const LoggedCanFrame& f : frames) by_id[f.frame.id].push_back(f);
   for (const auto& [id, list] : by_id) {
     const BusTimeReport part = bus_time(list, options);
-    std::printf("  id 0x%X: %d frames, %d data bytes, %ld bits\n", id, part.frames, part.data_bytes, part.bits);
+    std::fprintf(text, "  id 0x%X: %d frames, %d data bytes, %ld bits\n", id, part.frames, part.data_bytes, part.bits);
   }
   if (rate != options.nominal_bit_rate)
-    std::printf("bus time at %.0f bit/s nominal, %.0f bit/s data phase (CAN FD with BRS): %.3f ms\n", options.nominal_bit_rate,
+    std::fprintf(text, "bus time at %.0f bit/s nominal, %.0f bit/s data phase (CAN FD with BRS): %.3f ms\n", options.nominal_bit_rate,
                 rate, 1e3 * total.seconds);
   else
-    std::printf("bus time at %.0f bit/s: %.3f ms\n", options.nominal_bit_rate, 1e3 * total.seconds);
+    std::fprintf(text, "bus time at %.0f bit/s: %.3f ms\n", options.nominal_bit_rate, 1e3 * total.seconds);
 
-  std::printf("by command (SET_MTA charged to the command it prepares; DOWNLOAD includes DOWNLOAD_NEXT):\n");
+  std::fprintf(text, "by command (SET_MTA charged to the command it prepares; DOWNLOAD includes DOWNLOAD_NEXT):\n");
   for (const auto& [name, list] : frames_by_command(frames, options.command_id)) {
     int commands = 0;
     long bits = 0;
@@ -248,29 +261,47 @@ int report_bus_time(BusTimeArguments arguments) {
       bits += can_frame_bits(f->frame);
       seconds += frame_seconds(f->frame, options, false);
     }
-    std::printf("  %-20s %5d commands %5d responses %7ld bits %8.3f ms\n", name.c_str(), commands, int(list.size()) - commands,
+    std::fprintf(text, "  %-20s %5d commands %5d responses %7ld bits %8.3f ms\n", name.c_str(), commands, int(list.size()) - commands,
                 bits, 1e3 * seconds);
+    report["by_command"][name] = {{"commands", commands}, {"responses", int(list.size()) - commands}, {"bits", bits}, {"ms", 1e3 * seconds}};
   }
-  if (options.payload <= 0) return 0;
+  const auto print_json = [&] {
+    if (arguments.json) std::cout << report.dump(2) << "\n";
+    return 0;
+  };
+  if (options.payload <= 0) return print_json();
   const DownloadAnalysis a = analyze_download(frames, options);
   const char* kind = a.fd ? (a.bit_rate_switch ? "CAN FD with BRS" : "CAN FD") : "classic";
-  std::printf("download phase (%s, MAX_CTO %d, MAX_BS %d): %d frames, %.3f ms for %ld payload bytes\n", kind, a.max_cto,
+  std::fprintf(text, "download phase (%s, MAX_CTO %d, MAX_BS %d): %d frames, %.3f ms for %ld payload bytes\n", kind, a.max_cto,
               a.max_block_size, a.frames, 1e3 * a.stuffed.session_seconds, options.payload);
-  std::printf("efficiency: %.1f %% like for like (the payload in full %d-byte frames takes %.3f ms, each frame with its "
+  std::fprintf(text, "efficiency: %.1f %% like for like (the payload in full %d-byte frames takes %.3f ms, each frame with its "
               "actual stuff bits); XCP ceiling %.1f %%: this session reaches %.1f %% of it\n",
               100.0 * a.stuffed.efficiency(), a.fd ? kCanFdMaxDataLength : kCanMaxDataLength,
               1e3 * a.stuffed.full_frames_seconds, 100.0 * a.stuffed.ceiling(),
               100.0 * a.stuffed.efficiency() / a.stuffed.ceiling());
-  std::printf("  without stuff bits on either side: %.1f %%, XCP ceiling %.1f %% (%.1f %% of it)\n",
+  std::fprintf(text, "  without stuff bits on either side: %.1f %%, XCP ceiling %.1f %% (%.1f %% of it)\n",
               100.0 * a.unstuffed.efficiency(), 100.0 * a.unstuffed.ceiling(),
               100.0 * a.unstuffed.efficiency() / a.unstuffed.ceiling());
-  std::printf("payload rate: %.1f kB/s = %.2f x the classic 8-byte-frame limit at %.0f bit/s nominal (%.1f kB/s: the "
+  std::fprintf(text, "payload rate: %.1f kB/s = %.2f x the classic 8-byte-frame limit at %.0f bit/s nominal (%.1f kB/s: the "
               "payload in full 8-byte frames, each frame with its actual stuff bits)\n",
               a.rate_stuffed.payload_bytes_per_s / 1e3, a.rate_stuffed.ratio(), options.nominal_bit_rate,
               a.rate_stuffed.classic_limit_bytes_per_s / 1e3);
-  std::printf("  without stuff bits on either side: %.1f kB/s = %.2f x %.1f kB/s (8 bytes per 111 bits)\n",
+  std::fprintf(text, "  without stuff bits on either side: %.1f kB/s = %.2f x %.1f kB/s (8 bytes per 111 bits)\n",
               a.rate_unstuffed.payload_bytes_per_s / 1e3, a.rate_unstuffed.ratio(), a.rate_unstuffed.classic_limit_bytes_per_s / 1e3);
-  return 0;
+  report["download"] = {{"kind", kind},
+                        {"max_cto", a.max_cto},
+                        {"max_block_size", a.max_block_size},
+                        {"frames", a.frames},
+                        {"ms", 1e3 * a.stuffed.session_seconds},
+                        {"payload_bytes", options.payload},
+                        {"efficiency_like_for_like", a.stuffed.efficiency()},
+                        {"xcp_ceiling", a.stuffed.ceiling()},
+                        {"efficiency_without_stuff_bits", a.unstuffed.efficiency()},
+                        {"xcp_ceiling_without_stuff_bits", a.unstuffed.ceiling()},
+                        {"payload_bytes_per_s", a.rate_stuffed.payload_bytes_per_s},
+                        {"classic_limit_bytes_per_s", a.rate_stuffed.classic_limit_bytes_per_s},
+                        {"ratio_to_classic_limit", a.rate_stuffed.ratio()}};
+  return print_json();
 }
 
 }  // namespace

@@ -85,7 +85,7 @@ TEST(MdofPartition, StoreysAssembleTheShearBuilding) {
   EXPECT_EQ(setup.structure.physical_stiffness_estimate[0], 1.5e6);
 }
 
-// Each bad input is refused by the reader, naming the field, before anything is run.
+// Each bad input is refused by the reader, naming the field (a JSON pointer), before anything is run.
 TEST(MdofPartition, BadInputIsRefusedWithTheFieldNamed) {
   struct Case {
     const char* what;
@@ -100,24 +100,24 @@ TEST(MdofPartition, BadInputIsRefusedWithTheFieldNamed) {
     t["structure"]["influence"] = {1, 1};
   };
   const std::vector<Case> cases = {
-      {"rate below 512 Hz", [](nlohmann::json& t) { t["rig"]["sample_rate_hz"] = 256; }, "rig.sample_rate_hz"},
-      {"rate above 8192 Hz", [](nlohmann::json& t) { t["rig"]["sample_rate_hz"] = 10000; }, "rig.sample_rate_hz"},
-      {"non-square mass", [&](nlohmann::json& t) { matrices(t, {{1000, 0}, {0, 1000}, {0, 0}}); }, "structure.mass"},
-      {"non-symmetric mass", [&](nlohmann::json& t) { matrices(t, {{1000, 10}, {20, 1000}}); }, "structure.mass[0][1]"},
-      {"mass not positive definite", [&](nlohmann::json& t) { matrices(t, {{1000, 2000}, {2000, 1000}}); }, "structure.mass"},
-      {"time step against the rate", [](nlohmann::json& t) { t["structure"]["time_step"] = 1.0 / 1024; }, "structure.time_step"},
-      {"influence vector length", [](nlohmann::json& t) { t["structure"]["influence"] = {1, 1}; }, "structure.influence"},
-      {"actuated DOF outside", [](nlohmann::json& t) { t["structure"]["actuated_dof"] = 3; }, "structure.actuated_dof"},
+      {"rate below 512 Hz", [](nlohmann::json& t) { t["rig"]["sample_rate_hz"] = 256; }, "/rig/sample_rate_hz"},
+      {"rate above 8192 Hz", [](nlohmann::json& t) { t["rig"]["sample_rate_hz"] = 10000; }, "/rig/sample_rate_hz"},
+      {"non-square mass", [&](nlohmann::json& t) { matrices(t, {{1000, 0}, {0, 1000}, {0, 0}}); }, "/structure/mass"},
+      {"non-symmetric mass", [&](nlohmann::json& t) { matrices(t, {{1000, 10}, {20, 1000}}); }, "/structure/mass/0/1"},
+      {"mass not positive definite", [&](nlohmann::json& t) { matrices(t, {{1000, 2000}, {2000, 1000}}); }, "/structure/mass"},
+      {"time step against the rate", [](nlohmann::json& t) { t["structure"]["time_step"] = 1.0 / 1024; }, "/structure/time_step"},
+      {"influence vector length", [](nlohmann::json& t) { t["structure"]["influence"] = {1, 1}; }, "/structure/influence"},
+      {"actuated DOF outside", [](nlohmann::json& t) { t["structure"]["actuated_dof"] = 3; }, "/structure/actuated_dof"},
       {"more DOFs than the firmware holds",
        [](nlohmann::json& t) {
          t["structure"]["storeys"] = nlohmann::json::array();
          for (int i = 0; i < 11; ++i) t["structure"]["storeys"].push_back({{"mass", 1000}, {"stiffness", 1e6}});
          t["structure"]["influence"] = std::vector<double>(11, 1.0);
        },
-       "structure.storeys"},
+       "/structure/storeys"},
       {"unknown spring law",
        [](nlohmann::json& t) { t["structure"]["storeys"][1]["spring"] = {{"law", "elastoplastic"}}; },
-       "structure.storeys[1].spring.law"},
+       "/structure/storeys/1/spring/law"},
   };
   for (const Case& c : cases) {
     nlohmann::json test = example();

@@ -184,7 +184,9 @@ start_node relay vcan1 "$store"
 for seed in 1 2; do
   image="$S/alpha12.img"; [ $((seed % 2)) = 0 ] && image="$S/designed.img"
   start_relay faults-$seed --drop 0.02 --duplicate 0.02 --reorder 0.02 --corrupt 0.01 --seed $seed
-  upload relay_faults_$seed --iface vcan0 --retries 10 --total-timeout-s 40 "$image"
+  # 90 s: the bound is on completing, not on speed. On an idle machine seed 2 takes ~25 s; with
+  # two other builds on the two cores User-Mode Linux ran it past 40 s (read-back gave up).
+  upload relay_faults_$seed --iface vcan0 --retries 10 --total-timeout-s 90 "$image"
   stop_pid $relay_pid
   cat "$S/faults-$seed.relay.log" >> "$S/relay_faults.log"
   check "seed $seed: the upload completes despite the faults (exit 0)" test "$rc" = 0

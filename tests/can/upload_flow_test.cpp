@@ -268,6 +268,37 @@ TEST_F(UploadFlow, AnotherActivationBeforeTheEndIsReported) {
   EXPECT_TRUE(active_is(other));
 }
 
+// The same, after the read-back has matched: only the final check (the node's active CRC and
+// activation count, read last) can see it. Without that check this upload would exit 0.
+TEST_F(UploadFlow, AnotherActivationAfterTheReadBackIsReported) {
+  const CoefficientImage image = test::linear_inverse(15.0, 0x63);
+  const CoefficientImage other = test::linear_inverse(12.0, 0x64);
+  bool activated = false, read_back = false, intervened = false;
+  std::uint32_t mta = 0;
+  const Outcome outcome = upload(image, {}, 1, false, xcp::kDefaultSeedKeySecret, [&](SimulatedBus&, const CanFrame& command) {
+    if (command.length >= 2 && command.data[0] == xcp::SET_CAL_PAGE && (command.data[1] & xcp::kPageModeEcu)) activated = true;
+    if (command.length == 8 && command.data[0] == xcp::SET_MTA)
+      mta = command.data[4] | (command.data[5] << 8) | (command.data[6] << 16) | (std::uint32_t(command.data[7]) << 24);
+    if (activated && command.length >= 1 && command.data[0] == xcp::UPLOAD && mta == xcp::kCalibrationSegmentAddress)
+      read_back = true;
+    // The final status read: its SET_MTA to the status block, once the read-back is under way.
+    if (read_back && !intervened && command.length == 8 && command.data[0] == xcp::SET_MTA &&
+        mta == xcp::kNodeStatusAddress) {
+      pages.staged() = other;
+      ActivationRequest request;
+      request.tick_rate_hz = kThesisTickRateHz;
+      request.store = &store;
+      ASSERT_EQ(pages.activate_staged(request), Status::ok);
+      pages.take_pending();
+      intervened = true;
+    }
+  });
+  ASSERT_TRUE(intervened);
+  EXPECT_EQ(outcome.exit_status, host::kExitAnotherMaster) << outcome.errors;
+  EXPECT_NE(outcome.errors.find("another master activated a set after this one"), std::string::npos) << outcome.errors;
+  EXPECT_TRUE(active_is(other));
+}
+
 TEST_F(UploadFlow, CleanUploadEndsByCheckingTheActiveSetIsItsOwn) {
   const Outcome outcome = upload(test::linear_inverse(15.0, 0x71));
   EXPECT_EQ(outcome.exit_status, 0) << outcome.errors;

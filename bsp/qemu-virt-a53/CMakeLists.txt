@@ -1,0 +1,41 @@
+# The bare-metal Cortex-A53 image for QEMU's virt machine with the CTU CAN FD controller
+# (issue 16, docs/qemu-virt-a53.md). Built by its own preset (qemu-virt-a53) after the host build,
+# whose `rths export-target` turns the test into C++ for the image, as for the Cortex-M images.
+if(NOT DEFINED RTHS_HOST_BIN_DIR)
+  message(FATAL_ERROR "RTHS_HOST_BIN_DIR is not set: it must name the host build's bin/ (the preset sets build/bin)")
+endif()
+set(RTHS_HOST_RTHS ${RTHS_HOST_BIN_DIR}/rths)
+if(NOT EXISTS ${RTHS_HOST_RTHS})
+  message(FATAL_ERROR "${RTHS_HOST_RTHS} does not exist: build the host first (cmake --preset host && cmake --build build)")
+endif()
+enable_language(ASM)
+
+set(RTHS_TARGET_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case-5hz.json
+    CACHE FILEPATH "The RTHS test compiled into the image (default: the thesis's worst case, H-infinity)")
+set(RTHS_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(RTHS_TARGET_TEST_SOURCE ${RTHS_GENERATED_DIR}/target_test_data.cpp)
+file(GLOB RTHS_EXAMPLE_RIGS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/rigs/*.json)
+file(GLOB RTHS_EXAMPLE_DESIGNS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/designs/*.json)
+add_custom_command(
+  OUTPUT ${RTHS_TARGET_TEST_SOURCE}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${RTHS_GENERATED_DIR}
+  COMMAND ${RTHS_HOST_RTHS} export-target ${RTHS_TARGET_TEST_FILE} ${RTHS_TARGET_TEST_SOURCE}
+  DEPENDS ${RTHS_HOST_RTHS} ${RTHS_TARGET_TEST_FILE} ${RTHS_EXAMPLE_RIGS} ${RTHS_EXAMPLE_DESIGNS}
+  COMMENT "Exporting ${RTHS_TARGET_TEST_FILE} for the A53 image"
+  VERBATIM)
+
+set(RTHS_LINKER_SCRIPT ${PROJECT_SOURCE_DIR}/linker/qemu-virt-a53.ld)
+# The run report and the console formats are the Cortex-M images' (board-independent code in
+# bsp/mps2-an386/); the semihosting calls are this board's own (AArch64).
+add_executable(rths_qemu_virt_a53
+  start.S startup.cpp main.cpp pci_ecam.cpp semihosting_a64.cpp freestanding_runtime.cpp
+  ${PROJECT_SOURCE_DIR}/bsp/mps2-an386/run_report.cpp
+  ${PROJECT_SOURCE_DIR}/bsp/mps2-an386/decimal_format.cpp
+  ${RTHS_TARGET_TEST_SOURCE})
+target_link_libraries(rths_qemu_virt_a53 PRIVATE rths_specimen rths_firmware rths_drivers)
+target_include_directories(rths_qemu_virt_a53 PRIVATE ${PROJECT_SOURCE_DIR})
+# The byte loops of memcpy and friends must not be turned back into calls to themselves.
+set_source_files_properties(freestanding_runtime.cpp PROPERTIES COMPILE_OPTIONS "-fno-builtin;-fno-tree-loop-distribute-patterns")
+set_target_properties(rths_qemu_virt_a53 PROPERTIES OUTPUT_NAME rths-qemu-virt-a53 SUFFIX .elf LINK_DEPENDS ${RTHS_LINKER_SCRIPT})
+target_link_options(rths_qemu_virt_a53 PRIVATE -T${RTHS_LINKER_SCRIPT}
+                    -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/rths-qemu-virt-a53.map -Wl,--print-memory-usage)

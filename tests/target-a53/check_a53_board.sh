@@ -7,8 +7,12 @@
 #    (1 Mbit/s nominal, 2 Mbit/s data at 100 MHz; QEMU does not keep it, which the image says);
 #  - every tick ran in the timer interrupt (ISR entries = ticks of the host's run) and the main
 #    loop slept in WFI before each (wake-ups = ticks: no CAN traffic here), no other interrupt;
-#  - each tick started within one counter period (16 ns at 62.5 MHz) of its ideal instant
-#    k / rate on the system counter, and the first-to-last span is (ticks - 1) / rate.
+#  - no tick started before its ideal instant k / rate on the system counter (by more than the
+#    rounding of the fractional period, one count of 16 ns at 62.5 MHz), none more than
+#    kLate = 8 counts (128 ns, 0.013 % of the 976.6 us period) after it, and the first-to-last
+#    span is (ticks - 1) / rate within one count: the grid does not drift. Late bound: QEMU's
+#    icount warp out of WFI wakes the core on time in an idle run (measured 0 counts late in 4
+#    of 4 runs) but up to 3 counts late in one run of four on a loaded machine.
 #   check_a53_board.sh RUN_DIR
 set -eu
 run=$1
@@ -49,7 +53,8 @@ clock=$(value clock_hz)
 [ "$clock" = 62500000 ] || fail "counter frequency $clock Hz, expected QEMU's 62.5 MHz"
 earliest=$(value tick_start_error_min_counts_x1024)
 latest=$(value tick_start_error_max_counts_x1024)
-[ "$earliest" -gt -1024 ] && [ "$latest" -lt 1024 ] || fail "tick start error $earliest..$latest /1024 counts (bound: one count)"
+[ "$earliest" -gt -1024 ] || fail "a tick started $earliest/1024 counts before its ideal instant (bound: one count)"
+[ "$latest" -le $((8 * 1024)) ] || fail "a tick started $latest/1024 counts after its ideal instant (bound: 8 counts)"
 span=$(value first_to_last_tick_counts)
 span_error=$(awk -v s="$span" -v n="$ticks" -v r="$rate" -v c="$clock" 'BEGIN { printf "%.0f", s * r - (n - 1) * c }')
 [ "$span_error" -gt "-$rate" ] && [ "$span_error" -lt "$rate" ] || fail "first-to-last span $span counts is $span_error/$rate counts off"

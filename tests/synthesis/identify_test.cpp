@@ -154,14 +154,15 @@ TEST(Identify, NoisyLogOfALightlyDampedPlantUnstableFitRefusedChosenOrderFindsTh
   FitOptions old_defaults;  // 4 poles, 0.2-10 Hz
   const FitResult four = fit_transfer_function(u, y, 1024, old_defaults);
   EXPECT_FALSE(four.stable);
-  std::filesystem::remove(path + ".json");
+  const std::string out = path + ".fit";  // --out DIR: the fit goes to DIR/fit.json
+  std::filesystem::remove_all(out);
   testing::internal::CaptureStdout();
   testing::internal::CaptureStderr();
-  EXPECT_EQ(identify_command({path, "--poles", "4", "--band", "0.2", "10", "--out", path + ".json"}), 3);
+  EXPECT_EQ(identify_command({path, "--poles", "4", "--band", "0.2", "10", "--out", out}), 3);
   testing::internal::GetCapturedStdout();
   const std::string refusal = testing::internal::GetCapturedStderr();
   EXPECT_NE(refusal.find("UNSTABLE"), std::string::npos) << refusal;
-  EXPECT_FALSE(std::filesystem::exists(path + ".json"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/fit.json"));
 
   FitOptions options;
   options.band_low_hz = low;
@@ -179,11 +180,11 @@ TEST(Identify, NoisyLogOfALightlyDampedPlantUnstableFitRefusedChosenOrderFindsTh
   ASSERT_EQ(selection.chosen.band_errors.size(), 4u);
   for (const BandError& b : selection.chosen.band_errors) EXPECT_LT(b.relative_error, 0.05) << b.low_hz << "-" << b.high_hz;
   testing::internal::CaptureStdout();
-  EXPECT_EQ(identify_command({path, "--out", path + ".json"}), 0);
+  EXPECT_EQ(identify_command({path, "--out", out}), 0);
   const std::string printed = testing::internal::GetCapturedStdout();
   EXPECT_NE(printed.find("<- chosen"), std::string::npos) << printed;
   EXPECT_NE(printed.find("fit error per band"), std::string::npos) << printed;
-  EXPECT_TRUE(std::filesystem::exists(path + ".json"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/fit.json"));
 }
 
 }  // namespace

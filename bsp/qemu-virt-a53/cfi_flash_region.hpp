@@ -14,7 +14,7 @@
 // own erase sector, so erasing one slot never touches the other. Commands (CFI / Intel
 // "basic command set"): 0x20 + 0xD0 erase the sector, 0x40 + word program one word (bits
 // only go from 1 to 0), 0x70 read status (bit 7: ready; bits 4, 5: program / erase failed),
-// 0xFF back to reading the array. Configuration-time only (the tick never waits on flash).
+// 0xFF back to reading the array; 0xE8 + count + words + 0xD0 program through the write buffer. Configuration-time only (the tick never waits on flash).
 namespace rths::target {
 
 class CfiFlashRegion {
@@ -35,22 +35,38 @@ class CfiFlashRegion {
     return finish(sector, kEraseFailed);
   }
 
+  // Buffered programming (0xE8 at the block, the count of words less one, the words, 0xD0):
+  // up to kWriteBuffer bytes in one operation of the flash's state machine, a whole image in
+  // one, where word by word (0x40) it would take 670 (QEMU writes the file once per operation).
   bool write(std::size_t offset, const void* data, std::size_t length) {
     if (!inside(offset, length)) return false;
     const auto* bytes = static_cast<const std::uint8_t*>(data);
-    std::size_t done = 0;
-    while (done < length) {
-      // The word holding offset + done; bytes outside [offset, offset + length) stay 0xFF, which
-      // programming leaves as they are.
-      const std::size_t at = offset + done;
-      const std::size_t word_offset = at & ~std::size_t(3);
-      std::uint32_t value = 0xFFFFFFFFu;
-      for (std::size_t b = at - word_offset; b < 4 && done < length; ++b, ++done)
-        value &= ~(std::uint32_t(0xFFu) << (8 * b)) | (std::uint32_t(bytes[done]) << (8 * b));
-      const std::uintptr_t address = address_of(word_offset);
-      word(address) = kProgram;
-      word(address) = value;
-      if (!finish(address, kProgramFailed)) return false;
+    std::size_t at = offset;
+    const std::size_t end = offset + length;
+    while (at < end) {
+      const std::size_t first_word = at & ~std::size_t(3);
+      const std::size_t buffer_end = (first_word & ~(kWriteBuffer - 1)) + kWriteBuffer;  // one write-buffer block
+      const std::size_t stop = end < buffer_end ? end : buffer_end;
+      const std::size_t words = (stop - first_word + 3) / 4;
+      const std::uintptr_t block = address_of(first_word);
+      // One word: the single-word program (QEMU's buffer sequence needs two words or more).
+      if (words > 1) {
+        word(block) = kWriteToBuffer;
+        word(block) = std::uint32_t(words - 1);
+      }
+      for (std::size_t w = 0; w < words; ++w) {
+        if (words == 1) word(block) = kProgram;
+        // Bytes outside [offset, end) stay 0xFF, which programming leaves as they are.
+        std::uint32_t value = 0xFFFFFFFFu;
+        for (std::size_t b = 0; b < 4; ++b) {
+          const std::size_t byte_at = first_word + 4 * w + b;
+          if (byte_at >= at && byte_at < stop) value &= ~(std::uint32_t(0xFFu) << (8 * b)) | (std::uint32_t(bytes[byte_at - offset]) << (8 * b));
+        }
+        word(address_of(first_word + 4 * w)) = value;
+      }
+      if (words > 1) word(block) = kConfirm;
+      if (!finish(block, kProgramFailed)) return false;
+      at = stop;
     }
     return true;
   }
@@ -87,7 +103,8 @@ class CfiFlashRegion {
     return (status & kReady) && !(status & error_bits);
   }
 
-  static constexpr std::uint32_t kBlockErase = 0x20, kConfirm = 0xD0, kProgram = 0x40, kReadStatus = 0x70,
+  static constexpr std::size_t kWriteBuffer = 2048;  // bytes: the CFI query's maximum, per 16-bit device, x2 devices; kept at one device's
+  static constexpr std::uint32_t kBlockErase = 0x20, kConfirm = 0xD0, kWriteToBuffer = 0xE8, kProgram = 0x40, kReadStatus = 0x70,
                                  kClearStatus = 0x50, kReadArray = 0xFF;
   static constexpr std::uint32_t kReady = 0x80, kEraseFailed = 0x20, kProgramFailed = 0x10;
   std::uintptr_t base_;

@@ -76,6 +76,7 @@ std::uint32_t can_interrupt_id = 0;  // 0: no CAN card
 volatile bool can_pending = false;   // set by the CAN interrupt, cleared by the main loop
 std::uint32_t can_interrupts = 0;
 bool serve_after_run = false;
+bool spin = false;  // `spin`: the main loop polls instead of sleeping in WFI (see main())
 std::uint32_t ticks_argument = 0xFFFFFFFFu;
 
 std::uint32_t elapsed_counts() { return std::uint32_t(rths::target::counter_now() - clock_start); }
@@ -117,6 +118,8 @@ bool parse_arguments() {
     *end = '\0';
     if (starts_with(word, "serve") && word[5] == '\0') {
       serve_after_run = true;
+    } else if (starts_with(word, "spin") && word[4] == '\0') {
+      spin = true;
     } else if (starts_with(word, "ticks=") && word[6] != '\0') {
       std::uint32_t value = 0;
       for (const char* digit = word + 6; *digit; ++digit) {
@@ -127,7 +130,7 @@ bool parse_arguments() {
     } else if (word[0] != '\0' && !has_dot(word)) {  // the image's own name has a dot
     bad:
       TextLine out;
-      print(out.text("target: unknown or malformed argument '").text(word).text("' (ticks=N, serve)"));
+      print(out.text("target: unknown or malformed argument '").text(word).text("' (ticks=N, serve, spin)"));
       return false;
     }
     *end = saved;
@@ -312,9 +315,14 @@ int main() {
   const rths::Status boot = pages.boot(&store, coefficients, tick_rate_hz);
   {
     TextLine line;
-    line.text("target: boot: ").text(boot == rths::Status::ok ? "stored set from flash" : "the test's set (")
-        .text(boot == rths::Status::ok ? "" : rths::describe(boot)).text(boot == rths::Status::ok ? "" : ")")
-        .text(", design_id 0x").hex(pages.active().design_id, 8).text(", crc 0x").hex(pages.active().crc32, 8);
+    line.text("target: boot: ");
+    if (boot == rths::Status::ok)
+      line.text("stored set from flash (slot ").unsigned_decimal(std::uint32_t(store.newest_valid_slot())).text(")");
+    else if (store.newest_valid_slot() < 0)
+      line.text("no stored set in flash, the test's set");
+    else
+      line.text("stored set refused (").text(rths::describe(boot)).text("), the test's set");
+    line.text(": design_id 0x").hex(pages.active().design_id, 8).text(" crc 0x").hex(pages.active().crc32, 8);
     print(line);
   }
   tick.attach_calibration(&pages);
@@ -346,14 +354,25 @@ int main() {
   }
   if (ticks_to_run > 0) {
     tick_timer.start(tick_rate_hz);
+    asm volatile("msr daifclr, #2" ::: "memory");  // IRQs on (the WFI path masks them around its check)
+    // `spin` is for QEMU's -icount without sleeping: the core never idles, so virtual time
+    // advances only with instructions and a stalled host never makes it jump (with WFI QEMU
+    // would let it follow the host's clock while idle, and a host stall of 20 ms would show as
+    // 20 missed ticks and trip the watchdog). The interrupts are the same either way.
     for (;;) {
-      // Masked around the check so that an interrupt cannot slip in between it and the WFI
-      // (which would then sleep through it); WFI still wakes on the pending interrupt.
-      asm volatile("msr daifset, #2" ::: "memory");
-      if (run_finished) break;
-      if (!can_pending) asm volatile("wfi" ::: "memory");
-      asm volatile("msr daifclr, #2" ::: "memory");
-      ++wakeups;
+      if (spin) {
+        while (!can_pending && !run_finished) {
+        }
+        if (run_finished) break;
+      } else {
+        // Masked around the check so that an interrupt cannot slip in between it and the WFI
+        // (which would then sleep through it); WFI still wakes on the pending interrupt.
+        asm volatile("msr daifset, #2" ::: "memory");
+        if (run_finished) break;
+        if (!can_pending) asm volatile("wfi" ::: "memory");
+        asm volatile("msr daifclr, #2" ::: "memory");
+        ++wakeups;
+      }
       serve_can();
     }
     asm volatile("msr daifclr, #2" ::: "memory");
@@ -364,10 +383,21 @@ int main() {
     node->set_test_running(false);
     print_line("target: run over; serving XCP until stopped");
     for (;;) {
-      asm volatile("msr daifset, #2" ::: "memory");
-      if (!can_pending) asm volatile("wfi" ::: "memory");
-      asm volatile("msr daifclr, #2" ::: "memory");
+      if (spin) {
+        while (!can_pending) {
+        }
+      } else {
+        asm volatile("msr daifset, #2" ::: "memory");
+        if (!can_pending) asm volatile("wfi" ::: "memory");
+        asm volatile("msr daifclr, #2" ::: "memory");
+      }
       serve_can();
+      // No tick runs any more to take an activated set: the node takes it itself (the tick's
+      // side of the hand-over has no other user now), so the next activation is not busy.
+      if (pages.take_pending() != nullptr) {
+        TextLine line;
+        print(line.text("target: taken after the run: design_id 0x").hex(pages.active().design_id, 8).text(" crc 0x").hex(pages.active().crc32, 8));
+      }
     }
   }
   return 0;

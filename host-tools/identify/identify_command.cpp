@@ -1,8 +1,10 @@
 #include "host-tools/identify/identify_command.hpp"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -10,7 +12,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "host-tools/command_line/out_directory.hpp"
 #include "host-tools/command_line/usage_error.hpp"
+#include "host-tools/report/atomic_file.hpp"
 
 namespace rths::host {
 namespace {
@@ -81,23 +85,23 @@ CommandLog read_command_log(const std::string& path, const std::string& command_
 
 namespace {
 
-void print_fit(const FitResult& fit) {
-  std::printf("numerator:  ");
-  for (double c : fit.numerator) std::printf(" %.6g", c);
-  std::printf("\ndenominator:");
-  for (double c : fit.denominator) std::printf(" %.6g", c);
-  std::printf("\nDC gain %.4f, relative fit error %.3e over the band, %d iterations\n",
+void print_fit(const FitResult& fit, std::FILE* text) {
+  std::fprintf(text, "numerator:  ");
+  for (double c : fit.numerator) std::fprintf(text, " %.6g", c);
+  std::fprintf(text, "\ndenominator:");
+  for (double c : fit.denominator) std::fprintf(text, " %.6g", c);
+  std::fprintf(text, "\nDC gain %.4f, relative fit error %.3e over the band, %d iterations\n",
               fit.numerator.back() / fit.denominator.back(), fit.relative_error, fit.iterations);
-  std::printf("fit error per band:");
-  for (const BandError& b : fit.band_errors) std::printf("  %.3g-%.3g Hz %.2e", b.low_hz, b.high_hz, b.relative_error);
-  std::printf("\npoles:");
+  std::fprintf(text, "fit error per band:");
+  for (const BandError& b : fit.band_errors) std::fprintf(text, "  %.3g-%.3g Hz %.2e", b.low_hz, b.high_hz, b.relative_error);
+  std::fprintf(text, "\npoles:");
   for (const auto& p : fit.poles) {
     if (p.imag() < 0) continue;
     const double w = std::abs(p);
-    if (p.imag() == 0) std::printf("  real %.4g (%.3f Hz)%s", p.real(), w / (2 * M_PI), p.real() < 0 ? "" : " UNSTABLE");
-    else std::printf("  %.3f Hz damping %.4f%s", w / (2 * M_PI), -p.real() / w, p.real() < 0 ? "" : " UNSTABLE");
+    if (p.imag() == 0) std::fprintf(text, "  real %.4g (%.3f Hz)%s", p.real(), w / (2 * M_PI), p.real() < 0 ? "" : " UNSTABLE");
+    else std::fprintf(text, "  %.3f Hz damping %.4f%s", w / (2 * M_PI), -p.real() / w, p.real() < 0 ? "" : " UNSTABLE");
   }
-  std::printf("\n");
+  std::fprintf(text, "\n");
 }
 
 struct IdentifyArguments {
@@ -107,6 +111,7 @@ struct IdentifyArguments {
   std::vector<int> orders;
   double rate = 1024;
   bool poles_given = false;
+  bool json = false;
 };
 
 int identify(IdentifyArguments arguments);
@@ -134,7 +139,8 @@ SubcommandAction add_identify_subcommand(CLI::App& rths) {
   identify_app->add_option("--command", arguments->command_column, "the column the DAC sent");
   identify_app->add_option("--displacement", arguments->displacement_column,
                            "the column the LVDT read (\"measured_displacement\" is taken too)");
-  identify_app->add_option("--out", arguments->out, "write the fit as JSON (the plant format of design files)")->default_str("none");
+  add_out_option(*identify_app, arguments->out, "fit.json, the fit in the plant format of design files");
+  identify_app->add_flag("--json", arguments->json, "print the fit as JSON (for scripts) instead of text");
   return [arguments, identify_app] {
     arguments->poles_given = identify_app->count("--poles") > 0;
     return identify(*arguments);
@@ -167,15 +173,21 @@ int identify(IdentifyArguments arguments) {
     throw UsageError("--zeros: at most as many as --poles (" + std::to_string(arguments.options.poles) + "), found " +
                      std::to_string(arguments.options.zeros));
   const std::string& path = arguments.path;
-  const std::string& out = arguments.out;
+  const std::string out = out_directory_for(arguments.out, arguments.path);
+  // With --json, stdout holds the JSON alone and the text goes to stderr.
+  std::FILE* const text = arguments.json ? stderr : stdout;
   const std::string& command_column = arguments.command_column;
   const std::string& displacement_column = arguments.displacement_column;
   const double rate = arguments.rate;
   FitOptions& options = arguments.options;
   const CommandLog log = read_command_log(path, command_column, displacement_column, rate);
+  double command_range = 0;
+  for (double value : log.command) command_range = std::max(command_range, std::fabs(value - log.command.front()));
+  if (!(command_range > 0))
+    throw std::runtime_error(path + ": the command is constant: nothing excites the actuator to identify");
   if (!band_given) {
     band_with_energy(log.command, log.sample_rate_hz, options.band_low_hz, options.band_high_hz);
-    std::printf("band from the log: %.3g-%.3g Hz (the command's spectrum within 30 dB of its peak)\n", options.band_low_hz,
+    std::fprintf(text, "band from the log: %.3g-%.3g Hz (the command's spectrum within 30 dB of its peak)\n", options.band_low_hz,
                 options.band_high_hz);
   }
   FitResult fit;
@@ -184,28 +196,50 @@ int identify(IdentifyArguments arguments) {
   } else {
     const OrderSelection selection =
         select_model_order(log.command, log.displacement, log.sample_rate_hz, options, min_poles, max_poles);
-    std::printf("model order by validation error (fit on every other frequency, judged on the rest; the smallest stable "
+    std::fprintf(text, "model order by validation error (fit on every other frequency, judged on the rest; the smallest stable "
                 "order within 5 %% of the best):\n");
     for (std::size_t i = 0; i < selection.candidates.size(); ++i)
-      std::printf("  %d poles: validation error %.3e%s%s\n", selection.candidate_poles[i], selection.candidates[i].validation_error,
+      std::fprintf(text, "  %d poles: validation error %.3e%s%s\n", selection.candidate_poles[i], selection.candidates[i].validation_error,
                   selection.candidates[i].stable ? "" : " (UNSTABLE fit, excluded)",
                   selection.candidate_poles[i] == selection.chosen_poles ? "  <- chosen" : "");
     fit = selection.chosen;
     options.poles = selection.chosen_poles;
   }
-  std::printf("identified from %s (%zu samples at %.4g Hz, band %.3g-%.3g Hz): %d poles, %d zeros\n", path.c_str(),
+  std::fprintf(text, "identified from %s (%zu samples at %.4g Hz, band %.3g-%.3g Hz): %d poles, %d zeros\n", path.c_str(),
               log.command.size(), log.sample_rate_hz, options.band_low_hz, options.band_high_hz, options.poles, options.zeros);
-  print_fit(fit);
+  print_fit(fit, text);
   if (!fit.stable) {
     std::fprintf(stderr, "rths identify: %s: refused: the %d-pole fit is UNSTABLE (a pole on or right of the imaginary axis); "
                          "nothing written. Try another order (--orders MIN MAX picks one by validation error) or band.\n",
                  path.c_str(), options.poles);
     return 3;
   }
-  if (!out.empty()) {
-    std::ofstream stream(out);
-    if (!stream) throw std::runtime_error(out + ": cannot write");
-    stream << nlohmann::json{{"numerator", fit.numerator}, {"denominator", fit.denominator}}.dump(2) << "\n";
+  if (!(fit.relative_error < kMostUsefulFitError)) {
+    std::fprintf(stderr, "rths identify: %s: refused: relative fit error %.3g over the band (limit %.2g): no model with %d poles "
+                         "and %d zeros fits; nothing written\n",
+                 path.c_str(), fit.relative_error, kMostUsefulFitError, options.poles, options.zeros);
+    return 3;
+  }
+  std::filesystem::create_directories(out);
+  const std::string fit_file = out + "/fit.json";
+  write_file_atomically(fit_file, nlohmann::json{{"numerator", fit.numerator}, {"denominator", fit.denominator}}.dump(2) + "\n");
+  if (arguments.json) {
+    std::cout << nlohmann::json{{"log", path},
+                                {"samples", log.command.size()},
+                                {"sample_rate_hz", log.sample_rate_hz},
+                                {"band_hz", {options.band_low_hz, options.band_high_hz}},
+                                {"poles", options.poles},
+                                {"zeros", options.zeros},
+                                {"numerator", fit.numerator},
+                                {"denominator", fit.denominator},
+                                {"dc_gain", fit.numerator.back() / fit.denominator.back()},
+                                {"relative_error", fit.relative_error},
+                                {"iterations", fit.iterations},
+                                {"fit_file", fit_file}}
+                     .dump(2)
+              << "\n";
+  } else {
+    std::printf("fit: %s\n", fit_file.c_str());
   }
   return 0;
 }

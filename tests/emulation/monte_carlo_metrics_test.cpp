@@ -107,18 +107,18 @@ TEST(MonteCarlo, BadPlansAreRefusedWithTheFieldNamed) {
       EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << name << ": " << e.what();
     }
   };
-  refused("zero-draws", {{"draws", 0}, {"parameters", {stiffness}}}, "monte_carlo.draws");
-  refused("huge-draws", {{"draws", 1e9}, {"parameters", {stiffness}}}, "monte_carlo.draws");
-  refused("fractional-draws", {{"draws", 2.5}, {"parameters", {stiffness}}}, "monte_carlo.draws");
-  refused("no-parameters", {{"draws", 5}, {"parameters", nlohmann::json::array()}}, "monte_carlo.parameters");
+  refused("zero-draws", {{"draws", 0}, {"parameters", {stiffness}}}, "/monte_carlo/draws");
+  refused("huge-draws", {{"draws", 1e9}, {"parameters", {stiffness}}}, "/monte_carlo/draws");
+  refused("fractional-draws", {{"draws", 2.5}, {"parameters", {stiffness}}}, "/monte_carlo/draws");
+  refused("no-parameters", {{"draws", 5}, {"parameters", nlohmann::json::array()}}, "/monte_carlo/parameters");
   refused("min-above-max", {{"draws", 5}, {"parameters", {{{"path", "rig.specimen.stiffness"}, {"min", 9000}, {"max", 8000}}}}},
-          "monte_carlo.parameters[0].min");
+          "/monte_carlo/parameters/0/min");
   refused("nan-mean", {{"draws", 5}, {"parameters", {{{"path", "rig.specimen.stiffness"}, {"mean", "NaN"}, {"std", 1}}}}},
-          "monte_carlo.parameters[0].mean");
+          "/monte_carlo/parameters/0/mean");
   refused("negative-std", {{"draws", 5}, {"parameters", {{{"path", "rig.specimen.stiffness"}, {"mean", 1}, {"std", -1}}}}},
-          "monte_carlo.parameters[0].std");
+          "/monte_carlo/parameters/0/std");
   refused("two-kinds", {{"draws", 5}, {"parameters", {{{"path", "rig.specimen.stiffness"}, {"min", 1}, {"max", 2}, {"mean", 1}}}}},
-          "monte_carlo.parameters[0]");
+          "/monte_carlo/parameters/0");
   refused("misspelt", {{"draws", 5}, {"parameters", {stiffness}}, {"seeds", 3}}, "seeds");
 }
 

@@ -154,18 +154,18 @@ TEST(PlantSet, BadSetsAreRefusedWithTheFieldNamed) {
     EXPECT_FALSE(std::filesystem::exists(image)) << name;
   };
   const nlohmann::json gain = {{"nominal", 3.0}, {"min", 2.5}, {"max", 3.5}};
-  refused("no-plants", nlohmann::json::object(), "plant_set.plants");
-  refused("empty-plants", {{"plants", nlohmann::json::array()}}, "plant_set.plants");
-  refused("zero-draws", {{"inner_loop_gain", gain}, {"draws", 0}}, "plant_set.draws");
-  refused("huge-draws", {{"inner_loop_gain", gain}, {"draws", 1e9}}, "plant_set.draws");
-  refused("range-without-draws", {{"inner_loop_gain", gain}}, "plant_set.draws");
+  refused("no-plants", nlohmann::json::object(), "/plant_set/plants");
+  refused("empty-plants", {{"plants", nlohmann::json::array()}}, "/plant_set/plants");
+  refused("zero-draws", {{"inner_loop_gain", gain}, {"draws", 0}}, "/plant_set/draws");
+  refused("huge-draws", {{"inner_loop_gain", gain}, {"draws", 1e9}}, "/plant_set/draws");
+  refused("range-without-draws", {{"inner_loop_gain", gain}}, "/plant_set/draws");
   refused("min-above-max", {{"inner_loop_gain", {{"nominal", 3.0}, {"min", 3.5}, {"max", 2.5}}}, {"draws", 4}},
-          "plant_set.inner_loop_gain.min");
-  refused("nan-value", {{"inner_loop_gain", {{"nominal", 3.0}, {"values", {2.5, "NaN"}}}}}, "plant_set.inner_loop_gain.values[1]");
-  refused("nan-nominal", {{"inner_loop_gain", {{"nominal", "NaN"}, {"values", {2.5}}}}}, "plant_set.inner_loop_gain.nominal");
-  refused("nan-plant", {{"plants", {{{"numerator", {"NaN"}}, {"denominator", {1, 3, 3, 1}}}}}}, "plant_set.plants[0].numerator[0]");
-  refused("unstable-plant", {{"plants", {{{"numerator", {1}}, {"denominator", {1, -3, 3, 1}}}}}}, "plant_set.plants[0].denominator");
-  refused("fractional-ticks", {{"extra_latency_ticks", {{"values", {0.5}}}}}, "plant_set.extra_latency_ticks.values[0]");
+          "/plant_set/inner_loop_gain/min");
+  refused("nan-value", {{"inner_loop_gain", {{"nominal", 3.0}, {"values", {2.5, "NaN"}}}}}, "/plant_set/inner_loop_gain/values/1");
+  refused("nan-nominal", {{"inner_loop_gain", {{"nominal", "NaN"}, {"values", {2.5}}}}}, "/plant_set/inner_loop_gain/nominal");
+  refused("nan-plant", {{"plants", {{{"numerator", {"NaN"}}, {"denominator", {1, 3, 3, 1}}}}}}, "/plant_set/plants/0/numerator/0");
+  refused("unstable-plant", {{"plants", {{{"numerator", {1}}, {"denominator", {1, -3, 3, 1}}}}}}, "/plant_set/plants/0/denominator");
+  refused("fractional-ticks", {{"extra_latency_ticks", {{"values", {0.5}}}}}, "/plant_set/extra_latency_ticks/values/0");
   refused("misspelt", {{"inner_loop_gains", gain}}, "inner_loop_gains");
 }
 

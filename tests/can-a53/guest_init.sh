@@ -8,7 +8,6 @@ export PATH RTHS_SESSION_DIR RTHS_BIN RTHS_TOOLS RTHS_SOURCE RTHS_A53_IMAGE
 mount -t proc proc /proc
 mount -t sysfs sys /sys
 mount -t tmpfs tmpfs /run 2>/dev/null
-mount -t tmpfs tmpfs /tmp 2>/dev/null
 M=/usr/lib/uml/modules/$(uname -r)/kernel
 for m in net/can/can.ko net/can/can-raw.ko net/can/can-bcm.ko drivers/net/can/dev/can-dev.ko drivers/net/can/vcan.ko; do
   insmod $M/$m

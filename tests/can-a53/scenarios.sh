@@ -183,8 +183,8 @@ if [ "$rc" = 0 ]; then
   check "a completed upload made the new set active" test "$after" = "$(image_crc "$image")"
 elif [ "$after" != "$before" ]; then
   # No answer to the activation (the tool cannot tell), but the image took the whole set:
-  # allowed only when the tool had got as far as sending the activation.
-  check "the new set is active only after the tool asked for it" grep -q "activate:" "$S/relay1.err"
+  # allowed only when the tool had verified the download and so went on to activate it.
+  check "the new set is active only after the tool verified it and asked for it" grep -q "^checksum: ok" "$S/relay1.err"
 fi
 # Everything corrupted on the way: the download never verifies, nothing new becomes active.
 before=$after

@@ -128,17 +128,25 @@ class EngineFor final : public LockstepEmulation::Engine {
       ++next_tick_;
       ++done;
       if (next_tick_ >= inputs_.ticks) finished_ = true;
-      if (inputs_.abort_displacement > 0 && board_.summary.peak_desired_displacement > inputs_.abort_displacement) {
-        aborted_ = true;
-        finished_ = true;
-        break;
-      }
       // The time after a trip counts from the trip; an accepted reset (an operator's, on a
       // dashboard) ends that trip.
       const bool tripped = tick_->safety().state() == SafetyState::tripped;
       if (tripped && !tripped_) trip_tick_ = k;
       tripped_ = tripped;
       if (tripped_ && inputs_.stop_ticks_after_trip > 0 && k - trip_tick_ >= inputs_.stop_ticks_after_trip) {
+        finished_ = true;
+        break;
+      }
+      // The divergence abort guards a running RTHS loop. After a trip the loop is open: the
+      // command is held and the numerical substructure runs on against the held specimen's
+      // force, which on the thesis structure (numerical stiffness 1 % of the specimen's) drifts
+      // to ~100x the reference peak. Within the window kept after a trip that drift is what the
+      // operator is to see, and the window itself bounds the run; aborting on it cut an E-stop
+      // in strong motion short (0.44 s instead of 2 s, a dashboard E-stop at tick 4301).
+      const bool trip_window_bounds_run = tripped_ && inputs_.stop_ticks_after_trip > 0;
+      if (!trip_window_bounds_run && inputs_.abort_displacement > 0 &&
+          board_.summary.peak_desired_displacement > inputs_.abort_displacement) {
+        aborted_ = true;
         finished_ = true;
         break;
       }

@@ -41,6 +41,8 @@ struct EmulationInputs {
   RealtimePacer* pacer = nullptr;
   // Stops the run early once |desired displacement| exceeds this (0: never). A diverging RTHS
   // need not be integrated to overflow; the safety supervisor on the rig would have stopped it.
+  // Not applied inside the window after a trip (stop_ticks_after_trip > 0): that window ends
+  // the run, and the open loop's drift in it is what the window is kept for.
   double abort_displacement = 0;
   // Stops the run this many ticks after the safety supervisor trips (0: run to the end).
   std::uint32_t stop_ticks_after_trip = 0;

@@ -33,7 +33,7 @@ export function startDashboard(rths, source, extraArguments) {
 
 // Headless chromium through puppeteer-core from host-tools/dashboard/node_modules.
 export async function launchChromium(source, viewport) {
-  const require = createRequire(path.join(source, "host-tools/dashboard/package.json"));
+  const require = createRequire(path.resolve(source, "host-tools/dashboard/package.json"));
   const puppeteer = require("puppeteer-core");
   const profile = fs.mkdtempSync(path.join(os.tmpdir(), "rths-chromium-"));
   const browser = await puppeteer.launch({
@@ -50,4 +50,33 @@ export async function launchChromium(source, viewport) {
     fs.rmSync(profile, {recursive: true, force: true});
   };
   return {browser, close};
+}
+
+// Named checks that print as they go and count; a test exits non-zero if any failed.
+export function checker() {
+  const results = {passed: 0, failed: 0};
+  results.check = (condition, what) => {
+    if (condition) {
+      results.passed += 1;
+      console.log(`ok: ${what}`);
+    } else {
+      results.failed += 1;
+      console.log(`FAILED: ${what}`);
+    }
+  };
+  return results;
+}
+
+// A copy of the thesis worst case with its paths made absolute, `changes` applied (e.g. a
+// duration), written as `name` into `folder`; returns the copy's path.
+export function thesisWorstCaseCopy(source, folder, name, changes) {
+  const examples = path.join(source, "examples/tests");
+  const test = JSON.parse(fs.readFileSync(path.join(examples, "thesis-worst-case-5hz.json"), "utf8"));
+  test.controller.design = path.resolve(examples, test.controller.design);
+  test.rig = path.resolve(examples, test.rig);
+  test.ground_motion.file = path.resolve(examples, test.ground_motion.file);
+  Object.assign(test, changes);
+  const file = path.join(folder, name);
+  fs.writeFileSync(file, JSON.stringify(test));
+  return file;
 }

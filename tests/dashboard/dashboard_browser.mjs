@@ -8,22 +8,14 @@
 import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
-import {launchChromium, parseArguments, startDashboard} from "./browser_session.mjs";
+import {checker, launchChromium, parseArguments, startDashboard, thesisWorstCaseCopy} from "./browser_session.mjs";
 
 const args = parseArguments(process.argv.slice(2));
 const out = path.resolve(args.out);
 fs.rmSync(out, {recursive: true, force: true});
 fs.mkdirSync(out, {recursive: true});
-const results = {passed: 0, failed: 0};
-function check(condition, what) {
-  if (condition) {
-    results.passed += 1;
-    console.log(`ok: ${what}`);
-  } else {
-    results.failed += 1;
-    console.log(`FAILED: ${what}`);
-  }
-}
+const results = checker();
+const check = results.check;
 
 // A folder of the test's own, allowed with --allow: one bad test file in it.
 const mine = fs.mkdtempSync(path.join(os.tmpdir(), "rths-dashboard-"));
@@ -36,25 +28,20 @@ fs.writeFileSync(path.join(mine, "bad-frequency.json"), JSON.stringify({
   rig: path.resolve(args.source, "examples/rigs/thesis-rig.json"),
 }));
 
-// The thesis worst case as in examples/tests, with a longer free-vibration tail (120 s in all):
-// paced at 2x it runs for a minute, so the E-stop below comes before its end however slow the
-// machine (a loaded CI machine took longer than the 24 s of the example's 48 s at 2x).
-const example = JSON.parse(fs.readFileSync(path.join(args.source, "examples/tests/thesis-worst-case-5hz.json"), "utf8"));
-const examples = path.join(args.source, "examples/tests");
-example.name += " (120 s)";
-example.controller.design = path.resolve(examples, example.controller.design);
-example.rig = path.resolve(examples, example.rig);
-example.ground_motion.file = path.resolve(examples, example.ground_motion.file);
-example.duration_s = 120;
-fs.writeFileSync(path.join(mine, "thesis-worst-case-5hz-120s.json"), JSON.stringify(example));
+// The thesis worst case as in examples/tests, with a long free-vibration tail (600 s in all):
+// paced at 2x it would run for 5 minutes, so the E-stop below comes before its end however slow
+// the machine (at load 10 on 2 cores the page took 60 s from Start to the press: a 120 s copy
+// had ended by then); the E-stop ends it 2 s after the trip.
+thesisWorstCaseCopy(args.source, mine, "thesis-worst-case-5hz-600s.json",
+                    {name: "Thesis worst case: w = 5 Hz, El Centro 1940 NS (600 s)", duration_s: 600});
 
 const {server, url} = await startDashboard(args.rths, args.source, ["--allow", mine, "--out", path.join(out, "results")]);
-const chromium = await launchChromium(args.source, {width: 1500, height: 1100});
-const browser = chromium.browser;
 const shot = (page, name) => page.screenshot({path: path.join(out, name), fullPage: true});
 let exitCode = 1;
+let chromium = null;
 try {
-  const page = await browser.newPage();
+  chromium = await launchChromium(args.source, {width: 1500, height: 1100});
+  const page = await chromium.browser.newPage();
   const consoleErrors = [];
   page.on("pageerror", (error) => consoleErrors.push(String(error)));
   // The refusals the page provokes on purpose (422: the bad test file) are logged by the
@@ -62,7 +49,7 @@ try {
   page.on("console", (message) => {
     if (message.type() === "error" && !message.text().includes("status of 422")) consoleErrors.push(message.text());
   });
-  page.setDefaultTimeout(60000);
+  page.setDefaultTimeout(120000);
   await page.goto(url, {waitUntil: "load"});
 
   // The file lists and the thesis worst case, read by the server.
@@ -72,8 +59,8 @@ try {
   check(await page.$eval("#structure\\.frequency_hz", (i) => Number(i.value)) === 5, "w is filled in from the file (5 Hz)");
 
   // The long copy, at 2x real time.
-  await page.select("#test", path.join(mine, "thesis-worst-case-5hz-120s.json"));
-  await page.waitForFunction(() => document.getElementById("choice-summary").textContent.includes("(120 s)"));
+  await page.select("#test", path.join(mine, "thesis-worst-case-5hz-600s.json"));
+  await page.waitForFunction(() => document.getElementById("choice-summary").textContent.includes("(600 s)"));
   await page.select("#speed", "2");
   await page.click("#load");
   await page.waitForFunction(() => window.rths.run !== null && !document.getElementById("start").disabled);
@@ -98,9 +85,17 @@ try {
 
   // E-stop: the chain opens, the supervisor trips on it, the command is held.
   const pressedAt = await page.evaluate(() => window.rths.received);
+  const before = await page.evaluate(() => window.rths.status.finished);
+  check(!before, "the run has not ended before the E-stop is pressed");
   await page.click("#estop");
   await page.waitForFunction(() => window.rths.status.safety.state === "tripped");
-  await page.waitForFunction((n) => window.rths.received > n + 200, {}, pressedAt);
+  // The window of the check counts from the trip's own record, not from the press: the trip
+  // comes at the run's next piece after the request (up to pace x 16 ticks, plus the request's
+  // way), and the status saying "tripped" may reach the page before the records that hold it.
+  await page.waitForFunction(() => {
+    const trip = window.rths.data.s.indexOf(1);
+    return trip >= 0 && window.rths.received >= trip + 300;
+  });
   const stopped = await page.evaluate(() => {
     const d = window.rths.data;
     const trip = d.s.indexOf(1);
@@ -118,7 +113,7 @@ try {
         `the first cause is the E-stop (${stopped.cause}, shown ${stopped.causeShown})`);
   check(stopped.shown === "tripped", `the page shows the supervisor tripped (${stopped.shown})`);
   check(stopped.trip >= pressedAt, `the trip comes after the press (tick ${stopped.trip} >= ${pressedAt})`);
-  check(stopped.moving && stopped.allHeld && stopped.count > 200,
+  check(stopped.moving && stopped.allHeld && stopped.count >= 300,
         `the command, moving before, is held at ${stopped.held} for all ${stopped.count} ticks after the trip (the rig's E-stop action: hydraulics_off)`);
   check(stopped.hydraulicsOff, "hydraulics off is asked for");
   await shot(page, "dashboard-emergency-stop.png");
@@ -136,6 +131,9 @@ try {
   check(report.header.startsWith("time_s,ground_acceleration") && report.lines === report.ticks + 1,
         `the CSV download has a row for each of the ${report.ticks} ticks run (${report.lines - 1})`);
   check(report.received === report.ticks, `the page received every tick run (${report.received} of ${report.ticks})`);
+  // 2 s after the trip, whenever it came: an E-stop in strong motion used to be cut short by the
+  // divergence abort of the drifting held substructure (tick 4740 after a trip at 4301).
+  check(report.ticks === stopped.trip + 2 * 1024 + 1, `the run ended 2 s after the trip (${report.ticks} ticks run, trip at ${stopped.trip})`);
   await shot(page, "dashboard-report.png");
 
   // A bad test file: the reader's error beside the field it names.
@@ -155,7 +153,7 @@ try {
   console.log(`FAILED: ${error.stack || error}`);
   results.failed += 1;
 } finally {
-  await chromium.close();
+  if (chromium) await chromium.close();
   server.kill("SIGTERM");
   const code = await new Promise((resolve) => server.on("exit", (c) => resolve(c)));
   check(code === 0, `the server stops cleanly on SIGTERM (exit ${code})`);

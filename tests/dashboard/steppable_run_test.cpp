@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "host-tools/config/test_file.hpp"
 #include "host-tools/run/rths_test_run.hpp"
 
@@ -82,6 +85,35 @@ TEST(SteppableRun, ResetIsRefusedWhileTheEmergencyStopIsOpenAndTheRunEndsTwoSeco
   const std::uint32_t trip_tick = 100;
   while (!run.finished()) run.step(1024);
   EXPECT_EQ(run.ticks_run(), trip_tick + 2 * 1024 + 1);
+}
+
+// An E-stop in El Centro's strong motion: with the command held, the thesis structure's
+// numerical part (1 % of the stiffness) drifts against the held specimen's force past 20x the
+// reference peak within half a second. The run still ends 2 s after the trip, as the docs say,
+// with the command held for all of it; it used to be cut short by the divergence abort (at tick
+// 4740, 439 ticks after a trip at 4301: the dashboard's browser test saw too few held ticks).
+TEST(SteppableRun, AnEmergencyStopInStrongMotionKeepsTheTwoSecondsAfterTheTrip) {
+  const TestSetup setup = thesis_test(120 * 1024);
+  SteppableTestRun run(setup);
+  const std::uint32_t pressed_at = 4301;
+  run.step(pressed_at);
+  run.set_emergency_stop(true);
+  while (!run.finished()) run.step(64);
+  const auto& history = run.history();
+  ASSERT_EQ(history[pressed_at].safety_state, SafetyState::tripped);
+  ASSERT_NE(history[pressed_at - 1].safety_state, SafetyState::tripped);
+  EXPECT_EQ(run.ticks_run(), pressed_at + 2 * 1024 + 1);
+  const double held = double(history[pressed_at - 1].command);
+  for (std::size_t k = pressed_at; k < history.size(); ++k) ASSERT_EQ(double(history[k].command), held) << "tick " << k;
+  // The drift the abort would have stopped on is there: far beyond 20x the reference peak.
+  double reference_peak = 0, drift_peak = 0;
+  for (double x : run.reference()) reference_peak = std::max(reference_peak, std::fabs(x));  // as the abort's bound
+  for (std::size_t k = 0; k < history.size(); ++k) drift_peak = std::max(drift_peak, std::fabs(run.rths_displacement(k)));
+  EXPECT_GT(drift_peak, 20 * reference_peak);
+  const rths::host::TestOutcome outcome = run.finish();
+  EXPECT_FALSE(outcome.emulation.aborted);
+  EXPECT_FALSE(outcome.verdict.stable);
+  EXPECT_EQ(outcome.verdict.reason, "the safety supervisor tripped");
 }
 
 TEST(SteppableRun, HoldHoldsTheCommandAndStartResumesRunning) {

@@ -18,6 +18,11 @@ namespace {
 constexpr std::size_t kMaxRecordsPerEvent = 16384;
 // A stream sends the status at most this often (it changes with every pacing piece).
 constexpr std::chrono::milliseconds kStatusInterval(100);
+// A stream with nothing to send writes an SSE comment this often. A page that went away is
+// found only by a write that fails (the library's writability check is a select(), which a
+// socket the peer closed passes): without it, the stream of a run that sends nothing (loaded
+// and never started) held its worker and one of the stream slots for ever.
+constexpr std::chrono::milliseconds kHeartbeatInterval(1000);
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -95,6 +100,7 @@ struct StreamCursor {
   std::size_t next = 0;
   std::uint64_t version = ~std::uint64_t(0);
   std::chrono::steady_clock::time_point last_status{};
+  std::chrono::steady_clock::time_point last_write{};
   bool greeted = false;
   bool ended = false;
 };
@@ -339,6 +345,16 @@ void DashboardServer::add_routes() {
         [this, run, cursor](std::size_t, httplib::DataSink& sink) {
           if (stopping_) return false;
           std::string out;
+          // A run replaced by a newer one (POST /api/run) streams no more: its page has moved
+          // on to the new run's stream, or has gone. The stream ends, which releases its slot,
+          // its worker and the old run (whose thread this shared_ptr keeps alive).
+          if (current_run() != run) {
+            out = "event: replaced\ndata: {}\n\n";
+            cursor->ended = true;
+            sink.write(out.data(), out.size());
+            sink.done();
+            return true;
+          }
           if (!cursor->greeted) {
             out += "retry: 1000\n\n";
             cursor->greeted = true;
@@ -363,7 +379,11 @@ void DashboardServer::add_routes() {
             out += "event: end\ndata: {}\n\n";
             cursor->ended = true;
           }
-          if (!out.empty() && !sink.write(out.data(), out.size())) return false;
+          if (out.empty() && now - cursor->last_write >= kHeartbeatInterval) out = ": still here\n\n";
+          if (!out.empty()) {
+            if (!sink.write(out.data(), out.size())) return false;
+            cursor->last_write = now;
+          }
           if (cursor->ended) sink.done();
           return true;
         },

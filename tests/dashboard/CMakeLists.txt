@@ -12,16 +12,23 @@ target_compile_definitions(rths_dashboard_tests PRIVATE
 include(GoogleTest)
 gtest_discover_tests(rths_dashboard_tests PROPERTIES LABELS dashboard TIMEOUT 300)
 
-# The page in headless chromium (puppeteer-core); screenshots in the build tree.
-# KNOWN FLAKY, so off by default (-DRTHS_DASHBOARD_BROWSER_TEST=ON runs it): on an idle machine the
-# E-stop is pressed early and the check "command held for every tick after the trip" fails (clean-clone
-# run, session 3 note); under load it passes. Fix the check, then turn this back on.
-option(RTHS_DASHBOARD_BROWSER_TEST "run the dashboard's headless-chromium test" OFF)
-if(RTHS_DASHBOARD_BROWSER_TEST)
+# The page in headless chromium (puppeteer-core); screenshots in the build tree. On by default
+# (part of `make test`); -DRTHS_DASHBOARD_BROWSER_TESTS=OFF leaves it out on a machine without a
+# browser. It was off for a while as flaky: its E-stop check counted its window from the press
+# instead of the trip, and an E-stop in strong motion ended the run 0.44 s after the trip (the
+# divergence abort on the held substructure's drift; fixed in bsp/host-emu/lockstep_emulation.cpp).
+option(RTHS_DASHBOARD_BROWSER_TESTS "run the dashboard's headless-chromium tests" ON)
+if(RTHS_DASHBOARD_BROWSER_TESTS)
   find_program(RTHS_NODE node)
   add_test(NAME dashboard_in_the_browser
     COMMAND ${RTHS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_browser.mjs --rths $<TARGET_FILE:rths>
             --source ${PROJECT_SOURCE_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/browser)
   # About 40 s on an idle machine; the timeout leaves room for one shared with parallel builds.
   set_tests_properties(dashboard_in_the_browser PROPERTIES LABELS dashboard TIMEOUT 600)
+  # Ten runs in one page session (some replaced before or while they run) and five pages that
+  # go away with their streams open: every run still streams (the stream used to stop).
+  add_test(NAME dashboard_many_runs_in_one_page
+    COMMAND ${RTHS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_many_runs.mjs --rths $<TARGET_FILE:rths>
+            --source ${PROJECT_SOURCE_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/many-runs)
+  set_tests_properties(dashboard_many_runs_in_one_page PROPERTIES LABELS dashboard TIMEOUT 600)
 endif()

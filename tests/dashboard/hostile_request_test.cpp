@@ -314,3 +314,65 @@ TEST_F(DashboardServerTest, ARunStreamsEveryTickAndEndsWithTheReportFiles) {
   EXPECT_EQ(body_of(summary)["history_checksum"], checksum);
   EXPECT_EQ(body_of(summary)["ticks_run"], outcome.emulation.ticks_run);
 }
+
+// A page that goes away sends nothing; the server finds out by writing. The stream of a run
+// that has nothing to send (loaded, never started) used to hold its slot for ever, and after a
+// few reloads every new stream was refused (docs/dashboard.md: the stream stopped after four runs).
+TEST_F(DashboardServerTest, AStreamWhosePageWentAwayFreesItsSlot) {
+  auto loaded = post("/api/run", thesis_choice());
+  ASSERT_TRUE(loaded);
+  ASSERT_EQ(loaded->status, 200) << loaded->body;
+  // Both slots (max_streams = 2 here) taken by readers that hang up after the first bytes.
+  for (int i = 0; i < 2; ++i) {
+    httplib::Client reader("127.0.0.1", port_);
+    int status = 0;
+    reader.Get("/api/run/stream", [&status](const httplib::Response& response) {
+      status = response.status;
+      return true;
+    }, [](const char*, std::size_t) { return false; });  // hang up
+    ASSERT_EQ(status, 200);
+  }
+  // A new stream is accepted once the server has written to the closed ones (a heartbeat a
+  // second; the wait gives a loaded machine ten).
+  int status = 0;
+  for (int attempt = 0; attempt < 100 && status != 200; ++attempt) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    httplib::Client reader("127.0.0.1", port_);
+    reader.Get("/api/run/stream", [&status](const httplib::Response& response) {
+      status = response.status;
+      return response.status == 200;
+    }, [](const char*, std::size_t) { return false; });
+  }
+  EXPECT_EQ(status, 200) << "the slots of the closed streams were never freed";
+}
+
+// Loading a new run ends the streams of the one it replaces (whose page has moved on), with an
+// event that says so; before, such a stream stayed open and kept the old run alive.
+TEST_F(DashboardServerTest, AReplacedRunsStreamEndsAndSaysSo) {
+  auto first = post("/api/run", thesis_choice());
+  ASSERT_TRUE(first);
+  ASSERT_EQ(first->status, 200) << first->body;
+  std::string stream;
+  std::atomic<bool> opened{false}, returned{false};
+  std::thread reader_thread([this, &stream, &opened, &returned] {
+    httplib::Client reader("127.0.0.1", port_);
+    reader.set_read_timeout(30);
+    reader.Get("/api/run/stream", [&stream, &opened](const char* data, std::size_t length) {
+      stream.append(data, length);
+      opened = true;
+      return true;
+    });
+    returned = true;
+  });
+  for (int wait = 0; wait < 1000 && !opened; ++wait) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(opened.load());
+  auto second = post("/api/run", thesis_choice());
+  ASSERT_TRUE(second);
+  ASSERT_EQ(second->status, 200) << second->body;
+  for (int wait = 0; wait < 1000 && !returned; ++wait) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const bool ended = returned.load();
+  if (!ended) server_->stop();  // so that the reader returns and the test can report
+  reader_thread.join();
+  EXPECT_TRUE(ended) << "the replaced run's stream stayed open";
+  EXPECT_NE(stream.find("event: replaced"), std::string::npos) << stream;
+}

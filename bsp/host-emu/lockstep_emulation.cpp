@@ -150,6 +150,12 @@ class EngineFor final : public LockstepEmulation::Engine {
         finished_ = true;
         break;
       }
+      // A simulated plant that diverged: its sensors read as broken; stop as after a trip.
+      if (plant_diverged_tick_ < 0 && !rig_.state_finite()) plant_diverged_tick_ = k;
+      if (plant_diverged_tick_ >= 0 && k - plant_diverged_tick_ >= inputs_.stop_ticks_after_trip) {
+        finished_ = true;
+        break;
+      }
       if (inputs_.progress != nullptr && (k & 1023u) == 0) inputs_.progress(k, inputs_.ticks, inputs_.progress_context);
     }
     return done;
@@ -169,6 +175,7 @@ class EngineFor final : public LockstepEmulation::Engine {
     EmulationResult result;
     result.ticks_run = next_tick_;
     result.aborted = aborted_;
+    result.plant_diverged_tick = plant_diverged_tick_;
     result.summary = board_.summary;
     result.history = std::move(board_.history);
     result.true_displacement = std::move(board_.true_displacement);
@@ -188,6 +195,7 @@ class EngineFor final : public LockstepEmulation::Engine {
   std::uint32_t trip_tick_ = 0;
   bool tripped_ = false;
   bool aborted_ = false;
+  std::int64_t plant_diverged_tick_ = -1;
   bool finished_ = true;
   bool scheduled_ = false;
   TickClock clock_;

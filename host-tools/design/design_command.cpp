@@ -1,6 +1,7 @@
 #include "host-tools/design/design_command.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -8,6 +9,8 @@
 #include <memory>
 #include <CLI/CLI.hpp>
 
+#include "host-tools/command_line/build_identity.hpp"
+#include "host-tools/command_line/out_directory.hpp"
 #include "host-tools/design/coefficient_image_file.hpp"
 #include "host-tools/design/controller_export.hpp"
 #include "host-tools/design/design_file.hpp"
@@ -76,11 +79,14 @@ void print_robustness(const Robustness& r, const PlantSetSpecification& set) {
 }
 
 struct DesignArguments {
-  std::string design_path, image_path, report_path, export_stem;
+  std::string design_path, out, image_path, report_path, export_stem;
   bool force = false;
+  bool json = false;
 };
 
 int design(const DesignArguments& arguments);
+void print_design(const HInfinityDesign& d, const std::string& design_path, const PlantSetSpecification& set,
+                  const Robustness& robustness);
 
 }  // namespace
 
@@ -88,13 +94,16 @@ SubcommandAction add_design_subcommand(CLI::App& rths) {
   auto arguments = std::make_shared<DesignArguments>();
   CLI::App* design_app = rths.add_subcommand("design", "H-infinity loop-shaping controller -> coefficient image (examples/designs/)");
   design_app->add_option("DESIGN.json", arguments->design_path, "the design file")->required();
-  design_app->add_option("--image", arguments->image_path, "the coefficient image to write")->default_str("<DESIGN's stem>.rthsc");
-  design_app->add_option("--report", arguments->report_path, "the JSON design report to write")
-      ->default_str("<DESIGN's stem>-report.json");
+  add_out_option(*design_app, arguments->out, "the coefficient image and the design report");
+  design_app->add_option("--image", arguments->image_path, "the coefficient image, elsewhere than in --out")
+      ->default_str("DIR/<DESIGN's stem>.rthsc");
+  design_app->add_option("--report", arguments->report_path, "the JSON design report, elsewhere than in --out")
+      ->default_str("DIR/<DESIGN's stem>-report.json");
   design_app->add_option("--export", arguments->export_stem,
                          "also write the combined 2-input controller as STEM.json and STEM.m (Octave/MATLAB)")
       ->default_str("none");
   design_app->add_flag("--force", arguments->force, "write the image even when the real loop misses the file's requirements");
+  design_app->add_flag("--json", arguments->json, "print the design's summary as JSON (for scripts) instead of text");
   return [arguments] { return design(*arguments); };
 }
 
@@ -108,13 +117,78 @@ int design(const DesignArguments& arguments) {
   const std::string& export_stem = arguments.export_stem;
   const bool force = arguments.force;
   const std::string stem = std::filesystem::path(design_path).stem().string();
-  if (image_path.empty()) image_path = stem + ".rthsc";
-  if (report_path.empty()) report_path = stem + "-report.json";
+  const std::string out = out_directory_for(arguments.out, design_path);
+  if (image_path.empty()) image_path = out + "/" + stem + ".rthsc";
+  if (report_path.empty()) report_path = out + "/" + stem + "-report.json";
 
   const HInfinityDesign d = design_h_infinity_from_file(design_path);
+  const PlantSetSpecification set = read_plant_set(design_path);
+  Robustness robustness;
+  if (set.given) robustness = assess_robustness(d, set);
+  // With --json, stdout carries one JSON document; the text goes nowhere (the report has it all).
+  if (!arguments.json) print_design(d, design_path, set, robustness);
+  if (!d.violations.empty()) {
+    for (const std::string& v : d.violations) std::fprintf(stderr, "rths design: %s: %s\n", design_path.c_str(), v.c_str());
+    if (!force) {
+      std::fprintf(stderr, "rths design: %s: refused, no image written (the file's real_loop fields set the minimums; "
+                           "--force writes the image anyway)\n", design_path.c_str());
+      return 3;
+    }
+    std::fprintf(stderr, "rths design: --force: writing the image although the real loop does not meet the requirements\n");
+  }
+  nlohmann::json report = design_report(d);
+  if (set.given) report["robustness"] = robustness_report(robustness, set);
+  report["rths_version"] = rths_version();
+  report["rths_commit"] = rths_commit();
+  if (arguments.image_path.empty() || arguments.report_path.empty()) std::filesystem::create_directories(out);
+  // Write the report first beside, then the image; the image write is atomic (rename).
+  {
+    const std::string temporary = report_path + ".partial";
+    std::ofstream stream(temporary);
+    if (!stream) throw std::runtime_error(report_path + ": cannot create the report");
+    stream << report.dump(2) << "\n";
+    if (!stream) throw std::runtime_error(report_path + ": write failed");
+    stream.close();
+    write_coefficient_image(image_path, d.image);
+    std::filesystem::rename(temporary, report_path);
+  }
+  if (!export_stem.empty()) {
+    write_text_atomically(export_stem + ".json",
+                          controller_export_json(d.image, d.parameters.displacement_unit, design_path).dump(2) + "\n");
+    write_text_atomically(export_stem + ".m", controller_export_octave(d.image, d.parameters.displacement_unit, design_path));
+    if (!arguments.json) std::printf("controller export: %s.json, %s.m\n", export_stem.c_str(), export_stem.c_str());
+  }
+  if (arguments.json) {
+    nlohmann::json summary{{"design", design_path},
+                           {"rths_version", rths_version()},
+                           {"rths_commit", rths_commit()},
+                           {"gamma_min", d.ncf.gamma_min},
+                           {"gamma_min_sign_route", d.sign_route_gamma_min},
+                           {"gamma", d.ncf.gamma},
+                           {"epsilon", 1.0 / d.ncf.gamma},
+                           {"controller_order", d.image.controller_order},
+                           {"filter_sections", d.image.filter_sections},
+                           {"continuous_gain_margin_db", d.continuous_margins.gain_margin_db},
+                           {"continuous_phase_margin_deg", d.continuous_margins.phase_margin_deg},
+                           {"real_loop_requirements_met", d.violations.empty()},
+                           {"image", image_path},
+                           {"report", report_path}};
+    if (!export_stem.empty()) summary["export"] = export_stem;
+    std::cout << summary.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("image: %s (%d states, %d filter sections)\nreport: %s\n", image_path.c_str(), d.image.controller_order,
+              d.image.filter_sections, report_path.c_str());
+  return 0;
+}
+
+void print_design(const HInfinityDesign& d, const std::string& design_path, const PlantSetSpecification& set,
+                  const Robustness& robustness) {
   std::printf("design: %s\n", design_path.c_str());
-  std::printf("gamma_min = %.4f (sign route %.4f), gamma = %.4f, epsilon = %.4f\n", d.ncf.gamma_min, d.sign_route_gamma_min,
-              d.ncf.gamma, 1.0 / d.ncf.gamma);
+  char sign_route[48] = "sign route did not converge";
+  if (std::isfinite(d.sign_route_gamma_min)) std::snprintf(sign_route, sizeof sign_route, "sign route %.4f", d.sign_route_gamma_min);
+  std::printf("gamma_min = %.4f (%s), gamma = %.4f, epsilon = %.4f\n", d.ncf.gamma_min, sign_route, d.ncf.gamma,
+              1.0 / d.ncf.gamma);
   std::printf("riccati relative residuals: X %.2e, Z %.2e\n", d.ncf.control.relative_residual, d.ncf.filter.relative_residual);
   std::printf("orders: shaped plant %d, K_inf %d, W %d, C %d (full %d)\n", d.shaped_plant.states(), d.ncf.controller.states(),
               d.precompensator.states(), d.controller_continuous.states(), d.full_order);
@@ -131,43 +205,7 @@ int design(const DesignArguments& arguments) {
   std::printf("Q31 scaling: inputs 2^%d 2^%d, output 2^%d, filter 2^%d, states 2^%d..2^%d (docs/target.md)\n",
               d.image.input_exponent[0], d.image.input_exponent[1], d.image.output_exponent, d.image.filter_exponent,
               order > 0 ? *std::min_element(states, states + order) : 0, order > 0 ? *std::max_element(states, states + order) : 0);
-  const PlantSetSpecification set = read_plant_set(design_path);
-  Robustness robustness;
-  if (set.given) {
-    robustness = assess_robustness(d, set);
-    print_robustness(robustness, set);
-  }
-  if (!d.violations.empty()) {
-    for (const std::string& v : d.violations) std::fprintf(stderr, "rths design: %s: %s\n", design_path.c_str(), v.c_str());
-    if (!force) {
-      std::fprintf(stderr, "rths design: %s: refused, no image written (the file's real_loop fields set the minimums; "
-                           "--force writes the image anyway)\n", design_path.c_str());
-      return 3;
-    }
-    std::fprintf(stderr, "rths design: --force: writing the image although the real loop does not meet the requirements\n");
-  }
-  nlohmann::json report = design_report(d);
-  if (set.given) report["robustness"] = robustness_report(robustness, set);
-  // Write the report first beside, then the image; the image write is atomic (rename).
-  {
-    const std::string temporary = report_path + ".partial";
-    std::ofstream stream(temporary);
-    if (!stream) throw std::runtime_error(report_path + ": cannot create the report");
-    stream << report.dump(2) << "\n";
-    if (!stream) throw std::runtime_error(report_path + ": write failed");
-    stream.close();
-    write_coefficient_image(image_path, d.image);
-    std::filesystem::rename(temporary, report_path);
-  }
-  if (!export_stem.empty()) {
-    write_text_atomically(export_stem + ".json",
-                          controller_export_json(d.image, d.parameters.displacement_unit, design_path).dump(2) + "\n");
-    write_text_atomically(export_stem + ".m", controller_export_octave(d.image, d.parameters.displacement_unit, design_path));
-    std::printf("controller export: %s.json, %s.m\n", export_stem.c_str(), export_stem.c_str());
-  }
-  std::printf("image: %s (%d states, %d filter sections)\nreport: %s\n", image_path.c_str(), d.image.controller_order,
-              d.image.filter_sections, report_path.c_str());
-  return 0;
+  if (set.given) print_robustness(robustness, set);
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 #include "host-tools/upload/candump_log.hpp"
 
 #include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -30,17 +32,22 @@ std::vector<LoggedCanFrame> read_candump_log(std::istream& log, const std::strin
     if (!(fields >> stamp >> interface >> body) || stamp.size() < 3 || stamp.front() != '(' || stamp.back() != ')')
       throw bad("not a candump -L line");
     LoggedCanFrame entry;
-    try {
-      entry.time_s = std::stod(stamp.substr(1, stamp.size() - 2));
-    } catch (const std::exception&) {
-      throw bad("the time stamp is not a number");
-    }
+    // The time stamp: seconds, finite, not negative, never going back (candump -L writes them so).
+    const std::string seconds = stamp.substr(1, stamp.size() - 2);
+    char* end = nullptr;
+    entry.time_s = std::strtod(seconds.c_str(), &end);
+    if (seconds.empty() || *end != '\0' || !std::isfinite(entry.time_s) || entry.time_s < 0)
+      throw bad("the time stamp must be a finite, non-negative number of seconds");
+    if (!frames.empty() && entry.time_s < frames.back().time_s) throw bad("the time stamp goes back");
     entry.interface = interface;
     const std::size_t hash = body.find('#');
     if (hash == std::string::npos || (hash != 3 && hash != 8) || !all_hex(body.substr(0, hash)))
       throw bad("identifier must have 3 or 8 hex digits");
     entry.frame.extended = hash == 8;
     entry.frame.id = std::uint32_t(std::stoul(body.substr(0, hash), nullptr, 16));
+    if (entry.frame.id > (entry.frame.extended ? 0x1FFFFFFFu : 0x7FFu))
+      throw bad(entry.frame.extended ? "an extended identifier has 29 bits (at most 1FFFFFFF)"
+                                     : "a standard identifier has 11 bits (at most 7FF)");
     std::string data = body.substr(hash + 1);
     if (!data.empty() && data[0] == 'R') throw bad("remote frames carry no data and are not counted here");
     if (!data.empty() && data[0] == '#') {

@@ -64,6 +64,12 @@ try {
     const run = await load();
     await start(speed);
     await page.waitForFunction(() => window.rths.ended && !document.getElementById("report").hidden);
+    // The report's plots loaded (each image decoded) before the next run replaces this one: a plot
+    // still in flight when the run is replaced is answered 409 by the server (no outputs yet).
+    await page.waitForFunction(() => {
+      const images = [...document.querySelectorAll("#report-plots img")];
+      return images.length > 0 && images.every((image) => image.complete && image.naturalWidth > 0);
+    });
     const seen = await page.evaluate(() => ({
       run: window.rths.run, received: window.rths.received, ticks: window.rths.status.tick,
       finished: window.rths.status.finished, plots: document.querySelectorAll("#report-plots img").length,

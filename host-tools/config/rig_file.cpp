@@ -3,6 +3,7 @@
 #include "host-tools/config/csi_actuator_fields.hpp"
 #include "host-tools/config/servo_hydraulic_fields.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -157,6 +158,35 @@ RigUnits parse_units(const JsonFields& units) {
                                              "' is not a consistent set (known: m N kg s; in lbf lbf s^2/in s)");
 }
 
+// "sensors.fixed_point_displacement_range" (the rig's length unit): what the Q31 controller's
+// displacement inputs saturate at (docs/target.md, "Fixed-point build"). Every displacement
+// the supervisor lets through must fit inside it, or the Q31 loop would clip what the float
+// loop sees; the default keeps the thesis rig's +-4 in (twice its 2 in half stroke).
+double fixed_point_displacement_range(const JsonFields& sensors, const JsonFields& limits, const CommandLimits& parsed,
+                                      const std::string& unit) {
+  const char* const key = "fixed_point_displacement_range";
+  double largest_allowed = std::max(parsed.max_displacement, parsed.max_command);
+  std::string largest_name = parsed.max_command > parsed.max_displacement ? "max_command" : "max_displacement";
+  if (limits.has("max_desired_displacement") && limits.number("max_desired_displacement") > largest_allowed) {
+    largest_allowed = limits.number("max_desired_displacement");
+    largest_name = "max_desired_displacement";
+  }
+  if (!sensors.has(key))
+    return limits.has("actuator_half_stroke") ? 2.0 * limits.positive("actuator_half_stroke") : 2.0 * largest_allowed;
+  const double range = sensors.number(key);
+  if (!std::isfinite(range) || !(range > 0))
+    sensors.fail(sensors.field_path(key), "must be a positive number of " + unit + " (the Q31 displacement range), found " +
+                                              std::to_string(range));
+  if (range < largest_allowed)
+    sensors.fail(sensors.field_path(key), "must be at least limits." + largest_name + " (" + std::to_string(largest_allowed) +
+                                              " " + unit + "): the Q31 inputs would clip displacements the supervisor "
+                                              "lets through; found " + std::to_string(range) + " " + unit);
+  // The Q31 signals carry exponents -30..30 (firmware/signal/q31_format.hpp).
+  if (range > std::ldexp(1.0, 30))
+    sensors.fail(sensors.field_path(key), "must be at most 2^30 " + unit + ", found " + std::to_string(range));
+  return range;
+}
+
 }  // namespace
 
 Rig parse_rig(const JsonFields& fields) {
@@ -193,7 +223,8 @@ Rig parse_rig(const JsonFields& fields) {
 
   const JsonFields sensors = fields.object("sensors");
   sensors.only({"lvdt_units_per_volt", "load_cell_units_per_volt", "command_units_per_volt", "dac_bits",
-                "lvdt_noise_rms", "load_cell_noise_rms", "noise_seed", "io_latency_ticks"});
+                "lvdt_noise_rms", "load_cell_noise_rms", "noise_seed", "io_latency_ticks",
+                "fixed_point_displacement_range"});
   SensorModel& model_sensors = rig.emulated.sensors;
   model_sensors.displacement_sensor = calibration(sensors, "lvdt_units_per_volt");
   model_sensors.force_sensor = calibration(sensors, "load_cell_units_per_volt");
@@ -227,6 +258,7 @@ Rig parse_rig(const JsonFields& fields) {
   if (rig.firmware.limits.max_command > command_full_scale)
     limits.fail(limits.field_path("max_command"),
                 "exceeds the DAC's full scale (" + std::to_string(command_full_scale) + ")");
+  rig.fixed_point_displacement_range = fixed_point_displacement_range(sensors, limits, rig.firmware.limits, rig.length_unit());
   return rig;
 }
 

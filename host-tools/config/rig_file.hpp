@@ -21,6 +21,13 @@ struct Rig {
   RigConfiguration firmware;
   EmulatedRigConfiguration emulated;
   RigUnits units;
+  // The displacement range of the Q31 controller's inputs (x_d and x_m; the filtered x_m gets
+  // the filter's gain on it), in the rig's length unit: "sensors.fixed_point_displacement_range".
+  // When the file gives none: twice limits.actuator_half_stroke (the thesis rig's +-4 in, the
+  // constant it used to be), else twice the largest displacement the supervisor lets through.
+  double fixed_point_displacement_range = 0;
+  // The rig's length unit as a message prints it ("in" when the file states no units).
+  std::string length_unit() const { return units.length.empty() ? "in" : units.length; }
 };
 
 Rig parse_rig(const JsonFields& fields);

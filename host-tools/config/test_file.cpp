@@ -9,6 +9,7 @@
 #include "host-tools/config/relative_path.hpp"
 #include "host-tools/design/coefficient_image_file.hpp"
 #include "host-tools/design/design_file.hpp"
+#include "host-tools/design/fixed_point_scaling.hpp"
 #include "host-tools/design/linear_inverse_compensation.hpp"
 #include "host-tools/design/model_based_feedforward_fields.hpp"
 #include "host-tools/ground_motion/ground_motion_record.hpp"
@@ -181,7 +182,21 @@ TestSetup parse_test(const nlohmann::json& json, const std::string& path) {
     setup.structure = to_structure_configuration(setup.partition, structure, rate_hz);
   }
 
-  setup.coefficients = parse_controller(fields.object("controller"), path, rate_hz, setup.controller_description);
+  const JsonFields controller = fields.object("controller");
+  setup.coefficients = parse_controller(controller, path, rate_hz, setup.controller_description);
+  // A set designed here gets its Q31 scaling for this rig's displacement range; a set from an
+  // image file or a store keeps the scaling it was designed with (checked below for Q31 runs).
+  const bool designed_here = !controller.has("image") && !controller.has("store");
+  if (designed_here && (setup.coefficients.flags & kFlagFixedPointScaled)) {
+    try {
+      scale_for_fixed_point(setup.coefficients, setup.rig.fixed_point_displacement_range);
+    } catch (const std::invalid_argument& error) {
+      fields.fail("rig", std::string("sensors.fixed_point_displacement_range (") +
+                             std::to_string(setup.rig.fixed_point_displacement_range) + " " + setup.rig.length_unit() +
+                             ") cannot scale the controller: " + error.what());
+    }
+    seal_coefficient_image(setup.coefficients);
+  }
   if (setup.coefficients.sample_rate_hz != rate_hz)
     fields.fail("controller", setup.controller_description + " is for " + std::to_string(setup.coefficients.sample_rate_hz) +
                                   " Hz, the rig's tick runs at " + std::to_string(rate_hz) +
@@ -192,6 +207,15 @@ TestSetup parse_test(const nlohmann::json& json, const std::string& path) {
     if (!(setup.coefficients.flags & kFlagFixedPointScaled))
       fields.fail(fields.field_path("controller_arithmetic"),
                   "the controller's coefficient set has no Q31 scaling (export it again with `rths design`)");
+    // The Q31 inputs saturate at 2^(input exponent): a set scaled for a smaller range than this
+    // rig's would clip displacements the supervisor lets through.
+    const double saturates_at = std::ldexp(1.0, setup.coefficients.input_exponent[0]);
+    if (saturates_at < setup.rig.fixed_point_displacement_range)
+      fields.fail(fields.field_path("controller_arithmetic"),
+                  "the controller's Q31 inputs saturate at +-" + std::to_string(saturates_at) + " " +
+                      setup.rig.length_unit() + ", inside the rig's sensors.fixed_point_displacement_range (" +
+                      std::to_string(setup.rig.fixed_point_displacement_range) + " " + setup.rig.length_unit() +
+                      "): design the set for this rig");
     setup.controller_arithmetic = ControllerArithmetic::q31;
     setup.controller_description += " (Q31 controller and filter)";
   } else if (arithmetic != "floating_point") {

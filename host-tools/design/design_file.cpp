@@ -114,7 +114,7 @@ nlohmann::json margins_json(const Margins& m) {
 
 HInfinityDesignParameters parse_design(const JsonFields& fields) {
   fields.only({"name", "comment", "sample_rate_hz", "plant", "target", "filter", "precompensator", "gamma_factor",
-               "discretisation", "reduced_order", "real_loop", "plant_set", "units"});
+               "discretisation", "reduced_order", "real_loop", "plant_set", "units", "fixed_point_displacement_range"});
   HInfinityDesignParameters p;
   p.sample_rate_hz = fields.has("sample_rate_hz") ? fields.positive("sample_rate_hz") : 1024.0;
   parse_transfer_function(fields.object("plant"), p.plant_numerator, p.plant_denominator);
@@ -193,6 +193,12 @@ HInfinityDesignParameters parse_design(const JsonFields& fields) {
     units.only({"displacement"});
     p.displacement_unit = units.text("displacement");
     if (p.displacement_unit.empty()) units.fail(units.field_path("displacement"), "is empty");
+  }
+  if (fields.has("fixed_point_displacement_range")) {
+    const double range = fields.positive("fixed_point_displacement_range");
+    if (range > std::ldexp(1.0, 30))
+      fields.fail(fields.field_path("fixed_point_displacement_range"), "must be at most 2^30, found " + std::to_string(range));
+    p.fixed_point_displacement_range = range;
   }
   if (fields.has("plant_set")) parse_plant_set(fields.object("plant_set"));  // checked here, used by read_plant_set
   return p;
@@ -297,11 +303,11 @@ nlohmann::json design_report(const HInfinityDesign& d) {
   }
   r["frequency_responses"] = responses;
   // The Q31 scaling the image carries (docs/target.md, "Fixed-point build"): each exponent and
-  // the worst-case bound it holds, for inputs inside kFixedPointDisplacementRange.
+  // the worst-case bound it holds, for inputs inside the design's displacement range.
   const CoefficientImage& image = d.image;
-  const FixedPointBounds bounds = fixed_point_bounds(image);
+  const FixedPointBounds bounds = fixed_point_bounds(image, p.fixed_point_displacement_range);
   r["fixed_point"] = {
-      {"displacement_range", kFixedPointDisplacementRange},
+      {"displacement_range", p.fixed_point_displacement_range},
       {"input_exponents", {image.input_exponent[0], image.input_exponent[1]}},
       {"filter_exponent", image.filter_exponent},
       {"filter_l1_gain", bounds.filter_l1_gain},

@@ -10,13 +10,16 @@
 // to s, and no input sequence inside the bounds gets closer than that. Each signal's exponent
 // is the smallest e with bound <= 2^e, so nothing can overflow and no bit is wasted beyond
 // the rounding up to a power of two. The inputs are displacements, bounded by the rig's
-// range: both the desired and the measured displacement get kFixedPointDisplacementRange; the
-// filtered displacement gets the filter's l1 gain times that.
+// range: both the desired and the measured displacement get the displacement range; the
+// filtered displacement gets the filter's l1 gain times that. The range is the rig's
+// ("sensors.fixed_point_displacement_range" in a rig file, in its length unit; a test run
+// scales its set for its rig), or the design file's for `rths design` alone.
 namespace rths::host {
 
-// +-4 in: twice the +-2 in of the thesis actuator's 4 in stroke, so a command or measurement
-// beyond the stroke (which the supervisor trips on) is still represented, not clipped.
-inline constexpr double kFixedPointDisplacementRange = 4.0;
+// Where neither file gives one: +-4 in, twice the +-2 in of the thesis actuator's 4 in stroke,
+// so a command or measurement beyond the stroke (which the supervisor trips on) is still
+// represented, not clipped.
+inline constexpr double kDefaultFixedPointDisplacementRange = 4.0;
 
 struct FixedPointBounds {
   double filter_l1_gain = 1.0;     // ||F||_1: the filtered displacement's gain
@@ -26,10 +29,10 @@ struct FixedPointBounds {
 };
 
 // The bounds for inputs of exactly 2^(input exponent) (what the Q31 inputs saturate at).
-FixedPointBounds fixed_point_bounds(const CoefficientImage& image, double displacement_range = kFixedPointDisplacementRange);
+FixedPointBounds fixed_point_bounds(const CoefficientImage& image, double displacement_range = kDefaultFixedPointDisplacementRange);
 
 // Sets the exponents and kFlagFixedPointScaled; throws std::invalid_argument naming the signal
 // whose range cannot be represented. The caller seals the image afterwards.
-void scale_for_fixed_point(CoefficientImage& image, double displacement_range = kFixedPointDisplacementRange);
+void scale_for_fixed_point(CoefficientImage& image, double displacement_range = kDefaultFixedPointDisplacementRange);
 
 }  // namespace rths::host

@@ -179,7 +179,7 @@ HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
   image.d[1] = -c.d(0, 0);
   image.filter_sections = static_cast<std::uint16_t>(d.filter.sections.size());
   for (std::size_t s = 0; s < d.filter.sections.size(); ++s) image.feedback_filter[s] = d.filter.sections[s];
-  scale_for_fixed_point(image);
+  scale_for_fixed_point(image, p.fixed_point_displacement_range);
   seal_coefficient_image(image);
   d.image = image;
   d.real_loop = assess_real_loop(d.plant, d.image, p.requirements.io_latency_ticks);

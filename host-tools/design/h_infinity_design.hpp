@@ -5,6 +5,7 @@
 #include "firmware/coefficients/coefficient_image.hpp"
 #include "host-tools/design/balanced_truncation.hpp"
 #include "host-tools/design/butterworth_filter.hpp"
+#include "host-tools/design/fixed_point_scaling.hpp"
 #include "host-tools/design/loop_analysis.hpp"
 #include "host-tools/design/ncf_loop_shaping.hpp"
 #include "host-tools/design/real_loop.hpp"
@@ -46,6 +47,9 @@ struct HInfinityDesignParameters {
   double integrator_leak_s = 600; // a target integrator is realised in W as 1/(s + 1/leak)
   RealLoopRequirements requirements;  // what the loop that runs must meet (real_loop.hpp)
   std::string displacement_unit = "the plant's displacement unit";  // for exports ("units" field)
+  // The Q31 inputs' displacement range ("fixed_point_displacement_range", in the plant's
+  // displacement unit); a test run scales the set again for its own rig's range.
+  double fixed_point_displacement_range = kDefaultFixedPointDisplacementRange;
 };
 
 struct HInfinityDesign {

@@ -5,9 +5,11 @@ add_executable(fixed_point_tests
   fixed_point_accuracy_test.cpp
   closed_loop_q31_test.cpp
   arithmetic_command_test.cpp
-  q31_format_test.cpp)
+  q31_format_test.cpp
+  rig_displacement_range_test.cpp)
 target_link_libraries(fixed_point_tests PRIVATE rths_host_tools GTest::gtest_main)
-target_compile_definitions(fixed_point_tests PRIVATE RTHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(fixed_point_tests PRIVATE RTHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                     RTHS_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
 gtest_discover_tests(fixed_point_tests PROPERTIES LABELS fixed_point DISCOVERY_TIMEOUT 60)
 
 # Host cost of one controller tick (output + commit) and one filter step, double / float / Q31,

@@ -26,7 +26,7 @@ PlantParameter parse_parameter(const JsonFields& set, const std::string& key, bo
     if (f.has("min") || f.has("max")) f.fail(f.field_path("values"), "give either values or min and max, not both");
     p.values = f.numbers("values");
     if (p.values.empty()) f.fail(f.field_path("values"), "is empty");
-    for (std::size_t i = 0; i < p.values.size(); ++i) check(p.values[i], f.field_path("values") + "[" + std::to_string(i) + "]");
+    for (std::size_t i = 0; i < p.values.size(); ++i) check(p.values[i], f.element_path("values", i));
   } else {
     if (!f.has("min") || !f.has("max")) f.fail(f.field_path(f.has("min") ? "max" : "min"), "is missing (give values, or min and max)");
     p.minimum = f.number("min");
@@ -71,7 +71,7 @@ PlantSetSpecification parse_plant_set(const JsonFields& set) {
     if (!list.is_array()) set.fail(set.field_path("plants"), "must be an array of plants");
     if (list.empty()) set.fail(set.field_path("plants"), "is empty: a plant set needs at least one plant");
     for (std::size_t i = 0; i < list.size(); ++i) {
-      const JsonFields f(list[i], set.file(), set.field_path("plants") + "[" + std::to_string(i) + "]");
+      const JsonFields f(list[i], set.file(), set.element_path("plants", i));
       f.only({"name", "numerator", "denominator"});
       PlantSetSpecification::Extra e;
       e.name = f.text_or("name", "plant " + std::to_string(i + 1));

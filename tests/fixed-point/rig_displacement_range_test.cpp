@@ -99,14 +99,14 @@ TEST(RigDisplacementRange, BadRangesAreRefusedWithTheFieldAndItsUnit) {
       {0.0, "must be positive"},
       {-4.0, "must be positive"},
       {"4 in", "must be a number"},
-      {1.0, "must be at least limits.max_desired_displacement (2.000000 in)"},
+      {1.0, "must be at least limits/max_desired_displacement (2.0 in)"},
       {1e12, "must be at most 2^30 in"},
   };
   for (const Case& c : cases) {
     json test = base;
     test["rig"]["sensors"]["fixed_point_displacement_range"] = c.value;
     const std::string message = refusal(test);
-    EXPECT_NE(message.find("rig.sensors.fixed_point_displacement_range"), std::string::npos) << message;
+    EXPECT_NE(message.find("/rig/sensors/fixed_point_displacement_range"), std::string::npos) << message;
     EXPECT_NE(message.find(c.says), std::string::npos) << c.value.dump() << ": " << message;
   }
   // In an SI rig the unit in the message is the rig's.
@@ -116,7 +116,7 @@ TEST(RigDisplacementRange, BadRangesAreRefusedWithTheFieldAndItsUnit) {
     host::parse_rig(host::JsonFields(si, "si-rig.json", ""));
     ADD_FAILURE() << "0.01 m accepted";
   } catch (const host::ConfigError& error) {
-    EXPECT_NE(std::string(error.what()).find("0.050000 m"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("(0.05 m)"), std::string::npos) << error.what();
   }
 }
 
@@ -134,7 +134,7 @@ TEST(RigDisplacementRange, AQ31ImageFileScaledForLessThanTheRigsRangeIsRefused) 
   test["controller"] = {{"image", path}};
   const std::string message = refusal(test);
   EXPECT_NE(message.find("controller_arithmetic"), std::string::npos) << message;
-  EXPECT_NE(message.find("saturate at +-1.000000 in"), std::string::npos) << message;
+  EXPECT_NE(message.find("saturate at +-1.0 in"), std::string::npos) << message;
   test["controller_arithmetic"] = "floating_point";
   EXPECT_EQ(refusal(test), "");
   test["controller_arithmetic"] = "q31";

@@ -57,19 +57,19 @@ TEST(RigLimitsFile, OptionalFieldsDefaultToOff) {
 TEST(RigLimitsFile, BadInputNamesTheField) {
   nlohmann::json json = thesis_rig_json();
   json["limits"]["actions"]["stroke_limit"] = "pray";
-  EXPECT_NE(error_of(json).find("limits.actions.stroke_limit"), std::string::npos) << error_of(json);
+  EXPECT_NE(error_of(json).find("/limits/actions/stroke_limit"), std::string::npos) << error_of(json);
   json = thesis_rig_json();
   json["limits"]["actions"]["emergency_stop"] = "indicate";
-  EXPECT_NE(error_of(json).find("limits.actions.emergency_stop"), std::string::npos) << error_of(json);
+  EXPECT_NE(error_of(json).find("/limits/actions/emergency_stop"), std::string::npos) << error_of(json);
   json = thesis_rig_json();
   json["limits"]["actions"]["stroke_limt"] = "hold";
   EXPECT_NE(error_of(json).find("stroke_limt"), std::string::npos) << error_of(json);
   json = thesis_rig_json();
   json["limits"]["max_force"] = 2300;  // above the 2200 lb capacity
-  EXPECT_NE(error_of(json).find("limits.max_force"), std::string::npos) << error_of(json);
+  EXPECT_NE(error_of(json).find("/limits/max_force"), std::string::npos) << error_of(json);
   json = thesis_rig_json();
   json["limits"]["safe_ramp_rate"] = 51.2;  // faster than the rate limit
-  EXPECT_NE(error_of(json).find("limits.safe_ramp_rate"), std::string::npos) << error_of(json);
+  EXPECT_NE(error_of(json).find("/limits/safe_ramp_rate"), std::string::npos) << error_of(json);
 }
 
 // The rate is the rig's, 512 to 8192 Hz: anything else is refused with the range named.
@@ -116,12 +116,12 @@ TEST(RigLimitsFile, TickCountedFieldsAreRefusedWithTheirNewName) {
     nlohmann::json json = thesis_rig_json();
     json["limits"][pair[0]] = 1;
     const std::string error = error_of(json);
-    EXPECT_NE(error.find(std::string("limits.") + pair[0]), std::string::npos) << error;
+    EXPECT_NE(error.find(std::string("/limits/") + pair[0]), std::string::npos) << error;
     EXPECT_NE(error.find(pair[1]), std::string::npos) << error;
   }
   nlohmann::json json = thesis_rig_json();
   json["limits"]["velocity_window_s"] = 0.1;  // 102 ticks: more than the 64 the window holds
-  EXPECT_NE(error_of(json).find("limits.velocity_window_s"), std::string::npos) << error_of(json);
+  EXPECT_NE(error_of(json).find("/limits/velocity_window_s"), std::string::npos) << error_of(json);
 }
 
 }  // namespace

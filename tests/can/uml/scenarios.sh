@@ -124,10 +124,10 @@ for name, controller in (("run-from-store", {"store": store}), ("run-from-image"
     test["controller"] = controller
     json.dump(test, open(os.path.join(session, name + ".json"), "w"), indent=1)
 PY
-"$R" run "$S/run-from-store.json" > "$S/run-from-store.out" 2>&1
+"$R" run "$S/run-from-store.json" --out "$S/run-from-store" --force > "$S/run-from-store.out" 2>&1
 check "rths run with the store exits 0" test $? = 0
 check "rths run uses the stored set" grep -q "^controller: .* from the store $store/active.img" "$S/run-from-store.out"
-"$R" run "$S/run-from-image.json" > "$S/run-from-image.out" 2>&1
+"$R" run "$S/run-from-image.json" --out "$S/run-from-image" --force > "$S/run-from-image.out" 2>&1
 check "the run from the store equals the run from the image file" \
   test "$(grep '^history checksum' "$S/run-from-store.out")" = "$(grep '^history checksum' "$S/run-from-image.out")"
 finish
@@ -184,7 +184,9 @@ start_node relay vcan1 "$store"
 for seed in 1 2; do
   image="$S/alpha12.img"; [ $((seed % 2)) = 0 ] && image="$S/designed.img"
   start_relay faults-$seed --drop 0.02 --duplicate 0.02 --reorder 0.02 --corrupt 0.01 --seed $seed
-  upload relay_faults_$seed --iface vcan0 --retries 10 --total-timeout-s 40 "$image"
+  # 90 s: the bound is on completing, not on speed. On an idle machine seed 2 takes ~25 s; with
+  # two other builds on the two cores User-Mode Linux ran it past 40 s (read-back gave up).
+  upload relay_faults_$seed --iface vcan0 --retries 10 --total-timeout-s 90 "$image"
   stop_pid $relay_pid
   cat "$S/faults-$seed.relay.log" >> "$S/relay_faults.log"
   check "seed $seed: the upload completes despite the faults (exit 0)" test "$rc" = 0

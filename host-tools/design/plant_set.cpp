@@ -1,6 +1,8 @@
 #include "host-tools/design/plant_set.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <cstdio>
 #include <random>
 
@@ -11,16 +13,22 @@ namespace {
 
 constexpr long kMaxDraws = 100000;
 
-PlantParameter parse_parameter(const JsonFields& set, const std::string& key, bool whole, bool needs_nominal) {
+enum class Kind { positive, non_negative, whole_ticks };
+
+PlantParameter parse_parameter(const JsonFields& set, const std::string& key, Kind kind, bool needs_nominal,
+                               double maximum = INFINITY) {
   PlantParameter p;
   if (!set.has(key)) return p;
   const JsonFields f = set.object(key);
   f.only({"nominal", "values", "min", "max"});
   p.given = true;
   if (needs_nominal) p.nominal = f.positive("nominal");
+  const bool whole = kind == Kind::whole_ticks;
   const auto check = [&](double v, const std::string& field) {
     if (whole && (v < 0 || v > 64 || v != std::floor(v))) f.fail(field, "must be a whole number of ticks 0..64, found " + std::to_string(v));
-    if (!whole && !(v > 0)) f.fail(field, "must be positive, found " + std::to_string(v));
+    if (kind == Kind::positive && !(v > 0)) f.fail(field, "must be positive, found " + std::to_string(v));
+    if (kind == Kind::non_negative && !(v >= 0)) f.fail(field, "must not be negative, found " + std::to_string(v));
+    if (!(v <= maximum)) f.fail(field, "must be at most " + std::to_string(maximum) + ", found " + std::to_string(v));
   };
   if (f.has("values")) {
     if (f.has("min") || f.has("max")) f.fail(f.field_path("values"), "give either values or min and max, not both");
@@ -54,16 +62,35 @@ std::string number_text(double v) {
   return text;
 }
 
-// G = N / D at P -> at r P: r N / (D - N + r N), both padded to the denominator's length.
-void at_inner_loop_gain(const Polynomial& numerator, const Polynomial& denominator, double ratio, Polynomial& n, Polynomial& d) {
+// G = N / D at P -> at r P with a valve lag 1/(tau s + 1) in the open loop:
+// r N / ((D - N)(tau s + 1) + r N); tau = 0 gives r N / (D - N + r N).
+void at_inner_loop_gain(const Polynomial& numerator, const Polynomial& denominator, double ratio, double valve_tau,
+                        Polynomial& n, Polynomial& d) {
   n = scale(numerator, ratio);
-  d = add(denominator, scale(numerator, ratio - 1));
+  if (valve_tau == 0) {
+    d = add(denominator, scale(numerator, ratio - 1));
+  } else {
+    d = add(multiply(add(denominator, scale(numerator, -1.0)), {valve_tau, 1.0}), scale(numerator, ratio));
+  }
+}
+
+// A delay of `seconds`: whole ticks returned, the rest in series with N / D as the (2,2) Pade
+// approximant of e^{-s t}.
+int apply_delay(double seconds, double period, Polynomial& n, Polynomial& d) {
+  const double ticks = std::floor(seconds / period + 1e-9);
+  const double t = std::max(0.0, seconds - ticks * period);
+  if (t > 0) {
+    n = multiply(n, {t * t / 12, -t / 2, 1.0});
+    d = multiply(d, {t * t / 12, t / 2, 1.0});
+  }
+  return static_cast<int>(ticks);
 }
 
 }  // namespace
 
 PlantSetSpecification parse_plant_set(const JsonFields& set) {
-  set.only({"plants", "inner_loop_gain", "extra_latency_ticks", "draws", "seed", "structure", "comment"});
+  set.only({"plants", "inner_loop_gain", "extra_latency_ticks", "extra_delay_s", "valve_flow_gain", "valve_time_constant_s",
+            "specimen_stiffness", "draws", "seed", "structure", "comment"});
   PlantSetSpecification s;
   s.given = true;
   if (set.has("plants")) {
@@ -81,8 +108,12 @@ PlantSetSpecification parse_plant_set(const JsonFields& set) {
       s.plants.push_back(e);
     }
   }
-  s.inner_loop_gain = parse_parameter(set, "inner_loop_gain", false, true);
-  s.extra_latency_ticks = parse_parameter(set, "extra_latency_ticks", true, false);
+  s.inner_loop_gain = parse_parameter(set, "inner_loop_gain", Kind::positive, true);
+  s.extra_latency_ticks = parse_parameter(set, "extra_latency_ticks", Kind::whole_ticks, false);
+  s.extra_delay_s = parse_parameter(set, "extra_delay_s", Kind::non_negative, false, 1.0);
+  s.valve_flow_gain = parse_parameter(set, "valve_flow_gain", Kind::positive, false, 100.0);
+  s.valve_time_constant_s = parse_parameter(set, "valve_time_constant_s", Kind::non_negative, false, 1.0);
+  s.specimen_stiffness = parse_parameter(set, "specimen_stiffness", Kind::positive, false);
   if (set.has("draws")) {
     const nlohmann::json& raw = set.raw("draws");
     if (!raw.is_number()) set.fail(set.field_path("draws"), "must be a whole number, found " + raw.dump());
@@ -96,11 +127,15 @@ PlantSetSpecification parse_plant_set(const JsonFields& set) {
     if (seed < 0) set.fail(set.field_path("seed"), "must not be negative");
     s.seed = static_cast<std::uint64_t>(seed);
   }
-  const bool ranged = (s.inner_loop_gain.given && s.inner_loop_gain.values.empty()) ||
-                      (s.extra_latency_ticks.given && s.extra_latency_ticks.values.empty());
+  bool ranged = false, varied = false;
+  for (const PlantParameter* q : s.parameters()) {
+    ranged = ranged || (q->given && q->values.empty());
+    varied = varied || q->given;
+  }
   if (ranged && s.draws == 0) set.fail(set.field_path("draws"), "is missing: a min..max range is sampled by seeded draws");
-  if (s.plants.empty() && !s.inner_loop_gain.given && !s.extra_latency_ticks.given)
-    set.fail(set.field_path("plants"), "the plant set has no plants (give plants, inner_loop_gain or extra_latency_ticks)");
+  if (s.plants.empty() && !varied)
+    set.fail(set.field_path("plants"), "the plant set has no plants (give plants, inner_loop_gain, extra_latency_ticks, "
+                                       "extra_delay_s, valve_flow_gain, valve_time_constant_s or specimen_stiffness)");
   if (set.has("structure")) {
     const JsonFields st = set.object("structure");
     st.only({"physical_damping", "sweep_hz"});
@@ -119,43 +154,76 @@ PlantSetSpecification parse_plant_set(const JsonFields& set) {
   return s;
 }
 
-std::vector<PlantCase> expand_plant_set(const PlantSetSpecification& set, const Polynomial& numerator, const Polynomial& denominator) {
+std::vector<PlantCase> expand_plant_set(const PlantSetSpecification& set, const Polynomial& numerator, const Polynomial& denominator,
+                                        double period) {
   std::vector<PlantCase> cases;
-  cases.push_back({"nominal", numerator, denominator, 0});
-  for (const auto& e : set.plants) cases.push_back({e.name, e.numerator, e.denominator, 0});
-  const PlantParameter& gain = set.inner_loop_gain;
-  const PlantParameter& latency = set.extra_latency_ticks;
-  const auto make = [&](double p, int ticks, const std::string& prefix) {
+  cases.push_back({"nominal", numerator, denominator, 0, 0});
+  for (const auto& e : set.plants) cases.push_back({e.name, e.numerator, e.denominator, 0, 0});
+  const std::vector<const PlantParameter*> parameters = set.parameters();
+  const char* const labels[] = {"P ", "valve gain x", "valve tau ", "+", "delay ", "Ke "};
+  const char* const units[] = {"", "", " s", " ticks", " s", ""};
+  // values[i]: the value of parameters[i] (unused when not given).
+  const auto make = [&](const std::vector<double>& values, const std::string& prefix) {
     PlantCase c;
-    c.extra_latency_ticks = ticks;
     c.name = prefix;
-    if (gain.given) {
-      at_inner_loop_gain(numerator, denominator, p / gain.nominal, c.numerator, c.denominator);
-      c.name += "P " + number_text(p);
+    const PlantSetSpecification& s = set;
+    const double gain_ratio = s.inner_loop_gain.given ? values[0] / s.inner_loop_gain.nominal : 1.0;
+    const double flow = s.valve_flow_gain.given ? values[1] : 1.0;
+    const double tau = s.valve_time_constant_s.given ? values[2] : 0.0;
+    if (s.inner_loop_gain.given || s.valve_flow_gain.given || s.valve_time_constant_s.given) {
+      at_inner_loop_gain(numerator, denominator, gain_ratio * flow, tau, c.numerator, c.denominator);
     } else {
       c.numerator = numerator;
       c.denominator = denominator;
     }
-    if (latency.given) c.name += std::string(gain.given ? ", " : "") + "+" + std::to_string(ticks) + " ticks";
+    c.extra_latency_ticks = s.extra_latency_ticks.given ? static_cast<int>(values[3]) : 0;
+    if (s.extra_delay_s.given) c.extra_latency_ticks += apply_delay(values[4], period, c.numerator, c.denominator);
+    if (s.specimen_stiffness.given) c.specimen_stiffness = values[5];
+    bool first = true;
+    for (std::size_t i = 0; i < parameters.size(); ++i) {
+      if (!parameters[i]->given) continue;
+      c.name += std::string(first ? "" : ", ") + labels[i] + number_text(values[i]) + units[i];
+      first = false;
+    }
     return c;
   };
-  // The grid of the value lists (a ranged parameter stays at its nominal here).
-  const std::vector<double> gains = !gain.values.empty() ? gain.values : std::vector<double>{gain.given ? gain.nominal : 1.0};
-  const std::vector<double> ticks = !latency.values.empty() ? latency.values : std::vector<double>{0.0};
-  if (!gain.values.empty() || !latency.values.empty())
-    for (double p : gains)
-      for (double t : ticks) cases.push_back(make(p, static_cast<int>(t), ""));
+  // The grid of the value lists, the last parameter varying fastest; a ranged parameter stays
+  // neutral here (the inner-loop gain at its nominal, a flow-gain factor 1, no lag or delay,
+  // the partition's own specimen).
+  const double neutral[] = {set.inner_loop_gain.nominal, 1.0, 0.0, 0.0, 0.0, 0.0};
+  std::vector<std::vector<double>> axes;
+  bool any_list = false;
+  for (std::size_t i = 0; i < parameters.size(); ++i) {
+    any_list = any_list || !parameters[i]->values.empty();
+    axes.push_back(!parameters[i]->values.empty() ? parameters[i]->values : std::vector<double>{neutral[i]});
+  }
+  if (any_list) {
+    std::vector<std::size_t> index(axes.size(), 0);
+    for (bool more = true; more;) {
+      std::vector<double> values;
+      for (std::size_t i = 0; i < axes.size(); ++i) values.push_back(axes[i][index[i]]);
+      cases.push_back(make(values, ""));
+      more = false;
+      for (std::size_t i = axes.size(); i-- > 0;) {
+        if (++index[i] < axes[i].size()) {
+          more = true;
+          break;
+        }
+        index[i] = 0;
+      }
+    }
+  }
   std::mt19937_64 random(set.seed);
-  for (long i = 0; i < set.draws; ++i) {
-    const auto pick = [&](const PlantParameter& q, double fallback, bool whole) {
-      if (!q.given) return fallback;
+  for (long d = 0; d < set.draws; ++d) {
+    const auto pick = [&](const PlantParameter& q, bool whole) {
+      if (!q.given) return 0.0;
       if (!q.values.empty()) return q.values[std::uniform_int_distribution<std::size_t>(0, q.values.size() - 1)(random)];
       if (whole) return double(std::uniform_int_distribution<long>(std::lround(q.minimum), std::lround(q.maximum))(random));
       return std::uniform_real_distribution<double>(q.minimum, q.maximum)(random);
     };
-    const double p = pick(gain, 1.0, false);
-    const double t = pick(latency, 0.0, true);
-    cases.push_back(make(p, static_cast<int>(t), "draw " + std::to_string(i + 1) + ": "));
+    std::vector<double> values;
+    for (const PlantParameter* q : parameters) values.push_back(pick(*q, q == &set.extra_latency_ticks));
+    cases.push_back(make(values, "draw " + std::to_string(d + 1) + ": "));
   }
   return cases;
 }
@@ -164,7 +232,7 @@ Robustness assess_robustness(const HInfinityDesign& d, const PlantSetSpecificati
   Robustness r;
   const double period = 1.0 / d.parameters.sample_rate_hz;
   const int base_latency = d.parameters.requirements.io_latency_ticks;
-  for (const PlantCase& c : expand_plant_set(set, d.parameters.plant_numerator, d.parameters.plant_denominator)) {
+  for (const PlantCase& c : expand_plant_set(set, d.parameters.plant_numerator, d.parameters.plant_denominator, period)) {
     PlantCaseResult result;
     result.plant = c;
     const StateSpace plant = realise(c.numerator, c.denominator);
@@ -173,7 +241,9 @@ Robustness assess_robustness(const HInfinityDesign& d, const PlantSetSpecificati
     result.violations = real_loop_violations(result.loop, d.parameters.requirements, plant);
     if (set.structure) {
       const auto stable_at = [&](double hz) {
-        return spectral_radius(discrete_rths_loop(thesis_table1(hz, set.physical_damping), plant, d.image, period, latency).a) < 1;
+        PartitionedStructure partition = thesis_table1(hz, set.physical_damping);
+        if (c.specimen_stiffness > 0) partition.physical_stiffness = c.specimen_stiffness;  // the numerical part as designed
+        return spectral_radius(discrete_rths_loop(partition, plant, d.image, period, latency).a) < 1;
       };
       std::vector<bool> stable;
       for (double hz : set.sweep_hz) stable.push_back(stable_at(hz));

@@ -233,6 +233,12 @@ int sweep(const SweepArguments& arguments) {
   if (plan.reference_peak_force > 0)
     report << "Intensity: each case's record scaled so that the reference's peak spring force in the specimen is "
            << plan.reference_peak_force << ", scale at most " << plan.max_scale << ".\n";
+  for (const SweepAxis& axis : plan.axes)
+    if (!axis.descriptions.empty()) {
+      report << "\nPlants (" << axis.origin << "):\n\n| " << axis.name << " | plant |\n|---|---|\n";
+      for (std::size_t i = 0; i < axis.descriptions.size(); ++i)
+        report << "| " << axis.labels[i] << " | " << axis.descriptions[i] << " |\n";
+    }
   report << "\n";
   report << "## Stability\n\n| " << (plan.axes.size() > 1 ? plan.axes[1].name : std::string("series"))
          << " | last stable " << plan.axes[0].name << " before the first unstable case | first unstable (or not judged) |\n|---|---|---|\n";

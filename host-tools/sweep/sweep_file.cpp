@@ -6,6 +6,9 @@
 
 #include "host-tools/config/json_fields.hpp"
 #include "host-tools/config/relative_path.hpp"
+#include "host-tools/design/design_file.hpp"
+#include "host-tools/design/plant_set.hpp"
+#include "firmware/tick/rig_configuration.hpp"
 
 namespace rths::host {
 namespace {
@@ -116,12 +119,52 @@ MonteCarloPlan read_monte_carlo(const JsonFields& f) {
   return plan;
 }
 
+// The plant-set axis: one case per plant of the set, each the base rig with that plant.
+SweepAxis plant_set_axis(const JsonFields& fields, const SweepPlan& plan, const std::string& path) {
+  PlantSetSpecification set;
+  std::string origin = "/plant_set";
+  if (fields.raw("plant_set").is_string()) {
+    const std::string design = absolute_from(path, fields.text("plant_set"));
+    set = read_plant_set(design);
+    if (!set.given) fields.fail(fields.field_path("plant_set"), "'" + design + "' has no plant_set");
+  } else {
+    set = parse_plant_set(fields.object("plant_set"));
+  }
+  const nlohmann::json& rig = plan.base_test.contains("rig") ? plan.base_test["rig"] : nlohmann::json();
+  const bool transfer_function = rig.is_object() && rig.contains("actuator") && rig["actuator"].is_object() &&
+                                 rig["actuator"].value("model", "") == "transfer_function";
+  if (!transfer_function)
+    fields.fail(fields.field_path("plant_set"), "needs the base test's rig actuator as a transfer function "
+                                                "(\"model\": \"transfer_function\"): it is the set's nominal plant");
+  const JsonFields actuator(rig["actuator"], plan.base_test_file, "/rig/actuator");
+  const Polynomial numerator = actuator.numbers("numerator"), denominator = actuator.numbers("denominator");
+  const double rate = rig.contains("sample_rate_hz") && rig["sample_rate_hz"].is_number() ? rig["sample_rate_hz"].get<double>()
+                                                                                           : double(kThesisTickRateHz);
+  const long base_latency = rig.contains("sensors") && rig["sensors"].is_object() ? rig["sensors"].value("io_latency_ticks", 0L) : 0L;
+  SweepAxis axis;
+  axis.name = "plant (case)";
+  axis.path = "rig";
+  axis.origin = origin;
+  std::size_t number = 0;
+  for (const PlantCase& c : expand_plant_set(set, numerator, denominator, 1.0 / rate)) {
+    nlohmann::json rig_case = rig;
+    rig_case["actuator"]["numerator"] = c.numerator;
+    rig_case["actuator"]["denominator"] = c.denominator;
+    rig_case["sensors"]["io_latency_ticks"] = base_latency + c.extra_latency_ticks;
+    if (c.specimen_stiffness > 0) rig_case["specimen"]["stiffness"] = c.specimen_stiffness;
+    axis.values.push_back(rig_case);
+    axis.labels.push_back(std::to_string(++number));
+    axis.descriptions.push_back(c.name);
+  }
+  return axis;
+}
+
 }  // namespace
 
 SweepPlan read_sweep_file(const std::string& path) {
   const nlohmann::json json = read_json_file(path);
   const JsonFields fields(json, path, "");
-  fields.only({"name", "base_test", "set", "axes", "intensity", "monte_carlo"});
+  fields.only({"name", "base_test", "set", "axes", "intensity", "monte_carlo", "plant_set"});
   SweepPlan plan;
   plan.file = path;
   plan.name = fields.text_or("name", std::filesystem::path(path).stem().string());
@@ -146,7 +189,12 @@ SweepPlan read_sweep_file(const std::string& path) {
       plan.settings[it.key()] = value;
     }
   }
-  if (fields.has("monte_carlo") == fields.has("axes")) fields.fail("axes", "give exactly one of axes or monte_carlo");
+  if (fields.has("monte_carlo") && (fields.has("axes") || fields.has("plant_set")))
+    fields.fail("monte_carlo", "give monte_carlo alone (not with axes or plant_set)");
+  if (!fields.has("monte_carlo") && !fields.has("axes") && !fields.has("plant_set"))
+    fields.fail("axes", "give axes, monte_carlo or plant_set");
+  SweepAxis plants;
+  if (fields.has("plant_set")) plants = plant_set_axis(fields, plan, path);
   if (fields.has("monte_carlo")) {
     plan.monte_carlo = true;
     plan.draws = read_monte_carlo(fields.object("monte_carlo"));
@@ -159,8 +207,15 @@ SweepPlan read_sweep_file(const std::string& path) {
     plan.axes.push_back(axis);
     return plan;
   }
+  if (!fields.has("axes")) {
+    plan.axes.push_back(plants);
+    return plan;
+  }
   const nlohmann::json& axes = fields.raw("axes");
-  if (!axes.is_array() || axes.empty() || axes.size() > 2) fields.fail(fields.field_path("axes"), "must be an array of one or two axes");
+  const std::size_t most = fields.has("plant_set") ? 1 : 2;
+  if (!axes.is_array() || axes.empty() || axes.size() > most)
+    fields.fail(fields.field_path("axes"), fields.has("plant_set") ? "must be an array of one axis (the plant set is the other)"
+                                                                   : "must be an array of one or two axes");
   for (std::size_t a = 0; a < axes.size(); ++a) {
     const JsonFields axis_fields(axes[a], path, fields.element_path("axes", a));
     axis_fields.only({"name", "path", "values", "labels"});
@@ -189,6 +244,13 @@ SweepPlan read_sweep_file(const std::string& path) {
   }
   if (plan.axes.size() == 2 && plan.axes[0].path == plan.axes[1].path)
     fields.fail("/axes/1/path", "both axes set the same field");
+  if (fields.has("plant_set")) {
+    // The plants are the series; the axis given is the x axis. It is applied after the plant
+    // (which sets the whole rig), so an axis inside the rig is not undone by it.
+    if (plan.axes[0].path == "rig") fields.fail("/axes/0/path", "the plant set sets the rig already");
+    plants.labels = plants.descriptions;
+    plan.axes.push_back(plants);
+  }
   if (fields.has("intensity")) {
     const JsonFields intensity = fields.object("intensity");
     intensity.only({"reference_peak_force", "max_scale"});
@@ -211,7 +273,11 @@ nlohmann::json sweep_case(const SweepPlan& plan, const std::vector<std::size_t>&
     test["name"] = name;
     return test;
   }
-  for (std::size_t a = 0; a < plan.axes.size(); ++a) set_at_path(test, plan.axes[a].path, plan.axes[a].values[indices[a]]);
+  // A plant-set axis sets the whole rig: first, so that another axis inside the rig stays set.
+  for (std::size_t a = 0; a < plan.axes.size(); ++a)
+    if (plan.axes[a].path == "rig") set_at_path(test, plan.axes[a].path, plan.axes[a].values[indices[a]]);
+  for (std::size_t a = 0; a < plan.axes.size(); ++a)
+    if (plan.axes[a].path != "rig") set_at_path(test, plan.axes[a].path, plan.axes[a].values[indices[a]]);
   std::string name = plan.name;
   for (std::size_t a = 0; a < plan.axes.size(); ++a) name += ", " + plan.axes[a].name + " = " + plan.axes[a].labels[indices[a]];
   test["name"] = name;
@@ -229,9 +295,12 @@ TestSetup parse_sweep_case(const SweepPlan& plan, const std::vector<std::size_t>
       return error.field() == pointer || error.field().rfind(pointer + "/", 0) == 0;
     };
     for (std::size_t a = 0; a < plan.axes.size(); ++a)
-      if (sets(plan.axes[a].path))
+      if (sets(plan.axes[a].path) && plan.axes[a].path != "rig")
         throw ConfigError(plan.file, "/axes/" + std::to_string(a) + "/values/" + std::to_string(indices[a]),
                           "case '" + name + "': " + error.what());
+    for (std::size_t a = 0; a < plan.axes.size(); ++a)
+      if (!plan.axes[a].origin.empty() && sets(plan.axes[a].path))
+        throw ConfigError(plan.file, plan.axes[a].origin, "case '" + name + "': " + error.what());
     for (auto it = plan.settings.begin(); it != plan.settings.end(); ++it)
       if (sets(it.key())) throw ConfigError(plan.file, "/set/" + JsonFields::pointer_token(it.key()), "case '" + name + "': " + error.what());
     throw ConfigError(plan.file, "(case '" + name + "')", error.what());

@@ -22,7 +22,19 @@ struct SweepAxis {
   std::string path;
   std::vector<nlohmann::json> values;
   std::vector<std::string> labels;
+  // A plant-set axis: its labels are case numbers (the plots' x axis needs numbers) and these
+  // say which plant each is; `origin` is the sweep file's field for refusals.
+  std::vector<std::string> descriptions;
+  std::string origin;
 };
+
+// "plant_set" (instead of an axis, or with one axis): the plants of a design file's plant set
+// (a path: that file's "plant_set") or of one given here (the same fields,
+// host-tools/design/plant_set.hpp), each run as the rig's actuator. The base test's rig must
+// have a transfer-function actuator: it is the set's nominal plant; each case puts its plant
+// (inner-loop gain, valve flow gain and lag, the fractional part of a delay) in
+// rig.actuator, its whole ticks of latency on rig.sensors.io_latency_ticks, and its specimen
+// stiffness in rig.specimen.stiffness. With an axis, the plants are the report's series.
 
 // "monte_carlo" (instead of "axes"): N seeded random draws of test fields, e.g.
 //   {"draws": 1000, "seed": 1, "parameters": [

@@ -11,6 +11,7 @@ add_executable(synthesis_tests
   plant_set_test.cpp
   controller_export_test.cpp
   precompensator_options_test.cpp
+  damping_floor_test.cpp
   strategies_test.cpp)
 target_link_libraries(synthesis_tests PRIVATE rths_host_tools GTest::gtest_main)
 target_compile_definitions(synthesis_tests PRIVATE RTHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

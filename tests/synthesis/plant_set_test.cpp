@@ -10,6 +10,7 @@
 #include "host-tools/config/config_error.hpp"
 #include "host-tools/design/design_command.hpp"
 #include "host-tools/design/design_file.hpp"
+#include "host-tools/analysis/rths_loop_model.hpp"
 
 namespace rths::host {
 namespace {
@@ -51,7 +52,7 @@ const HInfinityDesign& thesis_design() {
 TEST(PlantSet, InnerLoopGainRescalesTheClosedInnerLoop) {
   const HInfinityDesignParameters p = read_design_file(kThesisDesign);
   const PlantSetSpecification set = read_plant_set(kThesisDesign);
-  const std::vector<PlantCase> cases = expand_plant_set(set, p.plant_numerator, p.plant_denominator);
+  const std::vector<PlantCase> cases = expand_plant_set(set, p.plant_numerator, p.plant_denominator, 1.0 / 1024);
   ASSERT_EQ(cases.size(), 4u);  // nominal, then P 2.5, 3, 3.5
   EXPECT_EQ(cases[2].numerator, p.plant_numerator);  // P = nominal: the plant itself
   EXPECT_EQ(cases[2].denominator, p.plant_denominator);
@@ -115,8 +116,8 @@ TEST(PlantSet, SeededDrawsRepeatAndStayInTheirRanges) {
                     {"seed", 7}};
   const std::string path = write("draws", j);
   const HInfinityDesignParameters p = read_design_file(path);
-  const auto a = expand_plant_set(read_plant_set(path), p.plant_numerator, p.plant_denominator);
-  const auto b = expand_plant_set(read_plant_set(path), p.plant_numerator, p.plant_denominator);
+  const auto a = expand_plant_set(read_plant_set(path), p.plant_numerator, p.plant_denominator, 1.0 / 1024);
+  const auto b = expand_plant_set(read_plant_set(path), p.plant_numerator, p.plant_denominator, 1.0 / 1024);
   ASSERT_EQ(a.size(), 26u);
   bool saw_latency = false, saw_none = false;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -167,6 +168,95 @@ TEST(PlantSet, BadSetsAreRefusedWithTheFieldNamed) {
   refused("unstable-plant", {{"plants", {{{"numerator", {1}}, {"denominator", {1, -3, 3, 1}}}}}}, "/plant_set/plants/0/denominator");
   refused("fractional-ticks", {{"extra_latency_ticks", {{"values", {0.5}}}}}, "/plant_set/extra_latency_ticks/values/0");
   refused("misspelt", {{"inner_loop_gains", gain}}, "inner_loop_gains");
+  refused("negative-valve-lag", {{"valve_time_constant_s", {{"values", {-0.001}}}}}, "/plant_set/valve_time_constant_s/values/0");
+  refused("zero-valve-gain", {{"valve_flow_gain", {{"values", {0.0}}}}}, "/plant_set/valve_flow_gain/values/0");
+  refused("delay-min-above-max", {{"extra_delay_s", {{"min", 0.002}, {"max", 0.001}}}, {"draws", 4}}, "/plant_set/extra_delay_s/min");
+  refused("nan-stiffness", {{"specimen_stiffness", {{"values", {"NaN"}}}}}, "/plant_set/specimen_stiffness/values/0");
+  refused("stiffness-range-without-draws", {{"specimen_stiffness", {{"min", 7000}, {"max", 9000}}}}, "/plant_set/draws");
+}
+
+// Valve parameters (issue 13 item 2): a flow-gain factor and a first-order valve lag in the
+// open inner loop, checked against the loop built from G's response: with G = P Go/(1 + P Go),
+// P Go = G/(1 - G), and the new plant is k P Go V/(1 + k P Go V) with V = 1/(tau s + 1).
+TEST(PlantSet, ValveGainAndLagActInTheOpenInnerLoop) {
+  const HInfinityDesignParameters p = read_design_file(kThesisDesign);
+  PlantSetSpecification set;
+  set.given = true;
+  set.valve_flow_gain.given = true;
+  set.valve_flow_gain.values = {0.8, 1.25};
+  set.valve_time_constant_s.given = true;
+  set.valve_time_constant_s.values = {0.0, 0.002};
+  const std::vector<PlantCase> cases = expand_plant_set(set, p.plant_numerator, p.plant_denominator, 1.0 / 1024);
+  ASSERT_EQ(cases.size(), 5u);  // nominal, then the 2 x 2 grid (the lag varying fastest)
+  const StateSpace nominal = realise(p.plant_numerator, p.plant_denominator);
+  const double gains[] = {0.8, 0.8, 1.25, 1.25}, lags[] = {0.0, 0.002, 0.0, 0.002};
+  for (std::size_t i = 1; i < cases.size(); ++i) {
+    SCOPED_TRACE(cases[i].name);
+    const StateSpace plant = realise(cases[i].numerator, cases[i].denominator);
+    for (double hz : {0.0, 1.0, 10.0, 40.0, 100.0}) {
+      const std::complex<double> s(0, 2 * M_PI * hz);
+      const std::complex<double> g = siso_response(nominal, s);
+      const std::complex<double> open = gains[i - 1] * g / (1.0 - g) / (lags[i - 1] * s + 1.0);
+      const std::complex<double> expected = open / (1.0 + open);
+      EXPECT_LT(std::abs(siso_response(plant, s) - expected), 1e-9 * std::abs(expected) + 1e-12) << hz << " Hz";
+    }
+  }
+  EXPECT_NE(cases[2].name.find("valve tau 0.002 s"), std::string::npos) << cases[2].name;
+}
+
+// A delay in seconds, fractions of a tick included: the whole ticks as latency, the rest a
+// (2,2) Pade approximant whose phase is -w t within 0.03 deg to 100 Hz and whose gain is 1.
+TEST(PlantSet, AFractionalDelayIsWholeTicksAndAPadeApproximant) {
+  const HInfinityDesignParameters p = read_design_file(kThesisDesign);
+  const double period = 1.0 / 1024;
+  PlantSetSpecification set;
+  set.given = true;
+  set.extra_delay_s.given = true;
+  set.extra_delay_s.values = {0.0004, 2.5 * period};
+  const std::vector<PlantCase> cases = expand_plant_set(set, p.plant_numerator, p.plant_denominator, period);
+  ASSERT_EQ(cases.size(), 3u);
+  EXPECT_EQ(cases[1].extra_latency_ticks, 0);
+  EXPECT_EQ(cases[2].extra_latency_ticks, 2);
+  const StateSpace nominal = realise(p.plant_numerator, p.plant_denominator);
+  const double fraction[] = {0.0004, 0.5 * period};
+  for (std::size_t i = 1; i < cases.size(); ++i) {
+    const StateSpace plant = realise(cases[i].numerator, cases[i].denominator);
+    for (double hz : {1.0, 10.0, 50.0, 100.0}) {
+      const std::complex<double> s(0, 2 * M_PI * hz);
+      const std::complex<double> ratio = siso_response(plant, s) / siso_response(nominal, s);
+      EXPECT_NEAR(std::abs(ratio), 1.0, 1e-9) << hz << " Hz";
+      EXPECT_NEAR(std::arg(ratio) * 180 / M_PI, -2 * M_PI * hz * fraction[i - 1] * 180 / M_PI, 0.03) << hz << " Hz";
+    }
+  }
+}
+
+// The specimen's stiffness in the structure sweep: the stability limit moves, and each case's
+// limit is where the tick-exact loop of that partition turns unstable (checked either side).
+TEST(PlantSet, SpecimenStiffnessMovesTheRthsStabilityLimit) {
+  nlohmann::json j = thesis_json();
+  j["plant_set"] = {{"specimen_stiffness", {{"values", {0.8 * kThesisPhysicalStiffness, 1.2 * kThesisPhysicalStiffness}}}},
+                    {"structure", {{"sweep_hz", {{"from", 1}, {"to", 45}, {"points", 30}}}}}};
+  const std::string path = write("specimen-stiffness", j);
+  const HInfinityDesign& d = thesis_design();
+  const Robustness r = assess_robustness(d, read_plant_set(path));
+  ASSERT_EQ(r.cases.size(), 3u);
+  const double period = 1.0 / d.parameters.sample_rate_hz;
+  for (std::size_t i = 1; i < r.cases.size(); ++i) {
+    const PlantCaseResult& c = r.cases[i];
+    SCOPED_TRACE(c.plant.name);
+    EXPECT_EQ(c.loop.spectral_radius, r.cases[0].loop.spectral_radius);  // no CSI in a transfer-function plant
+    ASSERT_FALSE(c.limit.unstable_at_first);
+    const auto radius_at = [&](double hz) {
+      PartitionedStructure partition = thesis_table1(hz, kThesisPhysicalDamping);
+      partition.physical_stiffness = c.plant.specimen_stiffness;
+      return spectral_radius(discrete_rths_loop(partition, d.plant, d.image, period, 0).a);
+    };
+    if (!c.limit.stable_everywhere) {
+      EXPECT_LT(radius_at(0.99 * c.limit.refined_hz), 1.0);
+      EXPECT_GT(radius_at(1.01 * c.limit.refined_hz), 1.0);
+    }
+  }
+  EXPECT_NE(r.cases[1].limit.refined_hz, r.cases[2].limit.refined_hz);
 }
 
 // A number that overflows a double: the JSON parser refuses the file, naming the number (JSON has

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <cstring>
 
 #include "host-tools/design/design_file.hpp"
@@ -21,9 +22,9 @@ constexpr double kModeHz = 67.0, kModeDamping = 0.004;
 
 // The thesis knobs on the thesis plant times a unit-gain mode w^2 / (s^2 + 2 zeta w s + w^2),
 // the minimum roll-off (the 5-pole plant).
-HInfinityDesignParameters thesis_with_mode(double floor) {
+HInfinityDesignParameters thesis_with_mode(double floor, double mode_hz = kModeHz) {
   HInfinityDesignParameters p = read_design_file(kThesisDesign);
-  const double w = 2 * M_PI * kModeHz;
+  const double w = 2 * M_PI * mode_hz;
   p.plant_numerator = scale(p.plant_numerator, w * w);
   p.plant_denominator = multiply(p.plant_denominator, {1, 2 * kModeDamping * w, w * w});
   p.roll_off_poles = -1;
@@ -91,6 +92,32 @@ TEST(DampingFloor, StabilisesTheRealLoopButTheModeStaysBelowTheRequirement) {
   EXPECT_GT(lightest.damping_ratio, kModeDamping);
   EXPECT_LT(lightest.damping_ratio, floored.parameters.requirements.minimum_closed_loop_damping);
   EXPECT_FALSE(floored.violations.empty());
+}
+
+// The side effect (docs/synthesis.md): a light mode far above the crossover (400 Hz) that the
+// floor keeps out of W stays in the shaped plant, so the controller gets its own lightly damped
+// copy; Tustin maps that copy to a lower frequency, f_d = (1/(pi T)) atan(tan(pi f_p T) f / f_p)
+// with the pre-warp f_p, where the plant has no mode to meet it: a new closed-loop mode at
+// about 289.6 Hz, damped less than the plant's 0.004. Without the floor it is not there.
+TEST(DampingFloor, AModeFarAboveTheCrossoverLeavesALighterModeAtItsTustinImage) {
+  const double mode_hz = 400.0;
+  const HInfinityDesign exact = design_h_infinity(thesis_with_mode(0, mode_hz));
+  const HInfinityDesign floored = design_h_infinity(thesis_with_mode(0.05, mode_hz));
+  const double period = 1.0 / floored.parameters.sample_rate_hz, f_p = floored.prewarp_hz;
+  ASSERT_GT(f_p, 0);
+  const double image_hz = std::atan(std::tan(M_PI * f_p * period) * mode_hz / f_p) / (M_PI * period);
+  const auto near_image = [&](const RealLoop& loop) {
+    for (const Mode& m : loop.modes)
+      if (std::abs(m.frequency_hz - image_hz) < 0.03 * image_hz && m.damping_ratio < kModeDamping) return m;
+    return Mode{NAN, NAN};
+  };
+  EXPECT_TRUE(std::isnan(near_image(exact.real_loop).frequency_hz));
+  const Mode side = near_image(floored.real_loop);
+  ASSERT_FALSE(std::isnan(side.frequency_hz)) << "no light mode near " << image_hz << " Hz";
+  std::printf("400 Hz plant mode, floor 0.05: closed-loop mode %.1f Hz at damping %.4f (Tustin image %.1f Hz)\n",
+              side.frequency_hz, side.damping_ratio, image_hz);
+  EXPECT_TRUE(floored.real_loop.stable());
+  EXPECT_FALSE(floored.violations.empty());  // below the 0.05 closed-loop damping requirement
 }
 
 }  // namespace

@@ -182,7 +182,7 @@ double fixed_point_displacement_range(const JsonFields& sensors, const JsonField
     return limits.has("actuator_half_stroke") ? 2.0 * limits.positive("actuator_half_stroke") : 2.0 * largest_allowed;
   const double range = sensors.number(key);
   if (!std::isfinite(range) || !(range > 0))
-    sensors.fail(sensors.field_path(key), "must be a positive number of " + unit + " (the Q31 displacement range), found " +
+    sensors.fail(sensors.field_path(key), "must be positive (a length in " + unit + ", the Q31 displacement range), found " +
                                               quoted_value(range));
   if (range < largest_allowed)
     sensors.fail(sensors.field_path(key), "must be at least limits/" + largest_name + " (" + quoted_value(largest_allowed) +

@@ -125,7 +125,7 @@ void DashboardRun::publish() {
   published_.store(count, std::memory_order_release);
 }
 
-void DashboardRun::store_status() {
+void DashboardRun::store_status(bool outputs_now_done) {
   nlohmann::json status = make_status();
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -133,6 +133,11 @@ void DashboardRun::store_status() {
       status_ = std::move(status);
       ++status_version_;
     }
+    // In the same critical section as the status that carries the outputs: whoever reads that
+    // status (a stream, then the page asking for a plot) finds outputs_done() already true, and
+    // whoever sees outputs_done() finds that status. Set after the lock, a preempted run thread
+    // left a window in which the page's plot requests were refused with 409 (seen in CI).
+    if (outputs_now_done) outputs_done_.store(true, std::memory_order_release);
   }
   news_.notify_all();
 }
@@ -152,11 +157,7 @@ void DashboardRun::end_run() {
     output_error_ = error.what();
   }
   outputs_written_ = true;
-  // The status with the outputs is stored before outputs_done() says so, so that a stream
-  // that sees the end has this status to send before it.
-  store_status();
-  outputs_done_.store(true, std::memory_order_release);
-  news_.notify_all();
+  store_status(true);
 }
 
 void DashboardRun::loop() {

@@ -77,7 +77,9 @@ class DashboardRun {
   void apply(const Request& request);
   void publish();
   void end_run();
-  void store_status();
+  // Stores the status if it changed and wakes the streams; with `outputs_now_done`, also says
+  // outputs_done() in the same critical section.
+  void store_status(bool outputs_now_done = false);
   nlohmann::json make_status() const;
 
   std::unique_ptr<TestSetup> setup_;

@@ -31,13 +31,4 @@ if(RTHS_DASHBOARD_BROWSER_TESTS)
     COMMAND ${RTHS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_many_runs.mjs --rths $<TARGET_FILE:rths>
             --source ${PROJECT_SOURCE_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/many-runs)
   set_tests_properties(dashboard_many_runs_in_one_page PROPERTIES LABELS dashboard TIMEOUT 600)
-  # The same with five pages that go away with their streams open, then a sixth: it fails today
-  # (a page load waits past 120 s; issue 19), so it is left out of the suite until fixed.
-  option(RTHS_DASHBOARD_OPEN_DEFECT_TESTS "also run the dashboard browser test of the open defect (pages that leave)" OFF)
-  if(RTHS_DASHBOARD_OPEN_DEFECT_TESTS)
-    add_test(NAME dashboard_pages_that_leave
-      COMMAND ${RTHS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_many_runs.mjs --rths $<TARGET_FILE:rths>
-              --source ${PROJECT_SOURCE_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/pages-that-leave --pages-that-leave yes)
-    set_tests_properties(dashboard_pages_that_leave PROPERTIES LABELS dashboard TIMEOUT 600)
-  endif()
 endif()

@@ -95,18 +95,16 @@ try {
   await runToTheEnd(0, "run 8");
   await runToTheEnd(0, "run 9, the ninth in one page session");
 
-  // Five pages that go away while their run waits to start: AN OPEN DEFECT (issue 19). In the
-  // suite's run at 10:00 on 2026-12-17 a page load after some of these navigations waited past
-  // 120 s for the example list, so this part runs only with `--pages-that-leave yes`
-  // (CMake option RTHS_DASHBOARD_OPEN_DEFECT_TESTS, off) until it is fixed.
-  if (args["pages-that-leave"] === "yes") {
-    for (let i = 0; i < 5; ++i) {
-      await openPage();
-      await load();
-    }
+  // Five pages that go away while their run waits to start, each leaving its stream open (a closed
+  // tab sends nothing), then one more run that must still stream. Left out of the suite from
+  // 10:00 to 11:30 on 2026-12-17 as an open defect; it passed 9 of 9 times at loads of 7 to 10
+  // after the report race was fixed (DashboardRunReport), and is back.
+  for (let i = 0; i < 5; ++i) {
     await openPage();
-    await runToTheEnd(0, "a run after five pages left with open streams");
+    await load();
   }
+  await openPage();
+  await runToTheEnd(0, "a run after five pages left with open streams");
   const status = await (await fetch(`${url}api/run/status`)).json();
   check(status.finished && status.tick === 4096, `the server's status agrees (tick ${status.tick}, finished ${status.finished})`);
   await page.screenshot({path: path.join(out, "dashboard-many-runs.png"), fullPage: true});

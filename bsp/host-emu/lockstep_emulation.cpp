@@ -23,6 +23,8 @@ class LockstepEmulation::Engine {
   virtual const SafetySupervisor& safety() const = 0;
   virtual const std::vector<TickRecord>& history() const = 0;
   virtual const std::vector<double>& true_displacement() const = 0;
+  virtual const std::vector<float>& storey_history() const = 0;
+  virtual int storeys() const = 0;
   virtual EmulationResult take_result() = 0;
 };
 
@@ -107,6 +109,8 @@ class EngineFor final : public LockstepEmulation::Engine {
       board_.history.reserve(inputs.ticks);
       board_.true_displacement.reserve(inputs.ticks);
     }
+    storey_history_.clear();
+    if (inputs.keep_storey_history) storey_history_.reserve(std::size_t(inputs.ticks) * std::size_t(inputs.structure.dofs));
     board_.watchdog.configure(kNanosecondsPerSecond, inputs.rig.tick_rate_hz);
     clock_.configure(inputs.timing_faults, inputs.pacer, inputs.rig.tick_rate_hz);
     finished_ = inputs.ticks == 0;
@@ -123,6 +127,9 @@ class EngineFor final : public LockstepEmulation::Engine {
       const std::uint32_t k = next_tick_;
       board_.watchdog.tick_started(clock_.start(k));  // waits for the tick when paced
       tick_->run_once();
+      if (inputs_.keep_storey_history)
+        for (int dof = 0; dof < inputs_.structure.dofs; ++dof)
+          storey_history_.push_back(float(tick_->substructure().displacement(dof)));
       rig_.advance();
       board_.watchdog.tick_finished(clock_.finish(k));
       ++next_tick_;
@@ -170,6 +177,8 @@ class EngineFor final : public LockstepEmulation::Engine {
   const SafetySupervisor& safety() const override { return tick_->safety(); }
   const std::vector<TickRecord>& history() const override { return board_.history; }
   const std::vector<double>& true_displacement() const override { return board_.true_displacement; }
+  const std::vector<float>& storey_history() const override { return storey_history_; }
+  int storeys() const override { return inputs_.structure.dofs; }
 
   EmulationResult take_result() override {
     EmulationResult result;
@@ -191,6 +200,7 @@ class EngineFor final : public LockstepEmulation::Engine {
   EmulatedRig rig_;
   HostBoard board_;
   std::unique_ptr<ControlTick<HostBoard, Arithmetic>> tick_;
+  std::vector<float> storey_history_;
   std::uint32_t next_tick_ = 0;
   std::uint32_t trip_tick_ = 0;
   bool tripped_ = false;
@@ -232,6 +242,8 @@ const InterlockOutputs& LockstepEmulation::interlock_outputs() const { return en
 const SafetySupervisor& LockstepEmulation::safety() const { return engine_->safety(); }
 const std::vector<TickRecord>& LockstepEmulation::history() const { return engine_->history(); }
 const std::vector<double>& LockstepEmulation::true_displacement() const { return engine_->true_displacement(); }
+const std::vector<float>& LockstepEmulation::storey_history() const { return engine_->storey_history(); }
+int LockstepEmulation::storeys() const { return configured_ ? engine_->storeys() : 0; }
 
 EmulationResult LockstepEmulation::take_result() {
   if (!configured_) {

@@ -35,6 +35,9 @@ struct EmulationInputs {
   std::uint32_t ground_samples;
   std::uint32_t ticks;
   bool keep_history;
+  // Also keep every storey's (DOF's) numerical displacement after each tick: a dashboard draws
+  // the whole structure moving, while the tick records carry only the actuated DOFs.
+  bool keep_storey_history = false;
   // Opt-in real-time pacing (null: as fast as the host goes). Waited on once before each tick;
   // it changes when ticks run, never what they compute. The caller start()s it and reads its
   // statistics afterwards.
@@ -101,6 +104,10 @@ class LockstepEmulation {
   // The records kept so far (keep_history), one per tick run.
   const std::vector<TickRecord>& history() const;
   const std::vector<double>& true_displacement() const;
+  // With keep_storey_history: after tick k, x_j(k+1) of every DOF j at [k * dofs + j] (the
+  // numerical substructure's state, as TickRecord::desired_displacement is for the actuated DOF).
+  const std::vector<float>& storey_history() const;
+  int storeys() const;
 
   // The result so far; moves the history out, so call it once, at the end.
   EmulationResult take_result();

@@ -24,14 +24,23 @@ nlohmann::json cause_names(std::uint32_t mask) {
   return names;
 }
 
+// A multi-storey structure's drawing needs every storey's displacement, which the tick records
+// (the actuated DOF only) do not carry.
+TestRunOptions options_for(const TestSetup& setup) {
+  TestRunOptions options;
+  options.keep_storey_history = setup.structure.dofs > 1;
+  return options;
+}
+
 }  // namespace
 
 DashboardRun::DashboardRun(std::unique_ptr<TestSetup> setup, std::string out_directory, std::uint64_t id)
     : setup_(std::move(setup)),
       out_directory_(std::move(out_directory)),
       id_(id),
-      run_(*setup_, TestRunOptions{}),
-      records_(setup_->ticks) {
+      run_(*setup_, options_for(*setup_)),
+      records_(setup_->ticks),
+      storeys_(setup_->structure.dofs > 1 ? std::size_t(setup_->ticks) * std::size_t(setup_->structure.dofs) : 0) {
   status_ = make_status();
   thread_ = std::thread([this] { loop(); });
 }
@@ -121,6 +130,9 @@ void DashboardRun::publish() {
     const TickRecord& r = history[k];
     records_[k] = {run_.reference()[k],         run_.rths_displacement(k), double(r.measured_displacement),
                    double(r.measured_force),    double(r.command),         static_cast<std::uint8_t>(r.safety_state)};
+    if (!storeys_.empty())
+      for (int j = 0; j < run_.storeys(); ++j)
+        storeys_[k * std::size_t(run_.storeys()) + std::size_t(j)] = float(run_.storey_displacement(k, j));
   }
   published_.store(count, std::memory_order_release);
 }

@@ -60,6 +60,12 @@ class DashboardRun {
   // Records published so far; records below this count never change again.
   std::size_t published() const { return published_.load(std::memory_order_acquire); }
   const StreamRecord& record(std::size_t k) const { return records_[k]; }
+  // A multi-storey structure: storey j's numerical displacement x_j(k) of a published tick k
+  // (0 storeys for one DOF, whose displacement is the record's `desired`).
+  int storeys() const { return storeys_.empty() ? 0 : setup_->structure.dofs; }
+  double storey_displacement(std::size_t k, int storey) const {
+    return storeys_[k * std::size_t(setup_->structure.dofs) + std::size_t(storey)];
+  }
   // True once the run has ended and its files are written (or failed to be: see status).
   bool outputs_done() const { return outputs_done_.load(std::memory_order_acquire); }
   // Waits until more than `cursor` records are published, the status version differs from
@@ -87,6 +93,7 @@ class DashboardRun {
   std::uint64_t id_;
   SteppableTestRun run_;
   std::vector<StreamRecord> records_;  // sized once to every tick: never reallocated
+  std::vector<float> storeys_;         // the same, dofs per tick, for more than one storey
   std::atomic<std::size_t> published_{0};
   std::atomic<bool> outputs_done_{false};
 

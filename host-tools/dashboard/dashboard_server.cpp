@@ -92,6 +92,16 @@ std::string records_event(const DashboardRun& run, std::size_t first, std::size_
   column("f", [](const StreamRecord& r) { return r.force; });
   column("xc", [](const StreamRecord& r) { return r.command; });
   column("s", [](const StreamRecord& r) { return double(r.safety_state); });
+  // Every storey at the event's last tick only: the drawing shows the newest state, and a column
+  // per storey would multiply the stream for a picture that redraws a few times a second.
+  if (run.storeys() > 0 && last > first) {
+    out += ",\"storeys\":[";
+    for (int j = 0; j < run.storeys(); ++j) {
+      if (j) out += ',';
+      append_number(out, run.storey_displacement(last - 1, j));
+    }
+    out += ']';
+  }
   out += "}\n\n";
   return out;
 }

@@ -133,6 +133,8 @@ ChoiceResult read_test_choice(const nlohmann::json& request, const AllowedFolder
       {"ticks", setup.ticks},
       {"duration_s", setup.ticks / double(setup.rate_hz())},
       {"storeys", setup.structure.dofs},
+      {"actuator_storey", setup.structure.actuator_dof[0]},
+      {"length_unit", setup.rig.length_unit()},
       {"start_on_configure", setup.rig.firmware.limits.start_on_configure},
   };
   return result;

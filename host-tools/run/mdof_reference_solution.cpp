@@ -11,7 +11,7 @@ double ground_at(const std::vector<double>& ground, std::size_t i) { return i < 
 
 // Linear: exact for the first-order-hold record, as the 1-DOF reference. State [x, v, g, g'].
 std::vector<double> linear_reference(const MdofPartition& p, const std::vector<double>& ground, double period,
-                                     std::size_t ticks) {
+                                     std::size_t ticks, int dof) {
   const int n = p.dofs, size = 2 * n + 2;
   const Eigen::MatrixXd mass_inverse = p.mass.inverse();
   Eigen::MatrixXd generator = Eigen::MatrixXd::Zero(size, size);
@@ -27,7 +27,7 @@ std::vector<double> linear_reference(const MdofPartition& p, const std::vector<d
     state(2 * n) = ground_at(ground, i);
     state(2 * n + 1) = (ground_at(ground, i + 1) - ground_at(ground, i)) / period;
     state = transition * state;
-    displacement[i + 1] = state(p.actuated_dof);
+    displacement[i + 1] = state(dof);
   }
   return displacement;
 }
@@ -38,7 +38,7 @@ std::vector<double> linear_reference(const MdofPartition& p, const std::vector<d
 // committed once per sub-step. The element laws are the library's; the integration is not the
 // firmware's (no Chen-Ricles, no Newmark, no partitioning).
 std::vector<double> nonlinear_reference(const MdofPartition& p, const std::vector<double>& ground, double period,
-                                        std::size_t ticks) {
+                                        std::size_t ticks, int dof) {
   constexpr int kSubsteps = 16;
   const int n = p.dofs;
   const Eigen::MatrixXd mass_inverse = p.mass.inverse();
@@ -85,7 +85,7 @@ std::vector<double> nonlinear_reference(const MdofPartition& p, const std::vecto
         committed[e] = trial[e];
       }
     }
-    displacement[i + 1] = x(p.actuated_dof);
+    displacement[i + 1] = x(dof);
   }
   return displacement;
 }
@@ -94,8 +94,13 @@ std::vector<double> nonlinear_reference(const MdofPartition& p, const std::vecto
 
 std::vector<double> reference_displacement(const MdofPartition& partition, const std::vector<double>& ground_acceleration,
                                            double period, std::size_t ticks) {
-  return partition.nonlinear() ? nonlinear_reference(partition, ground_acceleration, period, ticks)
-                               : linear_reference(partition, ground_acceleration, period, ticks);
+  return reference_displacement(partition, ground_acceleration, period, ticks, partition.actuated_dof);
+}
+
+std::vector<double> reference_displacement(const MdofPartition& partition, const std::vector<double>& ground_acceleration,
+                                           double period, std::size_t ticks, int dof) {
+  return partition.nonlinear() ? nonlinear_reference(partition, ground_acceleration, period, ticks, dof)
+                               : linear_reference(partition, ground_acceleration, period, ticks, dof);
 }
 
 }  // namespace rths::host

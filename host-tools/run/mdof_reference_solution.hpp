@@ -13,5 +13,8 @@ namespace rths::host {
 // The actuated DOF's displacement at t_k = k * period for k = 0 .. ticks-1, from rest.
 std::vector<double> reference_displacement(const MdofPartition& partition, const std::vector<double>& ground_acceleration,
                                            double period, std::size_t ticks);
+// Any DOF's (storey's) displacement, the same way.
+std::vector<double> reference_displacement(const MdofPartition& partition, const std::vector<double>& ground_acceleration,
+                                           double period, std::size_t ticks, int dof);
 
 }  // namespace rths::host

@@ -123,6 +123,7 @@ SteppableTestRun::SteppableTestRun(const TestSetup& setup, const TestRunOptions&
   for (double value : reference_) reference_peak = std::max(reference_peak, std::fabs(value));
 
   inputs_.keep_history = true;
+  inputs_.keep_storey_history = options.keep_storey_history;
   inputs_.abort_displacement = options.abort_ratio > 0 ? options.abort_ratio * reference_peak : 0.0;
   inputs_.stop_ticks_after_trip = 2 * setup.rate_hz();  // keep 2 s after a trip: the hold is visible
   inputs_.pacer = options.pacer;

@@ -24,6 +24,9 @@ struct TestRunOptions {
   // When the rig has sensor noise, run the test a second time without it (same everything
   // else) and keep that run's metrics beside the noisy ones: what the noise costs.
   bool noise_free_companion = false;
+  // Keep every storey's numerical displacement after each tick (storey_displacement()): the
+  // dashboard's drawing of a multi-storey structure.
+  bool keep_storey_history = false;
 };
 
 struct TestOutcome {
@@ -80,6 +83,12 @@ class SteppableTestRun {
   // computed it.
   double rths_displacement(std::size_t k) const {
     return k ? double(emulation_.history()[k - 1].desired_displacement) : 0.0;
+  }
+  // Storey (DOF) j's numerical displacement at step k, x_j(k), with keep_storey_history; for the
+  // actuated DOF it is rths_displacement(k).
+  int storeys() const { return emulation_.storeys(); }
+  double storey_displacement(std::size_t k, int storey) const {
+    return k ? double(emulation_.storey_history()[(k - 1) * std::size_t(storeys()) + std::size_t(storey)]) : 0.0;
   }
 
   // The outcome of what ran (metrics, verdict); call once, when finished (or to cut it short).

@@ -125,7 +125,7 @@ try {
   const report = await page.evaluate(async () => {
     const csv = await (await fetch(document.getElementById("csv-download").href)).text();
     return {plots: document.querySelectorAll("#report-plots img").length, lines: csv.trim().split("\n").length,
-            header: csv.slice(0, 30), received: window.rths.received, ticks: window.rths.status.tick};
+            header: csv.slice(0, 30), received: window.rths.received, ticks: window.rths.status.tick, run: window.rths.run};
   });
   check(report.plots === 4, `the report shows its four plots (${report.plots})`);
   check(report.header.startsWith("time_s,ground_acceleration") && report.lines === report.ticks + 1,
@@ -135,6 +135,38 @@ try {
   // divergence abort of the drifting held substructure (tick 4740 after a trip at 4301).
   check(report.ticks === stopped.trip + 2 * 1024 + 1, `the run ended 2 s after the trip (${report.ticks} ticks run, trip at ${stopped.trip})`);
   await shot(page, "dashboard-report.png");
+
+  // A multi-storey structure: the example 3-storey frame (first storey physical, 4096 Hz). The
+  // drawing moves every storey with its own numerical displacement, and the specimen's storey
+  // of the measured layer with the LVDT's x_m.
+  const frame = await page.evaluate(() => [...document.querySelectorAll("#test option")].map((o) => o.value)
+    .find((v) => v.endsWith("examples/tests/frame-3storey-si-4096.json")));
+  check(frame !== undefined, "the 3-storey frame is among the examples");
+  await page.select("#test", frame);
+  await page.waitForFunction(() => document.getElementById("choice-summary").textContent.includes("3 storeys"));
+  await page.select("#speed", "2");
+  await page.click("#load");
+  await page.waitForFunction((b) => window.rths.run !== null && window.rths.run !== b && !document.getElementById("start").disabled,
+                             {}, report.run);
+  await page.click("#start");
+  // Into El Centro's strong motion (3 s of test time), then two more redraws.
+  await page.waitForFunction(() => window.rths.received >= 3 * 4096, {timeout: 120000});
+  const redrawsBefore = await page.evaluate(() => window.rths.redraws);
+  await page.waitForFunction((r) => window.rths.redraws > r + 2, {}, redrawsBefore);
+  const storeys = await page.evaluate(() => {
+    const xs = (layer) => [...document.querySelectorAll(`#structure [data-layer=${layer}] rect`)].map((r) => Number(r.getAttribute("x")));
+    return {numerical: xs("numerical"), measured: xs("measured"), streamed: window.rths.storeys,
+            note: document.getElementById("structure-note").textContent, unit: window.rths.lengthUnit};
+  });
+  const distinct = new Set(storeys.numerical).size === 3 && storeys.numerical.every((x) => x !== 77);
+  check(storeys.numerical.length === 3 && distinct && storeys.streamed && storeys.streamed.length === 3,
+        `three storeys drawn, each displaced by its own amount (floors at x = ${storeys.numerical.map((x) => x.toFixed(1))})`);
+  check(storeys.measured[1] === storeys.numerical[1] && storeys.measured[2] === storeys.numerical[2] &&
+        storeys.measured[0] !== 77,
+        `the measured layer follows the numerical storeys above the specimen and the LVDT at the specimen (${storeys.measured.map((x) => x.toFixed(1))})`);
+  check(storeys.note.includes("storey 1 is the specimen") && storeys.unit === "m",
+        `the drawing names the specimen's storey and the rig's unit ("${storeys.note}", ${storeys.unit})`);
+  await shot(page, "dashboard-3storey.png");
 
   // A bad test file: the reader's error beside the field it names.
   await page.select("#test", path.join(mine, "bad-frequency.json"));

@@ -197,3 +197,38 @@ TEST(MdofPartition, ExampleFrameRunsCloseToItsReference) {
 }
 
 }  // namespace
+
+// The dashboard draws every storey from the numerical substructure's state after each tick
+// (keep_storey_history). Checked against the independent reference of each storey (the whole
+// structure integrated exactly, no partition), and the actuated storey against the tick records.
+TEST(MdofPartition, EveryStoreysDisplacementFollowsItsOwnReference) {
+  rths::host::TestSetup setup = rths::host::read_test_file(kExample);
+  setup.ticks = 6 * setup.rate_hz();  // into the strong motion of El Centro
+  rths::host::TestRunOptions options;
+  options.keep_storey_history = true;
+  rths::host::SteppableTestRun run(setup, options);
+  run.step(setup.ticks);
+  ASSERT_EQ(run.ticks_run(), setup.ticks);
+  ASSERT_EQ(run.storeys(), 3);
+  const int actuated = setup.structure.actuator_dof[0];
+  for (std::size_t k = 0; k < setup.ticks; ++k)
+    ASSERT_EQ(run.storey_displacement(k, actuated), float(run.rths_displacement(k))) << "tick " << k;
+  std::vector<double> peak(3, 0.0);
+  for (int storey = 0; storey < 3; ++storey) {
+    const std::vector<double> reference = rths::host::reference_displacement(
+        *setup.mdof, setup.ground_acceleration, 1.0 / setup.rate_hz(), setup.ticks, storey);
+    double squares = 0;
+    for (std::size_t k = 0; k < setup.ticks; ++k) {
+      const double error = run.storey_displacement(k, storey) - reference[k];
+      squares += error * error;
+      peak[storey] = std::max(peak[storey], std::fabs(reference[k]));
+    }
+    const double nrms = std::sqrt(squares / double(setup.ticks)) / peak[storey];
+    // The actuated storey's figure over the whole 15 s is 0.094 (ExampleFrameRunsCloseToItsReference).
+    EXPECT_LT(nrms, 0.15) << "storey " << storey + 1 << ": NRMS error against its reference " << nrms;
+    EXPECT_GT(peak[storey], 1e-3) << "storey " << storey + 1;
+  }
+  // A shear frame's first mode: the floors above move more than the first.
+  EXPECT_GT(peak[2], peak[1]);
+  EXPECT_GT(peak[1], peak[0]);
+}

@@ -156,11 +156,18 @@ function resetData() {
   rths.received = 0;
   rths.ended = false;
   rths.status = null;
+  rths.storeys = null;
+  rths.storeyPeak = 0;
   rateWindow = [];
 }
 
 function onRecords(event) {
   const block = JSON.parse(event.data);
+  // A multi-storey structure: every storey's numerical displacement at the block's last tick.
+  if (block.storeys) {
+    rths.storeys = block.storeys;
+    for (const x of block.storeys) rths.storeyPeak = Math.max(rths.storeyPeak, Math.abs(x));
+  }
   const d = rths.data;
   const n = block.xd.length;
   for (let i = 0; i < n; ++i) {
@@ -247,7 +254,18 @@ function redraw() {
       }
     });
   });
-  if (drawing) Structure.update(drawing, {numerical: [d.xd[count - 1]], measured: [d.xm[count - 1]]});
+  if (drawing) {
+    // One storey: x_d and x_m. Several: every storey's numerical displacement, and the measured
+    // layer the same but for the specimen's storey, which shows the LVDT's x_m.
+    let numerical = [d.xd[count - 1]];
+    let measured = [d.xm[count - 1]];
+    if (rths.storeys && rths.storeys.length > 1) {
+      numerical = rths.storeys;
+      measured = rths.storeys.slice();
+      measured[rths.actuatorStorey] = d.xm[count - 1];
+    }
+    Structure.update(drawing, {numerical, measured});
+  }
   rths.redraws += 1;
   text("records-received", count);
   text("records-rate", rths.rate);
@@ -276,9 +294,11 @@ async function load() {
   drawing = Structure.create($("structure"), answer.fields.storeys);
   // The magnification: the reference peak is known only as the run goes; until then, the
   // record's scale of the thesis structure. It is set again from the first second of data.
-  Structure.magnify(drawing, 0.02, "in");
+  rths.actuatorStorey = answer.fields.actuator_storey || 0;
+  rths.lengthUnit = answer.fields.length_unit || "in";
+  Structure.magnify(drawing, 0.02, rths.lengthUnit);
   text("structure-note", answer.fields.storeys > 1
-    ? "the drawing shows the actuator's storey; the others are not streamed yet"
+    ? `storey ${(answer.fields.actuator_storey || 0) + 1} is the specimen (dashed: its measured x_m); the others are numerical`
     : "one storey: the numerical part and the specimen share its displacement");
   for (const id of ["start", "hold", "reset", "estop"]) $(id).disabled = false;
   onStatus({data: JSON.stringify(answer.status)});
@@ -318,9 +338,11 @@ function wire() {
     if (drawing && d.xr.length) {
       let peak = 0;
       for (let k = Math.max(0, d.xr.length - 4096); k < d.xr.length; ++k) peak = Math.max(peak, Math.abs(d.xr[k]));
+      // The top of a multi-storey frame moves more than the actuated storey: scale to the largest.
+      peak = Math.max(peak, rths.storeyPeak || 0);
       if (peak > 0 && (drawing.peak === undefined || peak > drawing.peak * 1.5)) {
         drawing.peak = peak;
-        Structure.magnify(drawing, peak, "in");
+        Structure.magnify(drawing, peak, rths.lengthUnit);
       }
     }
   }, 125);

@@ -21,7 +21,8 @@ const Structure = (() => {
 
   function create(svg, storeys) {
     svg.replaceChildren();
-    const storeyHeight = Math.min(80, (ground - 35) / storeys);
+    // Below the label and legend (y 18 and 32), whatever the number of storeys.
+    const storeyHeight = Math.min(80, (ground - 52) / storeys);
     svg.appendChild(element("line", {x1: 20, y1: ground, x2: width - 20, y2: ground, stroke: "#455a64", "stroke-width": 3}));
     for (let i = 0; i < 14; ++i)
       svg.appendChild(element("line", {x1: 30 + i * 20, y1: ground + 2, x2: 20 + i * 20, y2: ground + 14, stroke: "#90a4ae"}));

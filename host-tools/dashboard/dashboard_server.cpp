@@ -311,10 +311,13 @@ void DashboardServer::add_routes() {
   });
 
   // Files of the run's end: only the ones it wrote, by name, never a path from the request.
+  // A request naming its run (`?run=N`, as the page's report links do) is refused with 410 once
+  // another run has replaced it: a plot of the wrong run is never shown as this one's.
   const auto run_file = [this](const Request& request, Response& response, const std::string& name, const char* type) {
-    (void)request;
     const std::shared_ptr<DashboardRun> run = current_run();
     if (!run) return refuse(response, 409, "no run is loaded");
+    if (request.has_param("run") && request.get_param_value("run") != std::to_string(run->id()))
+      return refuse(response, 410, "run " + request.get_param_value("run") + " is no longer the current run");
     if (!run->outputs_done()) return refuse(response, 409, "the run has not ended yet");
     try {
       response.set_content(read_file(run->out_directory() + "/" + name), type);

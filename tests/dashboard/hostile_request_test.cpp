@@ -376,3 +376,37 @@ TEST_F(DashboardServerTest, AReplacedRunsStreamEndsAndSaysSo) {
   EXPECT_TRUE(ended) << "the replaced run's stream stayed open";
   EXPECT_NE(stream.find("event: replaced"), std::string::npos) << stream;
 }
+
+// The report's files name their run (?run=N, as the page's links do): once another run is
+// loaded, a request for the old run's plot or CSV is refused (410), never answered with the
+// new run's file; an unnamed request still gets the current run's.
+TEST_F(DashboardServerTest, AReportFileOfAReplacedRunIsRefused) {
+  auto first = post("/api/run", thesis_choice());
+  ASSERT_TRUE(first);
+  ASSERT_EQ(first->status, 200) << first->body;
+  const std::string run = std::to_string(body_of(first)["run"].get<std::uint64_t>());
+  ASSERT_EQ(post("/api/run/speed", {{"speed", 0}})->status, 202);
+  ASSERT_EQ(client_->Post("/api/run/start", "", "application/json")->status, 202);
+  bool done = false;
+  for (int wait = 0; wait < 1200 && !done; ++wait) {
+    const auto status = client_->Get("/api/run/status");
+    done = status && status->status == 200 && json::parse(status->body).contains("outputs");
+    if (!done) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_TRUE(done) << "the run did not end within 120 s";
+  EXPECT_EQ(client_->Get("/api/run/plot/displacement.png?run=" + run)->status, 200);
+  EXPECT_EQ(client_->Get("/api/run/history.csv?run=" + run)->status, 200);
+  auto second = post("/api/run", thesis_choice());
+  ASSERT_TRUE(second);
+  ASSERT_EQ(second->status, 200) << second->body;
+  const std::string next = std::to_string(body_of(second)["run"].get<std::uint64_t>());
+  ASSERT_NE(next, run);
+  for (const std::string path : {"/api/run/plot/displacement.png", "/api/run/history.csv", "/api/run/summary.json"}) {
+    const auto old = client_->Get(path + "?run=" + run);
+    ASSERT_TRUE(old);
+    EXPECT_EQ(old->status, 410) << path << ": " << old->body;
+    EXPECT_NE(old->body.find("no longer the current run"), std::string::npos) << old->body;
+    // The new run has not run: its files are not there yet.
+    EXPECT_EQ(client_->Get(path + "?run=" + next)->status, 409) << path;
+  }
+}

@@ -218,6 +218,8 @@ function showReport(outputs) {
     .filter((key) => key in summary).map((key) => `${key}: ${summary[key]}`);
   if (outputs.error) lines.push(`could not write the results: ${outputs.error}`);
   text("report-summary", lines.join("\n"));
+  $("csv-download").href = `/api/run/history.csv?run=${rths.run}`;
+  $("summary-download").href = `/api/run/summary.json?run=${rths.run}`;
   const box = $("report-plots");
   box.replaceChildren();
   for (const name of outputs.plots) {

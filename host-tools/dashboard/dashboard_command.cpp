@@ -43,6 +43,8 @@ SubcommandAction add_dashboard_subcommand(CLI::App& rths) {
   app->add_option("--allow", arguments->allowed, "a further folder the page may read test, rig and design files from (repeatable)")
       ->default_str("examples/ only");
   app->add_option("--out", settings.out_directory, "where each run's results go");
+  app->add_option("--node-iface", settings.node_interface,
+                  "watch the calibration node (rths node, XCP on CAN) on this interface from the start; the page can also start it");
   return [arguments] { return serve_dashboard(*arguments); };
 }
 

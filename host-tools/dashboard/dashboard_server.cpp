@@ -124,6 +124,7 @@ DashboardServer::DashboardServer(DashboardSettings settings)
   static_files_["/"] = {"text/html; charset=utf-8", read_file(page + "/index.html")};
   static_files_["/dashboard.js"] = {"text/javascript; charset=utf-8", read_file(page + "/dashboard.js")};
   static_files_["/structure.js"] = {"text/javascript; charset=utf-8", read_file(page + "/structure.js")};
+  static_files_["/node.js"] = {"text/javascript; charset=utf-8", read_file(page + "/node.js")};
   static_files_["/dashboard.css"] = {"text/css; charset=utf-8", read_file(page + "/dashboard.css")};
   try {
     static_files_["/vendor/uPlot.iife.min.js"] = {"text/javascript; charset=utf-8", read_file(uplot + "uPlot.iife.min.js")};
@@ -132,11 +133,17 @@ DashboardServer::DashboardServer(DashboardSettings settings)
     throw std::runtime_error(std::string(error.what()) +
                              ": uPlot is installed by host-tools/setup-debian.sh (npm ci in host-tools/dashboard)");
   }
+  if (!settings_.node_interface.empty()) {
+    CanArguments arguments;
+    arguments.interface = settings_.node_interface;
+    node_.watch(resolve_can_options(arguments));
+  }
   add_routes();
 }
 
 DashboardServer::~DashboardServer() {
   stop();
+  node_.stop();
   std::lock_guard<std::mutex> lock(run_mutex_);
   run_.reset();
 }
@@ -341,6 +348,41 @@ void DashboardServer::add_routes() {
     }
     run_file(request, response, name, "image/png");
   });
+
+  // The calibration node over CAN (node_watcher.hpp): watch one, stop, and its newest state.
+  server.Post("/api/node/watch", [this](const Request& request, Response& response) {
+    nlohmann::json body;
+    if (!json_body(request, response, body)) return;
+    const auto refused = [&response](const char* page_field, const std::string& message) {
+      reply(response, 422, {{"ok", false}, {"errors", {{{"page_field", page_field}, {"field", page_field}, {"message", message}}}}});
+    };
+    if (!body.is_object() || !body.contains("iface") || !body["iface"].is_string())
+      return refused("node-iface", "iface: a CAN interface name is required (e.g. can0 or vcan0)");
+    const std::string iface = body["iface"];
+    // A Linux interface name: 1 to 15 characters (IFNAMSIZ), no '/' or spaces.
+    const bool name_ok = !iface.empty() && iface.size() <= 15 &&
+                         iface.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-") ==
+                             std::string::npos;
+    if (!name_ok) return refused("node-iface", "iface '" + iface + "': not an interface name (1 to 15 of A-Z a-z 0-9 _ . -)");
+    CanArguments arguments;
+    arguments.interface = iface;
+    for (const char* key : {"command_id", "response_id"}) {
+      if (!body.contains(key)) continue;
+      if (!body[key].is_string()) return refused("node-iface", std::string(key) + ": must be a string such as \"0x7F0\"");
+      (std::string(key) == "command_id" ? arguments.command_id : arguments.response_id) = body[key];
+    }
+    try {
+      node_.watch(resolve_can_options(arguments));
+    } catch (const std::invalid_argument& error) {
+      return refused("node-iface", error.what());
+    }
+    reply(response, 202, node_.state());
+  });
+  server.Post("/api/node/stop", [this](const Request&, Response& response) {
+    node_.stop();
+    reply(response, 202, node_.state());
+  });
+  server.Get("/api/node/status", [this](const Request&, Response& response) { reply(response, 200, node_.state()); });
 
   server.Get("/api/run/stream", [this](const Request& request, Response& response) {
     const std::shared_ptr<DashboardRun> run = current_run();

@@ -8,6 +8,7 @@
 
 #include "host-tools/dashboard/allowed_folders.hpp"
 #include "host-tools/dashboard/dashboard_run.hpp"
+#include "host-tools/dashboard/node_watcher.hpp"
 
 namespace httplib {
 class Server;
@@ -41,6 +42,7 @@ struct DashboardSettings {
   std::string out_directory = "out/dashboard";
   std::size_t max_body_bytes = 64 * 1024;
   int max_streams = 4;
+  std::string node_interface;  // watch the calibration node on this CAN interface from the start ("": not)
 };
 
 class DashboardServer {
@@ -68,6 +70,7 @@ class DashboardServer {
   std::shared_ptr<DashboardRun> run_;
   std::uint64_t next_run_id_ = 1;
   std::atomic<int> streams_{0};
+  NodeWatcher node_;
   std::atomic<bool> stopping_{false};
   std::atomic<bool> serving_{false};
 };

@@ -20,6 +20,16 @@ std::uint32_t parse_can_identifier(const std::string& option, const std::string&
   return std::uint32_t(value);
 }
 
+XcpMasterOptions master_options_for(const CanOptions& options) {
+  XcpMasterOptions master_options;
+  master_options.identifiers = options.identifiers;
+  master_options.format = options.format;
+  master_options.timeout_ms = options.timeout_ms;
+  master_options.retries = options.retries;
+  master_options.total_timeout_s = options.total_timeout_s;
+  return master_options;
+}
+
 CanOptions::CanOptions() { std::memcpy(secret, xcp::kDefaultSeedKeySecret, sizeof(secret)); }
 
 void add_can_options(CLI::App& command, CanArguments& arguments) {

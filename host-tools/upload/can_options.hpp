@@ -4,6 +4,7 @@
 
 #include "firmware/xcp/xcp_on_can.hpp"
 #include "firmware/xcp/xcp_seed_key.hpp"
+#include "host-tools/upload/xcp_master.hpp"
 // The command-line options that `rths upload`, `rths status` and `rths node` share: which bus,
 // which identifiers, timing, and the seed & key secret.
 namespace CLI {
@@ -44,6 +45,9 @@ void add_can_options(CLI::App& command, CanArguments& arguments);
 // The checks CLI11 cannot make alone (an identifier's width depends on --extended; the two
 // identifiers must differ; the secret's length). Throws UsageError naming the option.
 CanOptions resolve_can_options(const CanArguments& arguments);
+
+// The XCP master's options from the command line's.
+XcpMasterOptions master_options_for(const CanOptions& options);
 
 // A CAN identifier in C notation (0x7F0, 2032): 11 bits, or 29 with `extended`. Throws
 // UsageError naming `option`.

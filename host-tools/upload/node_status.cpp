@@ -5,6 +5,7 @@
 
 #include "firmware/core/status.hpp"
 #include "host-tools/design/coefficient_image_file.hpp"
+#include "host-tools/upload/can_port.hpp"
 
 namespace rths::host {
 
@@ -35,6 +36,50 @@ void print_node_status(std::ostream& out, const NodeStatus& status) {
   out << "activation pending: " << (b.activation_pending ? "yes" : "no") << "\n";
   out << "last activation: " << describe(static_cast<Status>(b.last_activation_status)) << "\n";
   out << "staged set: crc " << staged << " (computed)\n";
+}
+
+namespace {
+
+std::string hex32(std::uint32_t value) {
+  char text[16];
+  std::snprintf(text, sizeof(text), "0x%08X", value);
+  return text;
+}
+
+}  // namespace
+
+NodeState read_node_state(const CanOptions& options) {
+  auto port = open_socketcan_port(options.interface, options.identifiers.response_id, options.identifiers.extended,
+                                  options.format.fd);
+  XcpMaster master(*port, master_options_for(options));
+  NodeState state;
+  state.interface = options.interface;
+  const XcpConnection connection = master.connect();
+  state.calibration_locked = (connection.protection & xcp::kResourceCalibrationPaging) != 0;
+  state.name = master.get_id(xcp::kIdAsciiText);
+  state.a2l = master.get_id(xcp::kIdAsamMc2FileName);
+  state.status = read_node_status(master);
+  master.disconnect();
+  return state;
+}
+
+nlohmann::json node_state_json(const NodeState& state) {
+  const xcp::NodeStatusBlock& b = state.status.block;
+  return {{"node", state.name},
+          {"a2l", state.a2l},
+          {"interface", state.interface},
+          {"calibration_locked", state.calibration_locked},
+          {"active_crc32", hex32(b.active_crc32)},
+          {"active_design_id", hex32(b.active_design_id)},
+          {"active_strategy", strategy_name(static_cast<TrackingStrategy>(b.active_strategy))},
+          {"active_layout_version", b.active_layout_version},
+          {"active_flags", b.active_flags},
+          {"activations", b.activations},
+          {"test_running", b.test_running != 0},
+          {"activation_pending", b.activation_pending != 0},
+          {"last_activation_status", describe(static_cast<Status>(b.last_activation_status))},
+          {"boot_source", b.boot_source ? "stored set" : "inner-loop-only default"},
+          {"staged_crc32", hex32(b.staged_crc32)}};
 }
 
 }  // namespace rths::host

@@ -93,16 +93,6 @@ void report_other_activation(std::ostream& errors, const NodeStatus& status, con
          << (status.block.active_crc32 == image.crc32 ? " (the same image, activated again)" : ", not this image") << "\n";
 }
 
-XcpMasterOptions master_options_for(const CanOptions& options) {
-  XcpMasterOptions master_options;
-  master_options.identifiers = options.identifiers;
-  master_options.format = options.format;
-  master_options.timeout_ms = options.timeout_ms;
-  master_options.retries = options.retries;
-  master_options.total_timeout_s = options.total_timeout_s;
-  return master_options;
-}
-
 struct UploadArguments {
   CanArguments can;
   std::string path;
@@ -303,40 +293,15 @@ namespace {
 
 int status(const StatusArguments& arguments) {
   const CanOptions options = resolve_can_options(arguments.can);
-  auto port = open_socketcan_port(options.interface, options.identifiers.response_id, options.identifiers.extended,
-                                  options.format.fd);
-  const XcpMasterOptions master_options = master_options_for(options);
-  XcpMaster master(*port, master_options);
   try {
-    const XcpConnection connection = master.connect();
-    const std::string name = master.get_id(kIdAsciiText);
-    const std::string a2l = master.get_id(kIdAsamMc2FileName);
-    const NodeStatus status = read_node_status(master);
-    master.disconnect();
+    const NodeState state = read_node_state(options);
     if (arguments.json) {
-      const xcp::NodeStatusBlock& b = status.block;
-      std::cout << nlohmann::json{{"node", name},
-                                  {"a2l", a2l},
-                                  {"interface", options.interface},
-                                  {"calibration_locked", (connection.protection & kResourceCalibrationPaging) != 0},
-                                  {"active_crc32", hex32(b.active_crc32)},
-                                  {"active_design_id", hex32(b.active_design_id)},
-                                  {"active_strategy", strategy_name(static_cast<TrackingStrategy>(b.active_strategy))},
-                                  {"active_layout_version", b.active_layout_version},
-                                  {"active_flags", b.active_flags},
-                                  {"activations", b.activations},
-                                  {"test_running", b.test_running != 0},
-                                  {"activation_pending", b.activation_pending != 0},
-                                  {"last_activation_status", describe(static_cast<Status>(b.last_activation_status))},
-                                  {"boot_source", b.boot_source ? "stored set" : "inner-loop-only default"},
-                                  {"staged_crc32", hex32(b.staged_crc32)}}
-                       .dump(2)
-                << "\n";
+      std::cout << node_state_json(state).dump(2) << "\n";
       return 0;
     }
-    std::cout << "node: " << name << " (A2L " << a2l << ") on " << options.interface << "\n";
-    std::cout << "calibration: " << ((connection.protection & kResourceCalibrationPaging) ? "locked" : "unlocked") << "\n";
-    print_node_status(std::cout, status);
+    std::cout << "node: " << state.name << " (A2L " << state.a2l << ") on " << state.interface << "\n";
+    std::cout << "calibration: " << (state.calibration_locked ? "locked" : "unlocked") << "\n";
+    print_node_status(std::cout, state.status);
     return 0;
   } catch (const XcpFailure& failure) {
     std::cerr << "rths status: " << failure.what() << "\n";

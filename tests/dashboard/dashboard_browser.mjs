@@ -179,6 +179,34 @@ try {
         `the bad field is named beside it: "${bad.message}"`);
   await page.evaluate(() => window.scrollTo(0, 0));
   await page.screenshot({path: path.join(out, "dashboard-bad-field.png")});
+  // The CAN node view: a bad interface name is refused beside the field; an interface this
+  // machine does not have is watched and the server's reason shown (the CAN part itself runs in
+  // the UML session, can_uml_dashboard_node).
+  await page.$eval("#node-iface", (input) => { input.value = "../etc"; });
+  await page.click("#node-watch");
+  await page.waitForFunction(() => document.getElementById("node-iface-error").textContent !== "");
+  const badNode = await page.evaluate(() => ({
+    message: document.getElementById("node-iface-error").textContent,
+    marked: document.getElementById("node-iface").classList.contains("invalid"),
+    watching: document.getElementById("node-watching").textContent,
+  }));
+  check(badNode.message.includes("not an interface name") && badNode.marked && badNode.watching === "not watching",
+        `a bad interface name is refused beside the field ("${badNode.message}", ${badNode.watching})`);
+  await page.$eval("#node-iface", (input) => { input.value = "rthsnone0"; });
+  await page.click("#node-watch");
+  await page.waitForFunction(() => document.getElementById("node-error").textContent.includes("rthsnone0"));
+  const missing = await page.evaluate(() => ({
+    error: document.getElementById("node-error").textContent,
+    watching: document.getElementById("node-watching").textContent,
+    marked: document.getElementById("node-iface").classList.contains("invalid"),
+  }));
+  check(missing.watching === "watching rthsnone0" && !missing.marked,
+        `a missing interface is watched and its error shown ("${missing.error}")`);
+  await page.click("#node-stop");
+  await page.waitForFunction(() => document.getElementById("node-watching").textContent !== "watching rthsnone0");
+  const afterStop = await (await fetch(`${url}api/node/status`)).json();
+  check(afterStop.watching === false && await page.$eval("#node-watching", (e) => e.textContent) === "not watching",
+        `Stop ends the watch (server watching: ${afterStop.watching})`);
   check(consoleErrors.length === 0, `no errors in the page's console (${consoleErrors.join("; ")})`);
   exitCode = results.failed === 0 ? 0 : 1;
 } catch (error) {

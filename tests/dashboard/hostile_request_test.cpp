@@ -410,3 +410,42 @@ TEST_F(DashboardServerTest, AReportFileOfAReplacedRunIsRefused) {
     EXPECT_EQ(client_->Get(path + "?run=" + next)->status, 409) << path;
   }
 }
+
+// Watching a calibration node: a bad interface name or identifier is refused with the field
+// named and nothing watched; an interface that does not exist is watched and its error shown
+// (the CAN part itself runs in the UML session, scenario dashboard_node).
+TEST_F(DashboardServerTest, NodeWatchRefusesBadInterfacesAndShowsWhyItCannotRead) {
+  for (const json& bad : {json{{"iface", ""}}, json{{"iface", "../../etc"}}, json{{"iface", "can0; reboot"}},
+                          json{{"iface", std::string(16, 'a')}}, json{{"iface", 7}}, json::object(),
+                          json{{"iface", "vcan0"}, {"command_id", "0x800"}}, json{{"iface", "vcan0"}, {"response_id", 5}}}) {
+    const auto result = post("/api/node/watch", bad);
+    ASSERT_TRUE(result);
+    EXPECT_EQ(result->status, 422) << bad.dump() << " -> " << result->body;
+    const json answer = body_of(result);
+    ASSERT_TRUE(answer.contains("errors")) << result->body;
+    EXPECT_EQ(answer["errors"][0]["page_field"], "node-iface");
+    const std::string message = answer["errors"][0]["message"];
+    EXPECT_TRUE(message.find("iface") != std::string::npos || message.find("command-id") != std::string::npos ||
+                message.find("response_id") != std::string::npos)
+        << message;
+    EXPECT_FALSE(body_of(client_->Get("/api/node/status"))["watching"].get<bool>()) << "nothing is watched after " << bad.dump();
+  }
+  const auto watched = post("/api/node/watch", {{"iface", "rthsnone0"}});
+  ASSERT_TRUE(watched);
+  ASSERT_EQ(watched->status, 202) << watched->body;
+  json state;
+  for (int wait = 0; wait < 100; ++wait) {
+    state = body_of(client_->Get("/api/node/status"));
+    if (state["failures"].get<int>() > 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_TRUE(state["watching"].get<bool>());
+  EXPECT_FALSE(state["ok"].get<bool>());
+  EXPECT_GE(state["failures"].get<int>(), 1);
+  EXPECT_NE(state["error"].get<std::string>().find("rthsnone0"), std::string::npos) << state.dump();
+  EXPECT_TRUE(state["node"].is_null());
+  const auto stopped = post("/api/node/stop", json::object());
+  ASSERT_TRUE(stopped);
+  EXPECT_EQ(stopped->status, 202);
+  EXPECT_FALSE(body_of(stopped)["watching"].get<bool>());
+}

@@ -319,3 +319,39 @@ for report in fd brs; do
     awk -v r="${ratio:-0}" 'BEGIN { exit !(r >= 1.3) }'
 done
 finish
+
+# ---- 11. the dashboard watches a node: its state before and after an upload, and its loss ---
+begin dashboard_node
+store="$S/store-dashboard"
+start_node dashboard vcan0 "$store"
+"$R" dashboard --port 18780 --node-iface vcan0 --out "$S/dashboard-out" > "$S/dashboard.log" 2>&1 &
+dashboard_pid=$!
+wait_for "$S/dashboard.log" "serving http"
+wait_state() {  # wait_state PATTERN [TENTHS]: until the dashboard's node state contains PATTERN
+  local tries=${2:-100}
+  while [ $tries -gt 0 ]; do
+    curl -s --max-time 2 http://127.0.0.1:18780/api/node/status > "$S/dashboard-state.json"
+    grep -q -- "$1" "$S/dashboard-state.json" && { cat "$S/dashboard-state.json"; echo; return 0; }
+    sleep 0.1; tries=$((tries - 1))
+  done
+  echo "timed out waiting for '$1' in the dashboard's node state:"; cat "$S/dashboard-state.json"; echo; return 1
+}
+check "the dashboard reads the node: the inner-loop default it booted with" \
+  wait_state '"active_strategy":"inner_loop_only"'
+check "... as a read that succeeded" grep -q '"ok":true' "$S/dashboard-state.json"
+check "... with the boot source" grep -q '"boot_source":"inner-loop-only default"' "$S/dashboard-state.json"
+upload dashboard_upload --iface vcan0 "$S/designed.img"
+check "an upload while the dashboard watches completes (exit 0)" test "$rc" = 0
+check "the dashboard shows the uploaded set's CRC" wait_state "\"active_crc32\":\"$designed_crc\""
+check "... and one activation" grep -q '"activations":1' "$S/dashboard-state.json"
+# Frames on the command identifier between two of its reads are another master's: it skips the
+# next read (a CONNECT would end the upload's session) and counts it.
+check "the watcher held back while the upload talked to the node (deferred >= 1)" \
+  grep -Eq '"deferred":[1-9]' "$S/dashboard-state.json"
+stop_pid $node_pid
+check "a node that stopped answering: the dashboard says the read failed" wait_state '"ok":false' 80
+check "... keeping the last answer" grep -q "\"active_crc32\":\"$designed_crc\"" "$S/dashboard-state.json"
+check "... with an error" grep -Eq '"error":"[^"]+' "$S/dashboard-state.json"
+stop_pid $dashboard_pid
+check "the dashboard stops cleanly" grep -q "rths dashboard: stopped" "$S/dashboard.log"
+finish

@@ -6,7 +6,7 @@ add_test(NAME can_uml_session
                  $<TARGET_FILE_DIR:can_fault_relay> ${PROJECT_SOURCE_DIR})
 set_tests_properties(can_uml_session PROPERTIES LABELS can TIMEOUT 600 FIXTURES_SETUP can_uml)
 foreach(scenario upload_activate wrong_crc wrong_layout wrong_key upload_while_running relay_faults relay_blackout node_killed
-                 two_masters session_timeout fd_upload)
+                 two_masters session_timeout fd_upload dashboard_node)
   add_test(NAME can_uml_${scenario} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/uml/check_result.sh ${RTHS_CAN_SESSION_DIR} ${scenario})
   set_tests_properties(can_uml_${scenario} PROPERTIES LABELS can FIXTURES_REQUIRED can_uml)
 endforeach()

@@ -80,3 +80,14 @@ export function thesisWorstCaseCopy(source, folder, name, changes) {
   fs.writeFileSync(file, JSON.stringify(test));
   return file;
 }
+
+// The end of every browser test, whatever happened before: close the browser, stop the server
+// (it must exit 0 on SIGTERM), remove the test's own folder; returns the exit code.
+export async function endSession({chromium, server, folder, results, exitCode}) {
+  if (chromium) await chromium.close();
+  server.kill("SIGTERM");
+  const code = await new Promise((resolve) => server.on("exit", (c) => resolve(c)));
+  results.check(code === 0, `the server stops cleanly on SIGTERM (exit ${code})`);
+  fs.rmSync(folder, {recursive: true, force: true});
+  return code === 0 && results.failed === 0 ? exitCode : 1;
+}

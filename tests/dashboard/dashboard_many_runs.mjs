@@ -17,7 +17,7 @@
 import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
-import {checker, launchChromium, parseArguments, startDashboard, thesisWorstCaseCopy} from "./browser_session.mjs";
+import {checker, endSession, launchChromium, parseArguments, startDashboard, thesisWorstCaseCopy} from "./browser_session.mjs";
 
 const args = parseArguments(process.argv.slice(2));
 const out = path.resolve(args.out);
@@ -114,12 +114,7 @@ try {
   console.log(`FAILED: ${error.stack || error}`);
   results.failed += 1;
 } finally {
-  if (chromium) await chromium.close();
-  server.kill("SIGTERM");
-  const code = await new Promise((resolve) => server.on("exit", (c) => resolve(c)));
-  check(code === 0, `the server stops cleanly on SIGTERM (exit ${code})`);
-  if (code !== 0) exitCode = 1;
-  fs.rmSync(mine, {recursive: true, force: true});
+  exitCode = await endSession({chromium, server, folder: mine, results, exitCode});
 }
 console.log(`${results.passed} passed, ${results.failed} failed`);
-process.exit(results.failed === 0 ? exitCode : 1);
+process.exit(exitCode);

@@ -20,7 +20,9 @@
 namespace rths {
 
 inline constexpr std::uint32_t kCoefficientImageMagic = 0x53485452u;  // "RTHS" little-endian
-inline constexpr std::uint16_t kCoefficientLayoutVersion = 1;
+// Layout 2 added the producer (rths_version, rths_commit); the host tools still read layout-1
+// files (host-tools/design/coefficient_image_file.hpp), the firmware takes only this layout.
+inline constexpr std::uint16_t kCoefficientLayoutVersion = 2;
 inline constexpr int kMaxControllerOrder = 16;
 inline constexpr int kMaxFilterSections = 4;
 inline constexpr int kControllerInputs = 2;
@@ -73,13 +75,23 @@ struct CoefficientImage {
   std::int8_t filter_exponent;
   std::uint8_t reserved[4];
 
+  // Which rths made this set (layout 2): the host tool's version and git commit as NUL-
+  // terminated text ("0.1.0"; "0123456789ab", "-dirty" appended when its tree had changes).
+  // Empty in a set the firmware makes itself (make_inner_loop_only_image). Covered by the CRC;
+  // the firmware never acts on it: it is for tracing a result to the code that designed it.
+  char rths_version[16];
+  char rths_commit[24];
+
   std::uint32_t crc32;  // CRC-32 of every byte before this field
   std::uint32_t reserved_tail;
 };
 
 // Fixed storage: the size is part of the layout version. Changing the struct without changing
 // kCoefficientLayoutVersion breaks stored images and CAN uploads, so this fails to compile.
-static_assert(sizeof(CoefficientImage) == 2664, "coefficient image layout changed: bump kCoefficientLayoutVersion");
+static_assert(sizeof(CoefficientImage) == 2704, "coefficient image layout changed: bump kCoefficientLayoutVersion");
+// Layout 1 was this struct without the producer: 2664 bytes, its CRC where rths_version is now.
+inline constexpr std::size_t kLayout1ImageBytes = 2664;
+static_assert(offsetof(CoefficientImage, rths_version) == kLayout1ImageBytes - 8, "layout 1 is layout 2 without the producer");
 static_assert(offsetof(CoefficientImage, crc32) == sizeof(CoefficientImage) - 8, "CRC must cover all but the tail");
 
 // CRC of an image as stored in its crc32 field.

@@ -1,14 +1,44 @@
 #include "host-tools/design/coefficient_image_file.hpp"
 
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
+#include <vector>
 
+#include "firmware/core/crc32.hpp"
 #include "firmware/tick/rig_configuration.hpp"
+#include "host-tools/command_line/build_identity.hpp"
 
 namespace rths::host {
 
+namespace {
+
+// Text in a fixed field: NUL-terminated inside it (anything else was not written by rths).
+bool terminated(const char* field, std::size_t size) { return std::memchr(field, '\0', size) != nullptr; }
+
+void copy_text(char* field, std::size_t size, const char* text) {
+  std::memset(field, 0, size);
+  std::strncpy(field, text, size - 1);
+}
+
+}  // namespace
+
+void stamp_producer(CoefficientImage& image) {
+  copy_text(image.rths_version, sizeof image.rths_version, rths_version());
+  copy_text(image.rths_commit, sizeof image.rths_commit, rths_commit());
+}
+
+std::string image_producer(const CoefficientImage& image) {
+  if (!terminated(image.rths_version, sizeof image.rths_version) || !terminated(image.rths_commit, sizeof image.rths_commit))
+    return "unreadable (not NUL-terminated)";
+  if (image.rths_version[0] == '\0') return "not recorded (a layout-1 image, or made by the firmware)";
+  return std::string("rths ") + image.rths_version + " (commit " + image.rths_commit + ")";
+}
+
 void write_coefficient_image(const std::string& path, CoefficientImage image) {
+  stamp_producer(image);
   seal_coefficient_image(image);
   const Status status = check_coefficient_image(image, image.sample_rate_hz);
   if (status != Status::ok)
@@ -24,17 +54,46 @@ void write_coefficient_image(const std::string& path, CoefficientImage image) {
   if (std::rename(temporary.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot rename into place");
 }
 
+CoefficientImage upgrade_layout1_image(const std::string& path, const std::vector<char>& bytes) {
+  // Layout 1 is layout 2 without the producer: its bytes up to its CRC are layout 2's up to
+  // rths_version (static_assert beside the struct); its CRC covers them.
+  constexpr std::size_t covered = kLayout1ImageBytes - 8;
+  std::uint32_t stored = 0;
+  std::memcpy(&stored, bytes.data() + covered, sizeof stored);
+  if (crc32(reinterpret_cast<const std::uint8_t*>(bytes.data()), covered) != stored)
+    throw std::runtime_error(path + ": invalid coefficient image: a layout-1 image (" + std::to_string(kLayout1ImageBytes) +
+                             " bytes) whose CRC does not match its contents");
+  CoefficientImage image{};
+  std::memcpy(&image, bytes.data(), covered);
+  image.layout_version = kCoefficientLayoutVersion;
+  // No producer recorded; sealed again, so its CRC is not the layout-1 file's.
+  seal_coefficient_image(image);
+  return image;
+}
+
 CoefficientImage read_coefficient_image(const std::string& path) {
   std::ifstream stream(path, std::ios::binary);
   if (!stream) throw std::runtime_error(path + ": cannot open the coefficient image");
+  // At most one byte more than an image: enough to tell a long file from an image.
+  std::vector<char> bytes(sizeof(CoefficientImage) + 1);
+  stream.read(bytes.data(), std::streamsize(bytes.size()));
+  bytes.resize(std::size_t(stream.gcount()));
   CoefficientImage image{};
-  stream.read(reinterpret_cast<char*>(&image), sizeof(image));
-  if (stream.gcount() != static_cast<std::streamsize>(sizeof(image)))
-    throw std::runtime_error(path + ": coefficient image is " + std::to_string(stream.gcount()) + " bytes, expected " +
-                             std::to_string(sizeof(image)));
-  char extra = 0;
-  if (stream.read(&extra, 1))
+  std::uint16_t layout = 0;
+  if (bytes.size() >= 6) std::memcpy(&layout, bytes.data() + offsetof(CoefficientImage, layout_version), sizeof layout);
+  if (bytes.size() == kLayout1ImageBytes && layout == 1) {
+    image = upgrade_layout1_image(path, bytes);
+  } else if (bytes.size() == sizeof(image)) {
+    std::memcpy(&image, bytes.data(), sizeof(image));
+  } else if (bytes.size() > sizeof(image)) {
     throw std::runtime_error(path + ": coefficient image is longer than " + std::to_string(sizeof(image)) + " bytes");
+  } else {
+    throw std::runtime_error(path + ": coefficient image is " + std::to_string(bytes.size()) + " bytes, expected " +
+                             std::to_string(sizeof(image)) + " (layout " + std::to_string(kCoefficientLayoutVersion) +
+                             ") or " + std::to_string(kLayout1ImageBytes) + " (layout 1)");
+  }
+  if (!terminated(image.rths_version, sizeof image.rths_version) || !terminated(image.rths_commit, sizeof image.rths_commit))
+    throw std::runtime_error(path + ": invalid coefficient image: rths_version or rths_commit is not NUL-terminated text");
   // Checked for the rate it was designed for; the test file checks that it is the rig's.
   const Status status = image.sample_rate_hz < kMinTickRateHz || image.sample_rate_hz > kMaxTickRateHz
                             ? Status::bad_tick_rate

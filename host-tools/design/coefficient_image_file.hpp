@@ -10,8 +10,15 @@ namespace rths::host {
 // Seals (CRC) and writes an image; refuses one that the firmware would refuse.
 void write_coefficient_image(const std::string& path, CoefficientImage image);
 
-// Reads and fully validates an image (sample rate must equal the tick rate).
+// Reads and fully validates an image (sample rate must equal the tick rate). A layout-1 file
+// (2664 bytes, before the producer was recorded) is read as layout 2 with no producer and
+// sealed again: its CRC changes, its coefficients do not.
 CoefficientImage read_coefficient_image(const std::string& path);
+
+// The producer fields: this build's version and commit (write_coefficient_image does it).
+void stamp_producer(CoefficientImage& image);
+// "rths 0.1.0 (commit 0123456789ab)", or why there is none.
+std::string image_producer(const CoefficientImage& image);
 
 const char* strategy_name(TrackingStrategy strategy);
 

@@ -103,6 +103,7 @@ int upload(const UploadArguments& arguments) {
   const CanOptions options = resolve_can_options(arguments.can);
   const std::string& path = arguments.path;
   const CoefficientImage image = arguments.no_local_check ? read_image_bytes(path) : read_coefficient_image(path);
+  if (!arguments.quiet) std::cerr << "image: " << path << ", made by " << image_producer(image) << "\n";
   auto port = open_socketcan_port(options.interface, options.identifiers.response_id, options.identifiers.extended,
                                   options.format.fd);
   return upload_image(*port, master_options_for(options), image, options.secret, arguments.quiet ? nullptr : &std::cerr, std::cout,

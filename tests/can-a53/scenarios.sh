@@ -29,7 +29,7 @@ finish() {
   if [ -z "$fail" ]; then echo PASS > "$S/$scenario.result"; else echo "FAIL: $fail" > "$S/$scenario.result"; fi
   echo "$(date +%T) == $scenario: $(cat "$S/$scenario.result")"
 }
-image_crc() { printf "0x%08x" "0x$(od -An -tx4 -j2656 -N4 "$1" | tr -d ' ')"; }
+image_crc() { printf "0x%08x" "0x$(od -An -tx4 -j2696 -N4 "$1" | tr -d ' ')"; }
 wait_for() {  # wait_for FILE PATTERN [TENTHS]
   local tries=${3:-100}
   while [ $tries -gt 0 ]; do grep -q -- "$2" "$1" 2>/dev/null && return 0; sleep 0.1; tries=$((tries - 1)); done
@@ -132,11 +132,11 @@ upload classic --iface vcan0 --timeout-ms 1000 "$S/classic.img"
 sleep 0.2
 stop_pid $candump_pid
 check "classic upload exits 0" test "$rc" = 0
-check "classic: read back" grep -q "^read back: ok (2664 bytes match)" "$S/classic.err"
+check "classic: read back" grep -q "^read back: ok (2704 bytes match)" "$S/classic.err"
 check "classic: connect MAX_CTO 8" grep -q "^connect: ok (MAX_CTO 8" "$S/classic.err"
 check "the tick took the set during the run" wait_for "$S/run1.console" "^target: switch tick=[0-9]* design_id=0x00000013$" 100
 check "the switch in the history: bumpless, then alpha 13's law" check_switch "$S/run1.console" 0x00000013 13
-check "candump: the log is complete (>= 444 data frames)" test "$(grep -cE ' 7F0#(F0|EF)' "$S/classic.candump")" -ge 444
+check "candump: the log is complete (>= 451 data frames)" test "$(grep -cE ' 7F0#(F0|EF)' "$S/classic.candump")" -ge 451
 check "candump: the image's classic answers" grep -q " 7F1#FF" "$S/classic.candump"
 finish
 
@@ -149,12 +149,12 @@ sleep 0.2
 stop_pid $candump_pid
 check "FD upload exits 0" test "$rc" = 0
 check "FD: connect MAX_CTO 64" grep -q "^connect: ok (MAX_CTO 64" "$S/brs.err"
-check "FD: read back" grep -q "^read back: ok (2664 bytes match)" "$S/brs.err"
+check "FD: read back" grep -q "^read back: ok (2704 bytes match)" "$S/brs.err"
 check "the tick took the FD set during the run" wait_for "$S/run1.console" "^target: switch tick=[0-9]* design_id=0x00000012$" 100
 check "the switch in the history: bumpless, then alpha 12's law" check_switch "$S/run1.console" 0x00000012 12
 # A full DOWNLOAD_NEXT in a CAN FD frame with BRS (flags bit 0), and the image's FD answers.
 check "candump: 64-byte DOWNLOAD_NEXT frames with BRS" grep -Eq " 7F0##[13579BDF]EF[0-9A-F]{126}$" "$S/brs.candump"
-check "candump: the log is complete (>= 43 data frames)" test "$(grep -cE " 7F0##.(F0|EF)" "$S/brs.candump")" -ge 43
+check "candump: the log is complete (>= 44 data frames)" test "$(grep -cE " 7F0##.(F0|EF)" "$S/brs.candump")" -ge 44
 check "candump: the image's CAN FD answers with BRS" grep -Eq " 7F1##[13579BDF]FF" "$S/brs.candump"
 finish
 
@@ -202,13 +202,13 @@ begin a53_power_cut
 check "run 1 ended and reported" check_run1_report
 last_good=$(active_crc)
 echo "last good set before the cut: $last_good" >> "$S/a53_power_cut.log"
-# 20 ms a frame in the relay: the download takes about 9 s (444 frames), so the cut lands in it
+# 20 ms a frame in the relay: the download takes about 9 s (451 frames), so the cut lands in it
 # even when polling the tool's progress is slow on a loaded machine (each block's answer comes
 # about 0.9 s after its last frame is sent: 3 s a command).
 start_relay slow --delay-ms 20 --seed 1
 "$R" upload --iface vcan1 --timeout-ms 3000 "$S/cut.img" > "$S/cut.out" 2> "$S/cut.err" &
 tool_pid=$!
-wait_for "$S/cut.err" "^download: [0-9]*/2664" 1800
+wait_for "$S/cut.err" "^download: [0-9]*/2704" 1800
 echo "cut at: $(grep '^download:' "$S/cut.err" | tail -1)" >> "$S/a53_power_cut.log"
 kill -KILL $run1_pid     # the power cut: QEMU gone mid-download
 wait $run1_pid 2>/dev/null

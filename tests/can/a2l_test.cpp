@@ -45,7 +45,8 @@ const std::map<std::string, Member> kImageMembers = {
     RTHS_IMAGE_MEMBER(flags),           RTHS_IMAGE_MEMBER(design_id),       RTHS_IMAGE_MEMBER(feedback_filter),
     RTHS_IMAGE_MEMBER(a),               RTHS_IMAGE_MEMBER(b),               RTHS_IMAGE_MEMBER(c),
     RTHS_IMAGE_MEMBER(d),               RTHS_IMAGE_MEMBER(state_exponent),  RTHS_IMAGE_MEMBER(input_exponent),
-    RTHS_IMAGE_MEMBER(output_exponent), RTHS_IMAGE_MEMBER(filter_exponent), RTHS_IMAGE_MEMBER(crc32),
+    RTHS_IMAGE_MEMBER(output_exponent), RTHS_IMAGE_MEMBER(filter_exponent), RTHS_IMAGE_MEMBER(rths_version),
+    RTHS_IMAGE_MEMBER(rths_commit),     RTHS_IMAGE_MEMBER(crc32),
 };
 const std::map<std::string, Member> kImageReserved = {RTHS_IMAGE_MEMBER(reserved), RTHS_IMAGE_MEMBER(reserved_tail)};
 
@@ -169,7 +170,7 @@ TEST_F(A2lDescription, EveryCharacteristicSitsOnItsMemberWithItsSize) {
     const std::string type = fields.fixed(2).text;
     ASSERT_TRUE(layouts.count(fields.fixed(4).text)) << name << ": no RECORD_LAYOUT " << fields.fixed(4).text;
     std::size_t count = 1;
-    if (type == "VAL_BLK") {
+    if (type == "VAL_BLK" || type == "ASCII") {  // ASCII: a string of NUMBER characters
       if (fields.has("MATRIX_DIM")) {
         count = 1;
         for (const auto& dimension : fields.one("MATRIX_DIM")) count *= asap2_integer(dimension);

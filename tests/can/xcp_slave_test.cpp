@@ -373,7 +373,7 @@ TEST_F(XcpSlaveTest, RefusedActivationsChangeNothing) {
   wrong_crc.crc32 ^= 0x1;
   expect_refused(wrong_crc, ERR_PAGE_NOT_VALID, Status::bad_crc);
   CoefficientImage wrong_layout = test::linear_inverse(15.0, 2);
-  wrong_layout.layout_version = 2;
+  wrong_layout.layout_version = kCoefficientLayoutVersion + 1;  // made for a newer firmware
   seal_coefficient_image(wrong_layout);
   expect_refused(wrong_layout, ERR_PAGE_NOT_VALID, Status::bad_layout_version);
   CoefficientImage unstable = test::linear_inverse(15.0, 3);

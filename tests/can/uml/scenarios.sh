@@ -16,7 +16,7 @@ finish() {
   if [ -z "$fail" ]; then echo PASS > "$S/$scenario.result"; else echo "FAIL: $fail" > "$S/$scenario.result"; fi
   echo "$(date +%T) == $scenario: $(cat "$S/$scenario.result")"
 }
-image_crc() { printf "0x%08X" "0x$(od -An -tx4 -j2656 -N4 "$1" | tr -d ' ')"; }
+image_crc() { printf "0x%08X" "0x$(od -An -tx4 -j2696 -N4 "$1" | tr -d ' ')"; }
 wait_for() {  # wait_for FILE PATTERN [TENTHS]: until FILE contains PATTERN
   local tries=${3:-100}
   while [ $tries -gt 0 ]; do grep -q -- "$2" "$1" 2>/dev/null && return 0; sleep 0.1; tries=$((tries - 1)); done
@@ -78,9 +78,9 @@ check "upload exits 0" test "$rc" = 0
 check "a fresh store: the node says nothing is stored yet (not 'bad magic number')" \
   grep -q "no stored set (.*active.img does not exist yet)" "$S/main.node.log"
 check "upload reports the activated set" grep -q "^activated: crc $designed_crc" "$S/upload_activate.out"
-check "upload shows progress" grep -q "^download: 2664/2664 bytes" "$S/upload_activate.err"
+check "upload shows progress" grep -q "^download: 2704/2704 bytes" "$S/upload_activate.err"
 check "upload verified the checksum" grep -q "^checksum: ok" "$S/upload_activate.err"
-check "upload read the active page back" grep -q "^read back: ok (2664 bytes match)" "$S/upload_activate.err"
+check "upload read the active page back" grep -q "^read back: ok (2704 bytes match)" "$S/upload_activate.err"
 check "the store holds the image" cmp "$store/active.img" "$S/designed.img"
 check "the node took the set" grep -q "activated: crc $designed_crc" "$S/main.node.log"
 check "candump: CONNECT" grep -q " 7F0#FF00$" "$S/upload.candump"
@@ -88,13 +88,13 @@ check "candump: CONNECT response" grep -q " 7F1#FF01C0080800" "$S/upload.candump
 check "candump: GET_SEED / UNLOCK" grep -q " 7F0#F70" "$S/upload.candump"
 check "candump: DOWNLOAD" grep -q " 7F0#F0FC" "$S/upload.candump"
 check "candump: DOWNLOAD_NEXT" grep -q " 7F0#EFF6" "$S/upload.candump"
-check "candump: BUILD_CHECKSUM over the CRC-covered bytes (2656)" grep -q " 7F0#F3000000600A0000$" "$S/upload.candump"
+check "candump: BUILD_CHECKSUM over the CRC-covered bytes (2696)" grep -q " 7F0#F3000000880A0000$" "$S/upload.candump"
 check "candump: BUILD_CHECKSUM over the CRC field and tail (8)" grep -q " 7F0#F300000008000000$" "$S/upload.candump"
 check "candump: activation (SET_CAL_PAGE ECU page 1)" grep -q " 7F0#EB010001$" "$S/upload.candump"
-# 2664 bytes at 6 a frame need at least 444 DOWNLOAD/DOWNLOAD_NEXT frames: fewer means the
+# 2704 bytes at 6 a frame need at least 451 DOWNLOAD/DOWNLOAD_NEXT frames: fewer means the
 # log lost frames, and the bus-time numbers from it would be wrong.
-check "candump: the log is complete (>= 444 data frames)" test "$(grep -cE ' 7F0#(F0|EF)' "$S/upload.candump")" -ge 444
-"$R" bus-time "$S/upload.candump" --payload 2664 > "$S/bus-time.txt" 2>&1
+check "candump: the log is complete (>= 451 data frames)" test "$(grep -cE ' 7F0#(F0|EF)' "$S/upload.candump")" -ge 451
+"$R" bus-time "$S/upload.candump" --payload 2704 > "$S/bus-time.txt" 2>&1
 check "bus-time report" grep -q "^efficiency:" "$S/bus-time.txt"
 efficiency=$(sed -n 's/^efficiency: \([0-9.]*\) % like for like.*/\1/p' "$S/bus-time.txt")
 of_ceiling=$(sed -n 's/^efficiency: .*this session reaches \([0-9.]*\) % of it$/\1/p' "$S/bus-time.txt")
@@ -216,7 +216,7 @@ upload killed_first --iface vcan0 --timeout-ms 400 "$S/alpha12.img"
 check "the first upload completes" test "$rc" = 0
 "$R" upload --iface vcan0 --timeout-ms 400 "$S/designed.img" > "$S/killed_second.out" 2> "$S/killed_second.err" &
 tool_pid=$!
-wait_for "$S/killed_second.err" "^download: 1[0-9][0-9][0-9]/2664" 300
+wait_for "$S/killed_second.err" "^download: 1[0-9][0-9][0-9]/2704" 300
 kill -KILL $node_pid
 wait $node_pid 2>/dev/null
 wait $tool_pid
@@ -242,7 +242,7 @@ sleep 0.3
 # Master A through the slow relay (vcan0 -> vcan1); master B on the node's own bus (vcan1).
 "$R" upload --iface vcan0 --timeout-ms 400 "$S/alpha12.img" > "$S/two_a.out" 2> "$S/two_a.err" &
 a_pid=$!
-wait_for "$S/two_a.err" "^download: [0-9]*/2664" 300
+wait_for "$S/two_a.err" "^download: [0-9]*/2704" 300
 upload two_b --iface vcan1 --retries 10 "$S/designed.img"
 wait $a_pid
 a_rc=$?
@@ -300,18 +300,18 @@ for variant in fd brs; do
   stop_pid $node_pid
   check "$variant: the upload completes (exit 0)" test "$rc" = 0
   check "$variant: the store holds the image" cmp "$store/active.img" "$image"
-  check "$variant: read back" grep -q "^read back: ok (2664 bytes match)" "$S/fd_upload_$variant.err"
+  check "$variant: read back" grep -q "^read back: ok (2704 bytes match)" "$S/fd_upload_$variant.err"
   check "$variant: connect reports MAX_CTO 64" grep -q "^connect: ok (MAX_CTO 64" "$S/fd_upload_$variant.err"
   flags="[04]"; [ $variant = brs ] && flags="[15]"
   # A full DOWNLOAD_NEXT: 64 bytes (EF, remaining count, 62 data bytes), as a CAN FD frame.
   check "$variant: candump has 64-byte DOWNLOAD_NEXT frames with flags $flags" \
     grep -Eq " 7F0##${flags}EF[0-9A-F]{126}$" "$S/$variant.candump"
-  # 2664 bytes at 62 a frame need at least 43 DOWNLOAD/DOWNLOAD_NEXT frames: fewer, the log is short.
-  check "$variant: the log is complete (>= 43 data frames)" test "$(grep -cE " 7F0##${flags}(F0|EF)" "$S/$variant.candump")" -ge 43
+  # 2704 bytes at 62 a frame need at least 44 DOWNLOAD/DOWNLOAD_NEXT frames: fewer, the log is short.
+  check "$variant: the log is complete (>= 44 data frames)" test "$(grep -cE " 7F0##${flags}(F0|EF)" "$S/$variant.candump")" -ge 44
   check "$variant: candump has the node's CAN FD answers" grep -q " 7F1##${flags}FF" "$S/$variant.candump"
 done
-"$R" bus-time "$S/fd.candump" --payload 2664 > "$S/fd-bus-time.txt" 2>&1
-"$R" bus-time "$S/brs.candump" --payload 2664 --data-bitrate 2000000 > "$S/brs-bus-time.txt" 2>&1
+"$R" bus-time "$S/fd.candump" --payload 2704 > "$S/fd-bus-time.txt" 2>&1
+"$R" bus-time "$S/brs.candump" --payload 2704 --data-bitrate 2000000 > "$S/brs-bus-time.txt" 2>&1
 cat "$S/fd-bus-time.txt" "$S/brs-bus-time.txt" >> "$S/fd_upload.log"
 for report in fd brs; do
   ratio=$(sed -n 's/^payload rate: .* = \([0-9.]*\) x the classic.*/\1/p' "$S/$report-bus-time.txt")

@@ -7,9 +7,9 @@
 #include "bsp/specimen/specimen_properties.hpp"
 #include "bsp/specimen/transfer_function_actuator.hpp"
 #include "drivers/adc/adc_frame.hpp"
-#include "drivers/adc/adc_scaling.hpp"
 #include "drivers/interlock/sc6000_interlock.hpp"
 #include "firmware/core/status.hpp"
+#include "firmware/io/channel_calibration.hpp"
 // The simulated test rig behind the emulated converters: DAC -> servo-actuator with its inner
 // loop -> specimen -> LVDT and load cell -> ADC, plus the interlock lines a test drives.
 //

@@ -1,11 +1,11 @@
 #pragma once
 #include <cstdint>
 
-#include "drivers/adc/adc_scaling.hpp"
-#include "drivers/dac/dac_scaling.hpp"
 #include "firmware/calibration/bumpless_transfer.hpp"
 #include "firmware/calibration/calibration_pages.hpp"
 #include "firmware/coefficients/coefficient_image.hpp"
+#include "firmware/io/adc_scaling.hpp"
+#include "firmware/io/dac_scaling.hpp"
 #include "firmware/safety/anti_windup.hpp"
 #include "firmware/safety/safety_supervisor.hpp"
 #include "firmware/signal/tracking_arithmetic.hpp"

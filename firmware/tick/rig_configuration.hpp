@@ -1,7 +1,7 @@
 #pragma once
 #include <cstdint>
 
-#include "drivers/adc/adc_scaling.hpp"
+#include "firmware/io/channel_calibration.hpp"
 #include "firmware/safety/safety_causes.hpp"
 // What the control image knows about the rig it drives: the tick rate, sensor and converter
 // calibrations, and the actuator's limits. Engineering units are the lab's choice (the thesis

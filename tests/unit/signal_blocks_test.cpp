@@ -3,7 +3,8 @@
 #include <cmath>
 #include <limits>
 
-#include "drivers/dac/dac_scaling.hpp"
+#include "firmware/io/adc_scaling.hpp"
+#include "firmware/io/dac_scaling.hpp"
 #include "firmware/signal/biquad_cascade.hpp"
 #include "firmware/signal/state_space_controller.hpp"
 

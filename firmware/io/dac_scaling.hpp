@@ -1,14 +1,13 @@
 #pragma once
 #include <cstdint>
 
-#include "drivers/adc/adc_scaling.hpp"
+#include "drivers/dac/dac_converter.hpp"
 #include "firmware/core/real.hpp"
+#include "firmware/io/channel_calibration.hpp"
 // Engineering units to DAC counts (16- or 18-bit bipolar over +-10 V), saturating at the
 // converter's ends and mapping NaN to the mid-scale count: a fault upstream must never turn
 // into an arbitrary voltage on the servo-valve command.
 namespace rths {
-
-inline constexpr double kDacFullScaleVolts = 10.0;
 
 class DacChannelScaling {
  public:

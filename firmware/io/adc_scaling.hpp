@@ -3,15 +3,11 @@
 
 #include "drivers/adc/adc_frame.hpp"
 #include "firmware/core/real.hpp"
+#include "firmware/io/channel_calibration.hpp"
 // Counts to engineering units: volts = counts * full_scale / 2^(bits-1), then the sensor's
 // calibration gain (units per volt) and offset. Kept as one multiply-add per channel, so the
 // tick does no division, and so that a Q-format build can fold it into one scaled constant.
 namespace rths {
-
-struct ChannelCalibration {
-  double units_per_volt;  // e.g. in/V for the LVDT, lb/V for the load cell
-  double offset;          // engineering units at 0 V
-};
 
 class AdcChannelScaling {
  public:

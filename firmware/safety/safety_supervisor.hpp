@@ -5,9 +5,9 @@
 #include "drivers/interlock/sc6000_interlock.hpp"
 #include "firmware/core/real.hpp"
 #include "firmware/core/status.hpp"
+#include "firmware/safety/command_limits.hpp"
 #include "firmware/safety/safety_causes.hpp"
 #include "firmware/safety/sensor_monitor.hpp"
-#include "firmware/tick/rig_configuration.hpp"
 // The last word before the DAC (docs/safety-concept.md). Every tick, after the controller and
 // before the DAC write, it takes the interlock and watchdog inputs, the measurements and the
 // controller's requested command, checks every limit, moves its state machine and decides the

@@ -2,7 +2,7 @@
 #include <cstdint>
 
 #include "firmware/io/channel_calibration.hpp"
-#include "firmware/safety/safety_causes.hpp"
+#include "firmware/safety/command_limits.hpp"
 // What the control image knows about the rig it drives: the tick rate, sensor and converter
 // calibrations, and the actuator's limits. Engineering units are the lab's choice (the thesis
 // uses in, lb, s; SI works the same); every value here is in those units.
@@ -11,7 +11,7 @@ namespace rths {
 // The tick rate is the rig's (RigConfiguration::tick_rate_hz, from the rig file's
 // sample_rate_hz); the tick refuses a rate outside these bounds. 512 Hz is the slowest rate at
 // which an RTHS loop of a few Hz still has a useful phase margin; 8192 Hz is the fastest the
-// fixed windows below are sized for (kMaxVelocityWindowTicks).
+// fixed windows are sized for (kMaxVelocityWindowTicks, firmware/safety/command_limits.hpp).
 inline constexpr std::uint32_t kMinTickRateHz = 512;
 inline constexpr std::uint32_t kMaxTickRateHz = 8192;
 // The thesis's rig runs at 1024 Hz: the rate a rig file that names none gets, and the rate of
@@ -19,69 +19,6 @@ inline constexpr std::uint32_t kMaxTickRateHz = 8192;
 inline constexpr std::uint32_t kThesisTickRateHz = 1024;
 // The channels one tick serves: one actuator, one LVDT, one load cell (MIMO is a later issue).
 inline constexpr int kTickChannels = 1;
-
-// The velocity check's window: at most 64 ticks (7.8 ms at 8192 Hz).
-inline constexpr std::uint32_t kMaxVelocityWindowTicks = 64;
-
-// The supervisor's limits (docs/safety-concept.md), per tick: the rig file gives every window in
-// seconds and every rate per second, and its reader converts them once for the rig's tick rate
-// (host-tools/config/rig_file.cpp), so that detection times hold in seconds at any rate. The
-// first four are required; every other field has a default that keeps its check off (0) or a
-// conservative reaction, so that a rig that does not name a limit still runs, and one that does
-// gets exactly what it names.
-struct CommandLimits {
-  double max_command;          // |x_c| (displacement units), inside the actuator stroke
-  double max_command_step;     // |x_c(k) - x_c(k-1)| per tick: the rate limit, in every state
-  double max_displacement;     // |x_m| soft stroke limit, inside the actuator's half stroke
-  double max_force;            // |f_m| soft force limit, below the actuator's force capacity
-
-  double safe_position = 0.0;     // where "ramp to safe" takes the command (mid-stroke)
-  double safe_ramp_step = 0.0;    // per-tick step of that ramp; 0 = max_command_step
-  double max_velocity = 0.0;      // |v_m| (units/s) from the LVDT over the window below; 0 = off
-  std::uint32_t velocity_window_ticks = 8;  // 1..kMaxVelocityWindowTicks (8 = 7.8 ms at 1024 Hz)
-  std::uint32_t noise_average_ticks = 64;   // the noise estimate's averaging (62.5 ms at 1024 Hz)
-  double max_tracking_error = 0.0;        // |x_m(k) - x_d(k)|; 0 = off
-  std::uint32_t tracking_error_ticks = 1; // ... for this many consecutive running ticks
-  double max_command_deviation = 0.0;     // |x_c(k) - x_d(k+1)| while running, for as many
-                                          // ticks (the same cause); 0 = off
-  double max_desired_displacement = 0.0;  // |x_d| growth bound of the substructure; 0 = off
-                                          // (non-finite values are always caught)
-  std::uint32_t sensor_stuck_ticks = 0;   // identical ADC counts for this many ticks ...; 0 = off
-  double sensor_stuck_travel = 0.0;       // ... while the command travelled at least this far
-  double max_displacement_noise = 0.0;    // LVDT noise RMS estimate above this trips; 0 = off
-  double max_force_noise = 0.0;           // load-cell noise RMS estimate; 0 = off
-  std::int32_t adc_rail_margin_counts = 0;  // counts within this of the ADC's end codes = rail
-  std::uint32_t max_missed_ticks = 0;     // timer periods that may pass without a tick
-  // true: configuration goes straight to running (host emulation, bench runs). false: the
-  // operator must arm and start (a lab rig).
-  bool start_on_configure = true;
-
-  // Reaction per cause, indexed by TripCause (the defaults are the project's safety concept).
-  LimitAction action[kTripCauseCount] = {
-      LimitAction::indicate,        // none (unused)
-      LimitAction::hydraulics_off,  // emergency_stop
-      LimitAction::interlock,       // hydraulic_pressure
-      LimitAction::interlock,       // sc6000_limit
-      LimitAction::interlock,       // sc6000_interlock
-      LimitAction::interlock,       // host_request
-      LimitAction::hold,            // tick_overrun
-      LimitAction::hold,            // missed_ticks
-      LimitAction::ramp_to_safe,    // stroke_limit
-      LimitAction::ramp_to_safe,    // force_limit
-      LimitAction::indicate,        // command_magnitude (the command is clamped anyway)
-      LimitAction::indicate,        // command_rate (the command is rate-limited anyway)
-      LimitAction::hold,            // velocity_limit
-      LimitAction::hold,            // tracking_error
-      LimitAction::hold,            // displacement_sensor_range
-      LimitAction::hold,            // displacement_sensor_stuck
-      LimitAction::hold,            // displacement_sensor_noise
-      LimitAction::hold,            // force_sensor_range
-      LimitAction::hold,            // force_sensor_stuck
-      LimitAction::hold,            // force_sensor_noise
-      LimitAction::hold,            // non_finite
-      LimitAction::hold,            // divergence
-  };
-};
 
 struct RigConfiguration {
   std::uint32_t tick_rate_hz;              // kMinTickRateHz..kMaxTickRateHz

@@ -2,7 +2,7 @@
 #include <cstdint>
 
 #include "firmware/core/real.hpp"
-#include "firmware/safety/safety_supervisor.hpp"
+#include "firmware/safety/safety_causes.hpp"
 // What one tick did, handed to the board for logging (host: the CSV history; target: the
 // run summary and checksum).
 namespace rths {

@@ -150,8 +150,11 @@ add_custom_target(flash
   DEPENDS rths_mps2_an386
   USES_TERMINAL
   VERBATIM)
-add_subdirectory(safety-scenarios)
-add_subdirectory(step-benchmark)
+# Images whose main is a test's (the fault scenarios, the substructure step benchmark) live
+# with their tests; they are built here, in the same binary folders as before, with this
+# board's startup, console and sealing.
+add_subdirectory(${PROJECT_SOURCE_DIR}/tests/target-safety/image ${CMAKE_CURRENT_BINARY_DIR}/safety-scenarios)
+add_subdirectory(${PROJECT_SOURCE_DIR}/tests/target-step-benchmark/image ${CMAKE_CURRENT_BINARY_DIR}/step-benchmark)
 
 # The FreeRTOS images (issue 15; bsp/mps2-an386/rtos/, docs/target.md "FreeRTOS images"): the
 # same test, the control tick in SysTick above the kernel, the node's other work in tasks. The

@@ -1,7 +1,7 @@
 #pragma once
 // The shear buildings whose step cost issue 3 asks for, one definition for both benchmarks: the
 // host's (substructure_benchmark.cpp, Google Benchmark) and the target's
-// (bsp/mps2-an386/step-benchmark, instructions under QEMU):
+// (tests/target-step-benchmark/image, instructions under QEMU):
 // N stories of 1000 kg and 2e6 N/m, linear, or with 80 % of every story in a bilinear
 // (kinematic hardening) spring that yields at 2 mm, so the nonlinear cases take the plastic
 // branches and Newmark iterates.

@@ -1,6 +1,6 @@
 # Target safety tests (label "target"): the fault scenarios of tests/safety/ on the QEMU images
 # rths-safety-scenarios.elf (H-infinity) and rths-safety-scenarios-linear-inverse.elf
-# (bsp/mps2-an386/safety-scenarios/), each compared with the same report computed on the host
+# (tests/target-safety/image/), each compared with the same report computed on the host
 # from the same exported test (so the same bits go in). The images are built by tests/target's
 # target_image_build (it builds every image of <host build>/mps2-an386), so these tests require
 # its fixture.
@@ -9,7 +9,7 @@ file(GLOB RTHS_SAFETY_EXAMPLE_DESIGNS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/ex
 file(GLOB RTHS_SAFETY_EXAMPLE_RIGS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/rigs/*.json)
 
 # One image and its host report: the same test file as the image's
-# (bsp/mps2-an386/safety-scenarios/CMakeLists.txt), exported the same way. Tests
+# (tests/target-safety/image/CMakeLists.txt), exported the same way. Tests
 # <prefix>_qemu_run, <prefix>_agrees_with_host, <prefix>_scenarios_pass.
 # An optional fourth argument is the suffix of the run and generated directories and of the
 # host report's name.

@@ -1,12 +1,12 @@
 // The safety-scenario report computed on the host from the same generated source as the QEMU
 // image (`rths export-target` of the same test file: the same configuration bits and ground
 // motion), with the host's build of the firmware and rig, printed exactly as the image prints
-// it (bsp/mps2-an386/safety-scenarios/): the reference the target's report is compared with.
+// it (tests/target-safety/image/): the reference the target's report is compared with.
 // Exit status 0 only if every scenario and the random batch passed here too.
 #include <cstdio>
 
-#include "bsp/mps2-an386/safety-scenarios/baked_setup.hpp"
-#include "bsp/mps2-an386/safety-scenarios/scenario_report.hpp"
+#include "tests/target-safety/image/baked_setup.hpp"
+#include "tests/target-safety/image/scenario_report.hpp"
 
 namespace {
 rths::safety_test::ScenarioSetup setup;

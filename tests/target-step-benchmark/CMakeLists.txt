@@ -1,5 +1,5 @@
 # Target step benchmark (label "target"): instructions per NumericalSubstructure::step() on the
-# QEMU Cortex-M4F image rths-step-benchmark.elf (bsp/mps2-an386/step-benchmark/), issue 3's
+# QEMU Cortex-M4F image rths-step-benchmark.elf (tests/target-step-benchmark/image/), issue 3's
 # Benchmarks. The image is built by tests/target's target_image_build (it builds every image
 # of <host build>/mps2-an386), so these tests require its fixture. Nothing is asserted about
 # speed beyond orderings that follow from the work done (springs add work, 10 DOF > 1 DOF).

@@ -1,6 +1,6 @@
 # rths-safety-scenarios.elf: the fault scenarios of tests/safety/ run on the Cortex-M4F itself
 # (issue 7: "the same interlock tests pass on the target image under QEMU"). Included from
-# ../CMakeLists.txt, whose startup, semihosting console, linker script and sealing
+# bsp/mps2-an386/CMakeLists.txt, whose startup, semihosting console, linker script and sealing
 # (rths_finish_image) it reuses; the RTHS test is baked in by `rths export-target` like the
 # main image's. Two images, one per controller the host suite tests/safety runs: the lab's
 # H-infinity design (examples/tests/thesis-worst-case-5hz.json, rths-safety-scenarios.elf) and
@@ -21,9 +21,9 @@ function(rths_safety_scenario_image target output_name test_file generated_dir)
     VERBATIM)
   add_executable(${target}
     main.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/../startup.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/../semihosting.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/../decimal_format.cpp
+    ${PROJECT_SOURCE_DIR}/bsp/mps2-an386/startup.cpp
+    ${PROJECT_SOURCE_DIR}/bsp/mps2-an386/semihosting.cpp
+    ${PROJECT_SOURCE_DIR}/bsp/mps2-an386/decimal_format.cpp
     ${generated})
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${target} PRIVATE rths_specimen rths_firmware rths_drivers)

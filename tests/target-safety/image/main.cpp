@@ -7,8 +7,8 @@
 // logic, and the host runs them the same way (tests/target-safety/ compares the two reports).
 #include <cstdint>
 
-#include "bsp/mps2-an386/safety-scenarios/baked_setup.hpp"
-#include "bsp/mps2-an386/safety-scenarios/scenario_report.hpp"
+#include "tests/target-safety/image/baked_setup.hpp"
+#include "tests/target-safety/image/scenario_report.hpp"
 #include "bsp/mps2-an386/semihosting.hpp"
 #include "bsp/mps2-an386/text_line.hpp"
 #include "bsp/mps2-an386/tick_timer.hpp"

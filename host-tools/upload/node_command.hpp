@@ -2,10 +2,9 @@
 #include "host-tools/command_line/subcommand.hpp"
 #include <string>
 #include <vector>
-// `rths node --iface IFACE --store DIR`: the host-emulation board's calibration node. Runs the
-// firmware's XCP slave (firmware/xcp/) on SocketCAN with the calibration pages and a file
-// store in DIR (DIR/active.img, what `rths run` reads with "controller": {"store": "DIR"}).
-// Prints one line per event (boot, activation) and runs until SIGINT/SIGTERM.
+// `rths node --iface IFACE --store DIR`: reads the command line and starts the host-emulation
+// board's calibration node (bsp/host-emu/xcp_node.hpp: the firmware's XCP slave on SocketCAN
+// with a file store in DIR), which runs until SIGINT/SIGTERM.
 namespace rths::host {
 
 SubcommandAction add_node_subcommand(CLI::App& rths);

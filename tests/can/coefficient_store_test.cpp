@@ -8,7 +8,7 @@
 #include <unistd.h>
 
 #include "firmware/calibration/flash_coefficient_store.hpp"
-#include "host-tools/upload/file_coefficient_store.hpp"
+#include "bsp/host-emu/file_coefficient_store.hpp"
 #include "tests/can/test_images.hpp"
 
 namespace rths {
@@ -77,7 +77,7 @@ TEST(FlashCoefficientStore, DamagedNewestSlotFallsBackToTheOther) {
 TEST(FileCoefficientStore, RoundTripAndAnInterruptedSaveIsIgnored) {
   const std::string directory = ::testing::TempDir() + "/rths-can-store-" + std::to_string(::getpid());
   std::filesystem::remove_all(directory);
-  host::FileCoefficientStore store(directory);
+  FileCoefficientStore store(directory);
   CoefficientImage loaded{};
   EXPECT_FALSE(store.load(loaded));
   const CoefficientImage image = test::linear_inverse(15.0, 77);

@@ -6,7 +6,7 @@
 // bytes (the same format as `rths design` writes, so `rths run` can read it). A save writes
 // DIR/active.img.partial, fsyncs it, renames it over active.img and fsyncs the directory: after
 // a crash or power cut at any instant the file is the previous set or the new one, whole.
-namespace rths::host {
+namespace rths {
 
 class FileCoefficientStore final : public CoefficientStore {
  public:
@@ -24,4 +24,4 @@ class FileCoefficientStore final : public CoefficientStore {
   std::string last_error_;
 };
 
-}  // namespace rths::host
+}  // namespace rths

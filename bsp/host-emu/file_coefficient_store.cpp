@@ -1,4 +1,4 @@
-#include "host-tools/upload/file_coefficient_store.hpp"
+#include "bsp/host-emu/file_coefficient_store.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-namespace rths::host {
+namespace rths {
 
 FileCoefficientStore::FileCoefficientStore(const std::string& directory) : directory_(directory) {
   std::error_code error;
@@ -62,4 +62,4 @@ bool FileCoefficientStore::load(CoefficientImage& image) {
   return read == sizeof(image) && !longer;  // the caller validates the content
 }
 
-}  // namespace rths::host
+}  // namespace rths

@@ -11,6 +11,9 @@ list(REMOVE_ITEM RTHS_HOST_TOOL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/rths_main.cp
 list(FILTER RTHS_HOST_TOOL_SOURCES EXCLUDE REGEX "/host-tools/dashboard/")
 list(FILTER RTHS_HOST_TOOL_SOURCES EXCLUDE REGEX "/host-tools/seed_key/")
 add_library(rths_host_tools STATIC ${RTHS_HOST_TOOL_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/build_identity.cpp)
+# The host tools sit above every module: they include the firmware, drivers and boards by their
+# paths from the repository root.
+target_include_directories(rths_host_tools PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rths_host_tools PUBLIC rths_host_emu rths_firmware rths_drivers nlohmann_json::nlohmann_json Eigen3::Eigen
                       CLI11::CLI11)
 if(TARGET rths_socketcan)

@@ -79,24 +79,36 @@ function(rths_finish_image target output_name)
     VERBATIM)
 endfunction()
 
+# The board as a module (cmake/rths_module.cmake): its code may include the specimen, the tick
+# (and what the tick includes) and core, nothing else. The images compile its sources with
+# these paths.
+include(${PROJECT_SOURCE_DIR}/cmake/rths_module.cmake)
+rths_module(rths_board_mps2_an386 DIRECTORIES bsp/mps2-an386 NO_SOURCES LINKS rths_specimen rths_tick rths_core)
+# Frame sizes and call graphs of every module's objects (tests/target/static_stack_depth.sh).
+get_property(RTHS_MODULE_TARGETS GLOBAL PROPERTY RTHS_MODULES)
+foreach(module ${RTHS_MODULE_TARGETS})
+  get_target_property(module_type ${module} TYPE)
+  if(module_type STREQUAL "STATIC_LIBRARY")
+    target_compile_options(${module} PRIVATE -fstack-usage -fcallgraph-info=su)
+  endif()
+endforeach()
+
 # The image: Cortex-M4F (AN386), `rths::real` = double in software, linked against the target's
-# rths_firmware and rths_specimen.
+# firmware modules and rths_specimen.
 add_executable(rths_mps2_an386 ${RTHS_IMAGE_SOURCES})
-target_link_libraries(rths_mps2_an386 PRIVATE rths_specimen rths_firmware rths_drivers)
-target_compile_options(rths_specimen PRIVATE -fstack-usage -fcallgraph-info=su)
-target_compile_options(rths_firmware PRIVATE -fcallgraph-info=su)
+target_link_libraries(rths_mps2_an386 PRIVATE rths_board_mps2_an386)
 rths_finish_image(rths_mps2_an386 rths-mps2-an386)
 
 # The same image code and libraries with another test: the thesis's worst case on a 4096 Hz
 # rig. Nothing is compiled for the rate; the tick timer takes it from the exported rig
 # configuration.
 add_executable(rths_mps2_an386_4096 ${RTHS_IMAGE_CODE} ${RTHS_TARGET_4096_TEST_SOURCE})
-target_link_libraries(rths_mps2_an386_4096 PRIVATE rths_specimen rths_firmware rths_drivers)
+target_link_libraries(rths_mps2_an386_4096 PRIVATE rths_board_mps2_an386)
 rths_finish_image(rths_mps2_an386_4096 rths-mps2-an386-4096)
 # The example lab test (examples/tests/frame-3storey-si-4096.json) on the M4F: bit for bit
 # against the host.
 add_executable(rths_mps2_an386_frame ${RTHS_IMAGE_CODE} ${RTHS_TARGET_FRAME_TEST_SOURCE})
-target_link_libraries(rths_mps2_an386_frame PRIVATE rths_specimen rths_firmware rths_drivers)
+target_link_libraries(rths_mps2_an386_frame PRIVATE rths_board_mps2_an386)
 rths_finish_image(rths_mps2_an386_frame rths-mps2-an386-frame)
 
 # Variants (issue 8), each compiled from the same sources with its own flags (so the firmware
@@ -108,8 +120,10 @@ rths_finish_image(rths_mps2_an386_frame rths-mps2-an386-frame)
 #    (RTHS_CONTROLLER_IS_Q31, firmware/signal/tracking_arithmetic.hpp), the rest in double,
 #    running the same test with controller_arithmetic q31 (RTHS_TARGET_Q31_TEST_FILE), which
 #    the host emulation runs bit for bit the same.
-# The later -mcpu/-mfpu on the command line override the toolchain file's.
-get_target_property(RTHS_FIRMWARE_SOURCE_LIST rths_firmware SOURCES)
+# The later -mcpu/-mfpu on the command line override the toolchain file's. The variants compile
+# the modules' sources into the image with the repository root as include path: the layering
+# is checked by the module targets above, which compile the same sources.
+get_property(RTHS_FIRMWARE_SOURCE_LIST GLOBAL PROPERTY RTHS_FIRMWARE_SOURCES)
 get_target_property(RTHS_SPECIMEN_SOURCE_LIST rths_specimen SOURCES)
 function(rths_add_image_variant target output_name)
   cmake_parse_arguments(PARSE_ARGV 2 VARIANT "" "TEST_SOURCE" "FLAGS;DEFINITIONS")

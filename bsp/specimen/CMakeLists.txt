@@ -1,3 +1,5 @@
-file(GLOB RTHS_SPECIMEN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(rths_specimen STATIC ${RTHS_SPECIMEN_SOURCES})
-target_link_libraries(rths_specimen PUBLIC rths_firmware rths_drivers)
+# The simulated servo-actuator, specimen and sensors (both boards run it): it drives the
+# converters at count level and fills the run summary from the tick's records.
+include(${PROJECT_SOURCE_DIR}/cmake/rths_module.cmake)
+rths_module(rths_specimen DIRECTORIES bsp/specimen
+            LINKS rths_core rths_io rths_tick rths_driver_adc rths_driver_interlock rths_driver_emulated)

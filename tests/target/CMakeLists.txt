@@ -189,7 +189,7 @@ gtest_discover_tests(target_unit_tests TEST_PREFIX "target." PROPERTIES LABELS t
 add_test(NAME target_checks_can_fail
          COMMAND ${RTHS_TARGET_SCRIPTS}/checker_self_test.sh ${RTHS_TARGET_SCRIPTS} ${RTHS_TARGET_RUN_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/checker-self-test ${RTHS_TARGET_IMAGE}
-                 ${RTHS_TARGET_BUILD_DIR}/firmware/CMakeFiles/rths_firmware.dir
+                 ${RTHS_TARGET_BUILD_DIR}/firmware/CMakeFiles
                  ${RTHS_TARGET_BUILD_DIR}/bsp/specimen/CMakeFiles/rths_specimen.dir
                  ${RTHS_TARGET_IMAGE_DIR}/CMakeFiles/rths_mps2_an386.dir)
 set_tests_properties(target_checks_can_fail PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run)
@@ -203,7 +203,7 @@ set_tests_properties(target_fault_handler PROPERTIES LABELS target FIXTURES_REQU
 # depths the runs measured.
 add_test(NAME target_static_stack_depth
          COMMAND ${RTHS_TARGET_SCRIPTS}/static_stack_depth.sh ${RTHS_TARGET_IMAGE} ${RTHS_TARGET_RUN_DIR}
-                 ${RTHS_TARGET_BUILD_DIR}/firmware/CMakeFiles/rths_firmware.dir
+                 ${RTHS_TARGET_BUILD_DIR}/firmware/CMakeFiles
                  ${RTHS_TARGET_BUILD_DIR}/bsp/specimen/CMakeFiles/rths_specimen.dir
                  ${RTHS_TARGET_IMAGE_DIR}/CMakeFiles/rths_mps2_an386.dir)
 set_tests_properties(target_static_stack_depth PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run)

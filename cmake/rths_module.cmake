@@ -1,0 +1,70 @@
+# One CMake target per module, and the include paths it may use.
+#
+# Every header is included by its path from the repository root ("firmware/core/real.hpp"), but
+# no module gets the repository root as include path. A module's folder is linked (a symbolic
+# link) into a folder of its own under <build>/modules/<target>/, and that folder is the only
+# include path the module gives. A module sees its own headers and those of the modules it links
+# (LINKS): an include of anything else is "No such file or directory" at build time.
+#
+# Header-only modules have no source of their own that would show a wrong include, so on the
+# host every header of every module is also compiled alone, against its own module's paths only
+# (<target>_headers: one translation unit per header, compiled with the build). A header that
+# includes a module its own does not link, or that is not self-contained, fails the build.
+# tests/architecture/ proves the rule bites: a deliberately wrong include, compiled with a
+# module's own flags, fails; a right one passes.
+#
+# rths_module(TARGET DIRECTORIES dir... [SOURCES src... | NO_SOURCES] [LINKS target...] [FIRMWARE])
+#   DIRECTORIES  the module's folders, relative to the repository root (usually one)
+#   SOURCES      its .cpp files (default: every .cpp in DIRECTORIES); none: an INTERFACE target
+#   LINKS        the modules (and libraries) it may include and link: the allowed arrows
+#   FIRMWARE     its sources are part of the control image (collected in RTHS_FIRMWARE_SOURCES
+#                for the target's image variants, which recompile them with other flags)
+include_guard(GLOBAL)
+
+function(rths_module target)
+  cmake_parse_arguments(PARSE_ARGV 1 MODULE "NO_SOURCES;FIRMWARE" "" "DIRECTORIES;SOURCES;LINKS")
+  set(root ${CMAKE_BINARY_DIR}/modules/${target})
+  set(sources ${MODULE_SOURCES})
+  set(headers "")
+  foreach(directory ${MODULE_DIRECTORIES})
+    if(NOT IS_DIRECTORY ${PROJECT_SOURCE_DIR}/${directory})
+      message(FATAL_ERROR "rths_module(${target}): ${directory} is not a folder of the repository")
+    endif()
+    set(link ${root}/${directory})
+    get_filename_component(parent ${link} DIRECTORY)
+    file(MAKE_DIRECTORY ${parent})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${directory} ${link} SYMBOLIC)
+    if(NOT MODULE_SOURCES AND NOT MODULE_NO_SOURCES)
+      file(GLOB found CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${directory}/*.cpp)
+      list(APPEND sources ${found})
+    endif()
+    file(GLOB found RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${directory}/*.hpp)
+    list(APPEND headers ${found})
+  endforeach()
+
+  if(sources)
+    add_library(${target} STATIC ${sources})
+    target_include_directories(${target} PUBLIC ${root})
+    target_link_libraries(${target} PUBLIC ${MODULE_LINKS})
+    if(MODULE_FIRMWARE)
+      set_property(GLOBAL APPEND PROPERTY RTHS_FIRMWARE_SOURCES ${sources})
+    endif()
+  else()
+    add_library(${target} INTERFACE)
+    target_include_directories(${target} INTERFACE ${root})
+    target_link_libraries(${target} INTERFACE ${MODULE_LINKS})
+  endif()
+  set_property(GLOBAL APPEND PROPERTY RTHS_MODULES ${target})
+
+  if(NOT RTHS_TARGET_BUILD AND headers)
+    set(checks "")
+    foreach(header ${headers})
+      string(MAKE_C_IDENTIFIER ${header} name)
+      set(check ${CMAKE_BINARY_DIR}/module-checks/${target}/${name}.cpp)
+      file(GENERATE OUTPUT ${check} CONTENT "// ${header} alone, with ${target}'s include paths only.\n#include \"${header}\"\n")
+      list(APPEND checks ${check})
+    endforeach()
+    add_library(${target}_headers OBJECT ${checks})
+    target_link_libraries(${target}_headers PRIVATE ${target})
+  endif()
+endfunction()

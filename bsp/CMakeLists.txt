@@ -5,4 +5,6 @@ if(RTHS_TARGET_BUILD)
   add_subdirectory(mps2-an386)
 else()
   add_subdirectory(host-emu)
+  # The template port (no hardware: a loopback), which tests/architecture/ runs.
+  add_subdirectory(template)
 endif()

@@ -11,6 +11,7 @@
 #include "firmware/signal/tracking_arithmetic.hpp"
 #include "firmware/substructure/ground_motion_buffer.hpp"
 #include "firmware/substructure/numerical_substructure.hpp"
+#include "firmware/tick/board_contract.hpp"
 #include "firmware/tick/rig_configuration.hpp"
 #include "firmware/tick/tick_record.hpp"
 // The control tick, in the order of the thesis's Figure 1:
@@ -21,16 +22,17 @@
 //   5. check interlocks and limits (the safety supervisor may replace the command),
 //   6. write the DAC and the interlock outputs.
 //
-// `Board` is bound at compile time (no virtual calls on the tick). It provides
-//   AdcFrame read_adc();                  InterlockInputs read_interlock_inputs();
-//   void write_dac(std::int32_t counts);  void write_interlock_outputs(const InterlockOutputs&);
-//   void record(const TickRecord&);       (telemetry; may do nothing)
+// `Board` is bound at compile time (no virtual calls on the tick) and must meet the board
+// contract (firmware/tick/board_contract.hpp, checked below): read_adc, read_interlock_inputs,
+// write_dac, write_interlock_outputs, record.
 // `Arithmetic` is the filter's and controller's (firmware/signal/tracking_arithmetic.hpp): the
 // build's on the target; the host emulation also runs the Q31 one.
 namespace rths {
 
 template <class Board, class Arithmetic = BuildArithmetic>
 class ControlTick {
+  static_assert(BoardContract<Board>::value, "board contract: see firmware/tick/board_contract.hpp");
+
  public:
   explicit ControlTick(Board& board) : board_(board) {}
 

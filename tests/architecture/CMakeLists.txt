@@ -41,3 +41,14 @@ rths_include_rule(checker_fails_a_wrong_allowance rths_signal firmware/tick/cont
 set_tests_properties(architecture_checker_fails_a_wrong_refusal architecture_checker_fails_a_wrong_allowance
                      PROPERTIES WILL_FAIL TRUE)
 
+# The board contract (firmware/tick/board_contract.hpp) is the compiler's: a board without
+# read_interlock_inputs() stops the build at the tick with the contract's message, and the
+# template board, which meets it, builds and runs the tick.
+add_test(NAME architecture_board_contract_refuses_a_board_without_interlocks
+         COMMAND Python3::Interpreter ${RTHS_INCLUDE_RULE_CHECK} ${RTHS_COMPILE_COMMANDS} rths_board_template
+                 @${CMAKE_CURRENT_SOURCE_DIR}/board_without_interlocks.cpp refused
+                 "board contract: the board must provide InterlockInputs read_interlock_inputs()")
+set_tests_properties(architecture_board_contract_refuses_a_board_without_interlocks PROPERTIES LABELS architecture)
+add_test(NAME template_board_runs_the_tick COMMAND rths_template_board)
+set_tests_properties(template_board_runs_the_tick PROPERTIES LABELS architecture)
+

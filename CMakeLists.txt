@@ -35,3 +35,23 @@ if(NOT RTHS_TARGET_BUILD)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# The modules and their allowed arrows as a picture (docs/architecture.md), from CMake's own
+# target graph: `cmake --build build --target architecture_graph` configures the project once
+# more with --graphviz (in <build>/graphviz), keeps the modules (cmake/module_graph.py) and
+# draws docs/architecture-modules.svg with Graphviz's dot. tests/architecture/ checks that the
+# committed .dot is the graph of the current CMake files.
+include(${PROJECT_SOURCE_DIR}/cmake/rths_module.cmake)
+rths_write_module_list()
+if(NOT RTHS_TARGET_BUILD)
+  find_program(RTHS_DOT dot)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  set(RTHS_GRAPHVIZ_DIR ${CMAKE_BINARY_DIR}/graphviz)
+  add_custom_target(architecture_graph
+    COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${RTHS_GRAPHVIZ_DIR}
+            -DOUT=${PROJECT_SOURCE_DIR}/docs/architecture-modules.dot -DPYTHON=${Python3_EXECUTABLE}
+            -P ${PROJECT_SOURCE_DIR}/cmake/module_graph.cmake
+    COMMAND ${RTHS_DOT} -Tsvg ${PROJECT_SOURCE_DIR}/docs/architecture-modules.dot -o ${PROJECT_SOURCE_DIR}/docs/architecture-modules.svg
+    COMMENT "Module graph from cmake --graphviz -> docs/architecture-modules.{dot,svg}"
+    VERBATIM)
+endif()

@@ -55,6 +55,8 @@ function(rths_module target)
     target_link_libraries(${target} INTERFACE ${MODULE_LINKS})
   endif()
   set_property(GLOBAL APPEND PROPERTY RTHS_MODULES ${target})
+  string(REPLACE ";" " " folders "${MODULE_DIRECTORIES}")
+  set_property(GLOBAL APPEND_STRING PROPERTY RTHS_MODULE_LIST "${target} ${folders}\n")
 
   if(NOT RTHS_TARGET_BUILD AND headers)
     set(checks "")
@@ -68,3 +70,11 @@ function(rths_module target)
     target_link_libraries(${target}_headers PRIVATE ${target})
   endif()
 endfunction()
+
+# <build>/modules/modules.txt: every module and its folders, for cmake/module_graph.py (called
+# once, at the end of the top-level CMakeLists.txt).
+function(rths_write_module_list)
+  get_property(list GLOBAL PROPERTY RTHS_MODULE_LIST)
+  file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/modules/modules.txt CONTENT "${list}")
+endfunction()
+

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 # One list, one place: add a package here, with the reason in docs/packages.md.
-PACKAGES="cmake ninja-build g++ make git libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib binutils-arm-none-eabi qemu-system-arm gdb-multiarch user-mode-linux can-utils kmod iproute2 gnuplot-nox clang libclang-rt-14-dev python3 libcpp-httplib-dev chromium libcli11-dev"
+PACKAGES="cmake ninja-build g++ make git libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib binutils-arm-none-eabi qemu-system-arm gdb-multiarch user-mode-linux can-utils kmod iproute2 gnuplot-nox clang libclang-rt-14-dev python3 libcpp-httplib-dev chromium libcli11-dev graphviz"
 
 # The dashboard's page and browser tests need Node.js and npm; a machine that has them (from
 # Debian or elsewhere) keeps its own, one without gets Debian's.

@@ -52,3 +52,8 @@ set_tests_properties(architecture_board_contract_refuses_a_board_without_interlo
 add_test(NAME template_board_runs_the_tick COMMAND rths_template_board)
 set_tests_properties(template_board_runs_the_tick PROPERTIES LABELS architecture)
 
+# The picture in docs/architecture.md is the CMake graph's (cmake --graphviz), not a drawing.
+add_test(NAME architecture_picture_is_current
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/graphviz
+                 -DPYTHON=${Python3_EXECUTABLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/picture_is_current.cmake)
+set_tests_properties(architecture_picture_is_current PROPERTIES LABELS architecture TIMEOUT 300)

@@ -96,9 +96,10 @@ class EngineFor final : public LockstepEmulation::Engine {
     inputs_ = inputs;
     Status status = rig_.configure(inputs.emulated_rig);
     if (status != Status::ok) return status;
-    // The tick holds its ground-motion buffer (fixed storage, 512 KiB): heap-allocated once
-    // here on the host so that runs can be made side by side; on the target it is static.
-    tick_ = std::make_unique<ControlTick<HostBoard, Arithmetic>>(board_);
+    // The board's ground-motion buffer (fixed storage, 512 KiB): heap-allocated once here on
+    // the host so that runs can be made side by side; on the target it is static.
+    if (!ground_motion_) ground_motion_ = std::make_unique<GroundMotionBuffer>();
+    tick_ = std::make_unique<ControlTick<HostBoard, Arithmetic>>(board_, *ground_motion_);
     status = tick_->configure(inputs.rig, inputs.structure, inputs.coefficients);
     if (status != Status::ok) return status;
     status = tick_->ground_motion().load(inputs.ground_acceleration, inputs.ground_samples);
@@ -175,6 +176,7 @@ class EngineFor final : public LockstepEmulation::Engine {
   EmulationInputs inputs_{};
   EmulatedRig rig_;
   HostBoard board_;
+  std::unique_ptr<GroundMotionBuffer> ground_motion_;
   std::unique_ptr<ControlTick<HostBoard, Arithmetic>> tick_;
   std::uint32_t next_tick_ = 0;
   std::uint32_t trip_tick_ = 0;

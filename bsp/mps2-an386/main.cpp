@@ -24,7 +24,8 @@ using rths::target::Mps2Board;
 
 rths::EmulatedRig rig;
 Mps2Board board(rig);
-rths::ControlTick<Mps2Board> tick(board);  // holds the 512 KiB ground-motion buffer: in .bss
+rths::GroundMotionBuffer ground_motion;  // the board's 512 KiB ground-motion record: in .bss
+rths::ControlTick<Mps2Board> tick(board, ground_motion);
 rths::target::TickTimer tick_timer;
 rths::target::FreeRunningClock clock;
 rths::target::ImageArguments injection;  // from the semihosting command line; none normally

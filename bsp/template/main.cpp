@@ -57,8 +57,11 @@ rths::StructureConfiguration template_structure() {
 // One cycle of a 2 Hz sine at 0.1 g (in/s^2): resonant, so the structure visibly moves.
 double ground_motion[kRateHz];
 
+// The board owns the ground-motion record's storage (statically allocated, as on a target).
+rths::GroundMotionBuffer ground_motion_buffer;
+
 rths::ControlTick<TemplateBoard>* tick_of(TemplateBoard& board) {
-  static rths::ControlTick<TemplateBoard> tick(board);  // statically allocated, as on a target
+  static rths::ControlTick<TemplateBoard> tick(board, ground_motion_buffer);
   return &tick;
 }
 

@@ -34,7 +34,10 @@ class ControlTick {
   static_assert(BoardContract<Board>::value, "board contract: see firmware/tick/board_contract.hpp");
 
  public:
-  explicit ControlTick(Board& board) : board_(board) {}
+  // The ground-motion record is the board's storage (512 KiB at the default size: static on a
+  // target, where the board's linker map puts it), not the tick's: the tick keeps a reference,
+  // so that a tick is small enough to live anywhere and a board sizes the record to its RAM.
+  ControlTick(Board& board, GroundMotionBuffer& ground_motion) : board_(board), ground_motion_(ground_motion) {}
 
   // Configuration happens before the timer starts (or between tests); each part validates
   // its input first and nothing is taken when any part refuses. The tick rate is the rig's:
@@ -167,7 +170,7 @@ class ControlTick {
   typename Arithmetic::TrackingController controller_;
   SafetySupervisor safety_;
   real desired_feedthrough_ = 0;  // d[0] of the controller: x_c per unit x_d this tick
-  GroundMotionBuffer ground_motion_;
+  GroundMotionBuffer& ground_motion_;
   std::uint32_t tick_ = 0;
   CalibrationPages* calibration_ = nullptr;
   struct LastInputs {

@@ -10,7 +10,7 @@ struct BoardWithoutInterlocks {
   void record(const rths::TickRecord&) {}
 };
 
-void run(BoardWithoutInterlocks& board) {
-  rths::ControlTick<BoardWithoutInterlocks> tick(board);
+void run(BoardWithoutInterlocks& board, rths::GroundMotionBuffer& ground_motion) {
+  rths::ControlTick<BoardWithoutInterlocks> tick(board, ground_motion);
   tick.run_once();
 }

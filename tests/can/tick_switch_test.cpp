@@ -17,7 +17,7 @@ namespace rths {
 namespace {
 
 struct Bench {
-  explicit Bench(const host::TestSetup& setup) : board(rig), tick(std::make_unique<ControlTick<HostBoard>>(board)) {
+  explicit Bench(const host::TestSetup& setup) : board(rig), tick(std::make_unique<ControlTick<HostBoard>>(board, *ground_motion)) {
     EXPECT_EQ(rig.configure(setup.rig.emulated), Status::ok);
     EXPECT_EQ(tick->configure(setup.rig.firmware, setup.structure, setup.coefficients), Status::ok);
     EXPECT_EQ(tick->ground_motion().load(setup.ground_acceleration.data(), std::uint32_t(setup.ground_acceleration.size())),
@@ -35,6 +35,7 @@ struct Bench {
   }
   EmulatedRig rig;
   HostBoard board;
+  std::unique_ptr<GroundMotionBuffer> ground_motion = std::make_unique<GroundMotionBuffer>();
   std::unique_ptr<ControlTick<HostBoard>> tick;
   CalibrationPages pages;
 };

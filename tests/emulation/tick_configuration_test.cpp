@@ -16,7 +16,8 @@ struct Configured {
   host::TestSetup setup = host::read_test_file(std::string(RTHS_SOURCE_DIR) + "/examples/tests/thesis-linear-inverse-5hz.json");
   EmulatedRig rig;
   HostBoard board{rig};
-  std::unique_ptr<ControlTick<HostBoard>> tick = std::make_unique<ControlTick<HostBoard>>(board);
+  std::unique_ptr<GroundMotionBuffer> ground_motion = std::make_unique<GroundMotionBuffer>();
+  std::unique_ptr<ControlTick<HostBoard>> tick = std::make_unique<ControlTick<HostBoard>>(board, *ground_motion);
 
   Configured() {
     EXPECT_EQ(rig.configure(setup.rig.emulated), Status::ok);

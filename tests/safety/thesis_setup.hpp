@@ -57,14 +57,15 @@ inline bool has_displacement_feedback(const CoefficientImage& image) {
   return false;
 }
 
-// The tick and its board. The tick holds a 512 KiB ground-motion buffer: on the heap here.
+// The tick and its board. The board's 512 KiB ground-motion buffer is on the heap here.
 // `Arithmetic`: the filter's and controller's (the build's floating point, or Q31 as the
 // fixed-point image runs them).
 template <class Arithmetic = BuildArithmetic>
 struct Bench {
   explicit Bench(const RigConfiguration& rig)
       : board(emulated_rig, units_per_count(rig.displacement_sensor), units_per_count(rig.force_sensor)),
-        tick(std::make_unique<ControlTick<FaultBoard, Arithmetic>>(board)) {}
+        ground_motion(std::make_unique<GroundMotionBuffer>()),
+        tick(std::make_unique<ControlTick<FaultBoard, Arithmetic>>(board, *ground_motion)) {}
   // Configures the rig and the tick for `setup` and loads its ground motion; stops at the
   // first refusal.
   Status start(const ScenarioSetup& setup) {
@@ -78,6 +79,7 @@ struct Bench {
   }
   EmulatedRig emulated_rig;
   FaultBoard board;
+  std::unique_ptr<GroundMotionBuffer> ground_motion;
   std::unique_ptr<ControlTick<FaultBoard, Arithmetic>> tick;
 };
 

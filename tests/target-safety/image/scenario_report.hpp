@@ -29,7 +29,7 @@ inline double units_per_count(const ChannelCalibration& calibration) {
 // for every scenario: each scenario starts from power-up, as the host's EveryFault test does
 // with a fresh Bench. (A reused tick keeps the previous scenario's last command on purpose,
 // which the invariant checker, starting from 0, would count as one over-rate step; the
-// fault board's noise generator would also be in another state.) Holds the tick's 512 KiB
+// fault board's noise generator would also be in another state.) Holds the board's 512 KiB
 // ground-motion buffer: make it static.
 class ScenarioBench {
  public:
@@ -44,7 +44,8 @@ class ScenarioBench {
     rig_ = new (rig_storage_) EmulatedRig();
     board_ = new (board_storage_) FaultBoard(*rig_, units_per_count(configuration.displacement_sensor),
                                              units_per_count(configuration.force_sensor));
-    tick_ = new (tick_storage_) ControlTick<FaultBoard>(*board_);
+    ground_motion_ = new (ground_motion_storage_) GroundMotionBuffer();
+    tick_ = new (tick_storage_) ControlTick<FaultBoard>(*board_, *ground_motion_);
   }
   EmulatedRig& rig() { return *rig_; }
   FaultBoard& board() { return *board_; }
@@ -53,17 +54,21 @@ class ScenarioBench {
  private:
   void destroy() {
     if (tick_) tick_->~ControlTick<FaultBoard>();
+    if (ground_motion_) ground_motion_->~GroundMotionBuffer();
     if (board_) board_->~FaultBoard();
     if (rig_) rig_->~EmulatedRig();
     tick_ = nullptr;
+    ground_motion_ = nullptr;
     board_ = nullptr;
     rig_ = nullptr;
   }
   alignas(EmulatedRig) unsigned char rig_storage_[sizeof(EmulatedRig)];
   alignas(FaultBoard) unsigned char board_storage_[sizeof(FaultBoard)];
+  alignas(GroundMotionBuffer) unsigned char ground_motion_storage_[sizeof(GroundMotionBuffer)];
   alignas(ControlTick<FaultBoard>) unsigned char tick_storage_[sizeof(ControlTick<FaultBoard>)];
   EmulatedRig* rig_ = nullptr;
   FaultBoard* board_ = nullptr;
+  GroundMotionBuffer* ground_motion_ = nullptr;
   ControlTick<FaultBoard>* tick_ = nullptr;
 };
 

@@ -54,8 +54,8 @@ class ControlTick {
     const Status image_status = check_coefficient_image(coefficients, rig.tick_rate_hz);
     if (image_status != Status::ok) return image_status;
     if (!arithmetic_can_run(coefficients)) return Status::bad_fixed_point_scaling;
-    if (SafetySupervisor::check(rig.limits) != Status::ok || (rig.dac_bits != 16 && rig.dac_bits != 18))
-      return Status::bad_limit;
+    if (SafetySupervisor::check(rig.limits) != Status::ok) return Status::bad_limit;
+    if (rig.dac_bits != 16 && rig.dac_bits != 18) return Status::bad_dac_bits;
     NumericalSubstructure candidate;
     const Status structure_status = candidate.configure(structure);
     if (structure_status != Status::ok) return structure_status;

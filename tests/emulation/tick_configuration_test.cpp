@@ -72,6 +72,23 @@ TEST(TickConfiguration, ActuatorCountMustBeTheTicksChannels) {
   EXPECT_NE(std::string(describe(Status::bad_actuator_count)).find("actuator count"), std::string::npos);
 }
 
+// The DAC's resolution has its own refusal (not a limit's), and nothing is taken.
+TEST(TickConfiguration, DacBitsOtherThan16Or18AreRefused) {
+  Configured c;
+  for (const int bits : {0, 12, 17, 20}) {
+    RigConfiguration rig = c.setup.rig.firmware;
+    rig.dac_bits = bits;
+    EXPECT_EQ(c.tick->configure(rig, c.setup.structure, c.setup.coefficients), Status::bad_dac_bits) << bits;
+    c.expect_untouched();
+  }
+  for (const int bits : {16, 18}) {
+    RigConfiguration rig = c.setup.rig.firmware;
+    rig.dac_bits = bits;
+    EXPECT_EQ(c.tick->configure(rig, c.setup.structure, c.setup.coefficients), Status::ok) << bits;
+  }
+  EXPECT_NE(std::string(describe(Status::bad_dac_bits)).find("16 or 18"), std::string::npos);
+}
+
 // The same test at 2048 Hz (rig, structure and controller all at the rig's rate) configures
 // and runs: the rate is a configuration value, not a build constant.
 TEST(TickConfiguration, AnotherRateConfiguresAndRuns) {

@@ -24,6 +24,7 @@ const char* describe(Status status) {
     case Status::bad_time_step: return "structure time step is not the tick period (1/rate)";
     case Status::bad_actuator_count: return "structure's actuator count differs from the tick's channels (1)";
     case Status::bad_dac_bits: return "DAC resolution must be 16 or 18 bits";
+    case Status::bad_calibration: return "calibration gain zero or not finite, or offset not finite";
   }
   return "unknown status";
 }

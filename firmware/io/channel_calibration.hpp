@@ -9,4 +9,12 @@ struct ChannelCalibration {
   double offset;          // engineering units at 0 V
 };
 
+// A gain that is finite and not zero (the DAC scaling divides by it; an infinite or NaN gain
+// would turn every reading into NaN) and a finite offset. The sign is the wiring's: negative
+// gains are allowed.
+inline bool calibration_usable(const ChannelCalibration& calibration) {
+  const double gain = calibration.units_per_volt, offset = calibration.offset;
+  return gain != 0.0 && gain - gain == 0.0 && offset - offset == 0.0;
+}
+
 }  // namespace rths

@@ -56,6 +56,9 @@ class ControlTick {
     if (!arithmetic_can_run(coefficients)) return Status::bad_fixed_point_scaling;
     if (SafetySupervisor::check(rig.limits) != Status::ok) return Status::bad_limit;
     if (rig.dac_bits != 16 && rig.dac_bits != 18) return Status::bad_dac_bits;
+    if (!calibration_usable(rig.displacement_sensor) || !calibration_usable(rig.force_sensor) ||
+        !calibration_usable(rig.command_output))
+      return Status::bad_calibration;
     NumericalSubstructure candidate;
     const Status structure_status = candidate.configure(structure);
     if (structure_status != Status::ok) return structure_status;

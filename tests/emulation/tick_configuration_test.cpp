@@ -3,6 +3,7 @@
 // drives another number of actuators than the tick's one channel is refused.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <memory>
 
 #include "bsp/host-emu/host_board.hpp"
@@ -87,6 +88,30 @@ TEST(TickConfiguration, DacBitsOtherThan16Or18AreRefused) {
     EXPECT_EQ(c.tick->configure(rig, c.setup.structure, c.setup.coefficients), Status::ok) << bits;
   }
   EXPECT_NE(std::string(describe(Status::bad_dac_bits)).find("16 or 18"), std::string::npos);
+}
+
+// Every gain of the rig (LVDT, load cell, command) must be finite and non-zero and every offset
+// finite, checked by the firmware itself (the rig file's reader checks too, but a tick
+// configured over another path must not divide by zero); nothing is taken.
+TEST(TickConfiguration, GainsMustBeFiniteAndNonZero) {
+  Configured c;
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  for (ChannelCalibration RigConfiguration::*channel :
+       {&RigConfiguration::displacement_sensor, &RigConfiguration::force_sensor, &RigConfiguration::command_output}) {
+    for (const ChannelCalibration bad : {ChannelCalibration{0.0, 0.0}, ChannelCalibration{inf, 0.0},
+                                         ChannelCalibration{-inf, 0.0}, ChannelCalibration{nan, 0.0},
+                                         ChannelCalibration{1.0, nan}, ChannelCalibration{1.0, inf}}) {
+      RigConfiguration rig = c.setup.rig.firmware;
+      rig.*channel = bad;
+      EXPECT_EQ(c.tick->configure(rig, c.setup.structure, c.setup.coefficients), Status::bad_calibration)
+          << bad.units_per_volt << " " << bad.offset;
+      c.expect_untouched();
+    }
+  }
+  // A negative gain is a wiring choice, not an error.
+  RigConfiguration rig = c.setup.rig.firmware;
+  rig.force_sensor.units_per_volt = -rig.force_sensor.units_per_volt;
+  EXPECT_EQ(c.tick->configure(rig, c.setup.structure, c.setup.coefficients), Status::ok);
 }
 
 // The same test at 2048 Hz (rig, structure and controller all at the rig's rate) configures

@@ -6,6 +6,7 @@
 #include "bsp/mps2-an386/semihosting.hpp"
 #include "bsp/mps2-an386/target_test_data.hpp"
 #include "bsp/mps2-an386/text_line.hpp"
+#include "bsp/specimen/run_summary_lines.hpp"
 
 namespace rths::target {
 namespace {
@@ -34,18 +35,24 @@ void print_fixed_counter(const char* name, double value, int precision) {
   print(line.text("target: ").text(name).text("=").fixed(value, precision));
 }
 
+// The lines of bsp/specimen/run_summary_lines.hpp, formatted without stdio.
 void print_run_summary(const RunSummary& s, std::uint32_t tick_rate_hz) {
   for (int i = 0; i < kSummaryHeaderLineCount; ++i) print_line(kSummaryHeaderLines[i]);
-  { TextLine l; print(l.text("ticks: ").unsigned_decimal(s.ticks).text(" (").fixed(s.ticks / double(tick_rate_hz), 3).text(" s at ").unsigned_decimal(tick_rate_hz).text(" Hz)")); }
-  { TextLine l; print(l.text("peak desired displacement: ").fixed(s.peak_desired_displacement, 6)); }
-  { TextLine l; print(l.text("peak measured displacement: ").fixed(s.peak_measured_displacement, 6)); }
-  { TextLine l; print(l.text("peak measured force: ").fixed(s.peak_measured_force, 3)); }
-  { TextLine l; print(l.text("peak command: ").fixed(s.peak_command, 6)); }
-  const double rms = s.ticks > 1 ? std::sqrt(s.tracking_error_sum_squares / (s.ticks - 1)) : 0.0;
-  { TextLine l; print(l.text("rms tracking error: ").general(rms, 6)); }
-  { TextLine l; print(l.text("peak tracking error: ").general(s.peak_tracking_error, 6)); }
-  { TextLine l; print(l.text("safety: ").text(s.final_safety_state == SafetyState::running ? "running" : "tripped")); }
-  { TextLine l; print(l.text("history checksum: ").hex(s.checksum, 16)); }
+  for (const SummaryLine& line : kRunSummaryLines) {
+    TextLine l;
+    l.text(line.label);
+    switch (line.field) {
+      case SummaryField::ticks:
+        l.unsigned_decimal(s.ticks).text(" (").fixed(s.ticks / double(tick_rate_hz), line.digits).text(" s at ");
+        l.unsigned_decimal(tick_rate_hz).text(" Hz)");
+        break;
+      case SummaryField::fixed: l.fixed(line.value(s), line.digits); break;
+      case SummaryField::general: l.general(line.value(s), line.digits); break;
+      case SummaryField::safety: l.text(summary_safety_word(s)); break;
+      case SummaryField::checksum: l.hex(s.checksum, line.digits); break;
+    }
+    print(l);
+  }
 }
 
 void print_tick_timing(const TickTimingCounters& c, std::uint32_t tick_rate_hz) {

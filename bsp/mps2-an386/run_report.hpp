@@ -75,7 +75,7 @@ void print_counter(const char* name, std::uint64_t value);
 void print_signed_counter(const char* name, std::int64_t value);
 void print_fixed_counter(const char* name, double value, int precision);
 
-// The summary lines (the same fields and formats as host-tools/export_target/target_summary_lines.cpp).
+// The summary lines (bsp/specimen/run_summary_lines.hpp, which the host prints too).
 void print_run_summary(const RunSummary& summary, std::uint32_t tick_rate_hz);
 // The timing counters, the watchdog and what a trip did (check_timer_driven.sh,
 // check_watchdog_trip.sh read them).

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "bsp/specimen/run_summary_lines.hpp"
 #include "firmware/tick/rig_configuration.hpp"
 #include "host-tools/report/formatted_text.hpp"
 
@@ -20,20 +21,24 @@ std::vector<std::string> summary_header_lines(const TestSetup& setup) {
   };
 }
 
-// Keep in step with print_summary() in bsp/mps2-an386/main.cpp (the target tests diff them).
+// The lines of bsp/specimen/run_summary_lines.hpp with printf's formats (the image prints the
+// same table without stdio; the target tests diff the two).
 std::vector<std::string> run_summary_lines(const RunSummary& s, std::uint32_t rate_hz) {
-  const double rms = s.ticks > 1 ? std::sqrt(s.tracking_error_sum_squares / (s.ticks - 1)) : 0.0;
-  return {
-      formatted("ticks: %u (%.3f s at %u Hz)", s.ticks, s.ticks / double(rate_hz), rate_hz),
-      formatted("peak desired displacement: %.6f", s.peak_desired_displacement),
-      formatted("peak measured displacement: %.6f", s.peak_measured_displacement),
-      formatted("peak measured force: %.3f", s.peak_measured_force),
-      formatted("peak command: %.6f", s.peak_command),
-      formatted("rms tracking error: %.6g", rms),
-      formatted("peak tracking error: %.6g", s.peak_tracking_error),
-      formatted("safety: %s", s.final_safety_state == SafetyState::running ? "running" : "tripped"),
-      formatted("history checksum: %016llx", static_cast<unsigned long long>(s.checksum)),
-  };
+  std::vector<std::string> lines;
+  for (const SummaryLine& line : kRunSummaryLines) {
+    switch (line.field) {
+      case SummaryField::ticks:
+        lines.push_back(formatted("%s%u (%.*f s at %u Hz)", line.label, s.ticks, line.digits, s.ticks / double(rate_hz), rate_hz));
+        break;
+      case SummaryField::fixed: lines.push_back(formatted("%s%.*f", line.label, line.digits, line.value(s))); break;
+      case SummaryField::general: lines.push_back(formatted("%s%.*g", line.label, line.digits, line.value(s))); break;
+      case SummaryField::safety: lines.push_back(formatted("%s%s", line.label, summary_safety_word(s))); break;
+      case SummaryField::checksum:
+        lines.push_back(formatted("%s%0*llx", line.label, line.digits, static_cast<unsigned long long>(s.checksum)));
+        break;
+    }
+  }
+  return lines;
 }
 
 }  // namespace rths::host

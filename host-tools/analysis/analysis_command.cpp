@@ -8,9 +8,10 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 
-#include "host-tools/analysis/gnuplot_figure.hpp"
 #include "host-tools/analysis/mdof_analysis_report.hpp"
+#include "host-tools/report/gnuplot_script.hpp"
 #include "host-tools/design/design_file.hpp"
 
 namespace rths::host {
@@ -105,7 +106,6 @@ void write_figures(const AnalysisSetup& setup, const std::vector<StrategySweep>&
     break;
   }
   if (!setup.plots) return;
-  std::string problem;
   const std::string common = "set terminal pngcairo size 900,600 noenhanced\nset datafile separator ','\nset key outside right\nset grid\n";
   std::ostringstream fig9;
   fig9 << common << "set output 'fig9_transfer_functions.png'\nset logscale xy\nset xlabel 'frequency (Hz)'\n"
@@ -139,19 +139,26 @@ void write_figures(const AnalysisSetup& setup, const std::vector<StrategySweep>&
   }
   fig8 << "\n";
   fig10 << "\n";
-  bool ok = run_gnuplot_script(out + "/fig9.gp", fig9.str(), problem) && run_gnuplot_script(out + "/fig7.gp", fig7.str(), problem) &&
-            run_gnuplot_script(out + "/fig8.gp", fig8.str(), problem) && run_gnuplot_script(out + "/fig10.gp", fig10.str(), problem);
-  if (ok && have_design) {
-    const std::string fig5 = common +
-                             "set output 'fig5_loop_shape.png'\nset logscale xy\nset xlabel 'frequency (Hz)'\n"
-                             "set title 'Loop shape: target Gd, loop G C F, S and T'\n"
-                             "plot 'fig5_loop_shape.csv' using 1:2 with lines lw 3 title 'target Gd', '' using 1:3 with lines "
-                             "title 'loop (continuous)', '' using 1:6 with lines title 'loop (discrete)', '' using 1:4 with lines "
-                             "title 'S', '' using 1:5 with lines title 'T'\n";
-    ok = run_gnuplot_script(out + "/fig5.gp", fig5, problem);
+  // The CSV tables are the results and the figures only show them: a figure that cannot be
+  // drawn is reported, and the analysis stands.
+  try {
+    run_gnuplot_script(out + "/fig9.gp", fig9.str());
+    run_gnuplot_script(out + "/fig7.gp", fig7.str());
+    run_gnuplot_script(out + "/fig8.gp", fig8.str());
+    run_gnuplot_script(out + "/fig10.gp", fig10.str());
+    if (have_design) {
+      const std::string fig5 = common +
+                               "set output 'fig5_loop_shape.png'\nset logscale xy\nset xlabel 'frequency (Hz)'\n"
+                               "set title 'Loop shape: target Gd, loop G C F, S and T'\n"
+                               "plot 'fig5_loop_shape.csv' using 1:2 with lines lw 3 title 'target Gd', '' using 1:3 with lines "
+                               "title 'loop (continuous)', '' using 1:6 with lines title 'loop (discrete)', '' using 1:4 with lines "
+                               "title 'S', '' using 1:5 with lines title 'T'\n";
+      run_gnuplot_script(out + "/fig5.gp", fig5);
+    }
+    std::printf("figures: %s/fig{5,7,8,9,10}*.png\n", out.c_str());
+  } catch (const std::runtime_error& problem) {
+    std::printf("figures: %s\n", problem.what());
   }
-  if (!ok) std::printf("figures: %s\n", problem.c_str());
-  else std::printf("figures: %s/fig{5,7,8,9,10}*.png\n", out.c_str());
 }
 
 }  // namespace

@@ -24,7 +24,7 @@ void write_coefficient_image(const std::string& path, CoefficientImage image) {
   if (std::rename(temporary.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot rename into place");
 }
 
-CoefficientImage read_coefficient_image(const std::string& path) {
+CoefficientImage read_coefficient_image_bytes(const std::string& path) {
   std::ifstream stream(path, std::ios::binary);
   if (!stream) throw std::runtime_error(path + ": cannot open the coefficient image");
   CoefficientImage image{};
@@ -35,6 +35,11 @@ CoefficientImage read_coefficient_image(const std::string& path) {
   char extra = 0;
   if (stream.read(&extra, 1))
     throw std::runtime_error(path + ": coefficient image is longer than " + std::to_string(sizeof(image)) + " bytes");
+  return image;
+}
+
+CoefficientImage read_coefficient_image(const std::string& path) {
+  const CoefficientImage image = read_coefficient_image_bytes(path);
   // Checked for the rate it was designed for; the test file checks that it is the rig's.
   const Status status = image.sample_rate_hz < kMinTickRateHz || image.sample_rate_hz > kMaxTickRateHz
                             ? Status::bad_tick_rate

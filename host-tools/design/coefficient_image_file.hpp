@@ -13,6 +13,11 @@ void write_coefficient_image(const std::string& path, CoefficientImage image);
 // Reads and fully validates an image (sample rate must equal the tick rate).
 CoefficientImage read_coefficient_image(const std::string& path);
 
+// The file's bytes as an image, only its size checked (exactly sizeof(CoefficientImage)): for
+// `rths upload --no-local-check`, which sends a damaged image on purpose so that the node's
+// own checks can be seen refusing it. read_coefficient_image reads through it.
+CoefficientImage read_coefficient_image_bytes(const std::string& path);
+
 const char* strategy_name(TrackingStrategy strategy);
 
 }  // namespace rths::host

@@ -28,19 +28,6 @@ std::string hex32(std::uint32_t value) {
   return text;
 }
 
-// The raw bytes of an image file, only its size checked: for --no-local-check, which sends a
-// damaged image on purpose so that the node's own checks can be seen refusing it.
-CoefficientImage read_image_bytes(const std::string& path) {
-  std::ifstream stream(path, std::ios::binary);
-  if (!stream) throw std::runtime_error(path + ": cannot open the coefficient image");
-  CoefficientImage image{};
-  stream.read(reinterpret_cast<char*>(&image), sizeof(image));
-  if (stream.gcount() != static_cast<std::streamsize>(sizeof(image)))
-    throw std::runtime_error(path + ": coefficient image is " + std::to_string(stream.gcount()) + " bytes, expected " +
-                             std::to_string(sizeof(image)));
-  return image;
-}
-
 // The checksum step. CRC-32 over a sealed image's data, its own CRC field and the zero tail is
 // one constant for every sealed image (the CRC residue), so a whole-page checksum cannot tell
 // the image sent from another valid one. Instead: XCP_CRC_32 over the bytes the image's CRC
@@ -111,7 +98,7 @@ struct UploadArguments {
 int upload(const UploadArguments& arguments) {
   const CanOptions options = resolve_can_options(arguments.can);
   const std::string& path = arguments.path;
-  const CoefficientImage image = arguments.no_local_check ? read_image_bytes(path) : read_coefficient_image(path);
+  const CoefficientImage image = arguments.no_local_check ? read_coefficient_image_bytes(path) : read_coefficient_image(path);
   auto port = open_socketcan_port(options.interface, options.identifiers.response_id, options.identifiers.extended,
                                   options.format.fd);
   return upload_image(*port, master_options_for(options), image, options.secret, arguments.quiet ? nullptr : &std::cerr, std::cout,

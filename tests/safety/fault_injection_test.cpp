@@ -93,9 +93,9 @@ TEST_P(EveryFault, IsDetectedReactedToAndLatched) {
                                          << r.invariants.exits_from_tripped_without_reset;
   EXPECT_LE(r.invariants.largest_step, limits.max_command_step * (1 + 1e-12));
   EXPECT_LT(r.peak_true_displacement, limits.max_displacement + 0.2);
-  EXPECT_LT(r.peak_true_force, 2200.0);
+  EXPECT_LT(r.peak_true_force, kThesisActuatorForceCapacity);
   // The portable verdict (what the target image would print) agrees.
-  EXPECT_EQ(scenario_verdict(scenario, r, limits, 2.0, 2200.0), 0u);
+  EXPECT_EQ(scenario_verdict(scenario, r, limits, kThesisActuatorHalfStroke, kThesisActuatorForceCapacity), 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Safety, EveryFault,
@@ -194,8 +194,8 @@ TEST_P(EveryReaction, DoesWhatItSays) {
       EXPECT_EQ(r.first_cause, TripCause::none);  // not tripped at detection: only the warning
       EXPECT_NE(r.latched_at_reset & cause_bit(TripCause::force_limit), 0u);
       EXPECT_NE(r.state_after_reset, SafetyState::running);
-      EXPECT_LT(r.peak_true_force, 2200.0);
-      EXPECT_LT(r.peak_true_displacement, 2.0);
+      EXPECT_LT(r.peak_true_force, kThesisActuatorForceCapacity);
+      EXPECT_LT(r.peak_true_displacement, kThesisActuatorHalfStroke);
     } else {
       EXPECT_EQ(r.reset_after_clear, CommandResult::accepted);
       EXPECT_EQ(r.state_after_reset, SafetyState::running);
@@ -356,28 +356,28 @@ TEST(ScenarioVerdict, FlagsEachBrokenRule) {
   const FaultScenario& scenario = kFaultScenarios[0];
   const ScenarioResult good = run_fault_scenario(setup.scenario, scenario, *bench.tick, bench.emulated_rig, bench.board);
   const rths::CommandLimits& limits = setup.scenario.rig.limits;
-  ASSERT_EQ(scenario_verdict(scenario, good, limits, 2.0, 2200.0), 0u);
+  ASSERT_EQ(scenario_verdict(scenario, good, limits, kThesisActuatorHalfStroke, kThesisActuatorForceCapacity), 0u);
   ScenarioResult bad = good;
   bad.latency = scenario.detect_within + 1;
-  EXPECT_EQ(scenario_verdict(scenario, bad, limits, 2.0, 2200.0), std::uint32_t(kTooLate));
+  EXPECT_EQ(scenario_verdict(scenario, bad, limits, kThesisActuatorHalfStroke, kThesisActuatorForceCapacity), std::uint32_t(kTooLate));
   bad = good;
   bad.latch_held = false;
-  EXPECT_EQ(scenario_verdict(scenario, bad, limits, 2.0, 2200.0), std::uint32_t(kLatchNotHeld));
+  EXPECT_EQ(scenario_verdict(scenario, bad, limits, kThesisActuatorHalfStroke, kThesisActuatorForceCapacity), std::uint32_t(kLatchNotHeld));
   bad = good;
   bad.reset_while_active = CommandResult::accepted;
-  EXPECT_EQ(scenario_verdict(scenario, bad, limits, 2.0, 2200.0), std::uint32_t(kResetAcceptedWhileActive));
+  EXPECT_EQ(scenario_verdict(scenario, bad, limits, kThesisActuatorHalfStroke, kThesisActuatorForceCapacity), std::uint32_t(kResetAcceptedWhileActive));
   bad = good;
   bad.hydraulics_off_at_detection = false;
-  EXPECT_EQ(scenario_verdict(scenario, bad, limits, 2.0, 2200.0), std::uint32_t(kInterlockOutputsWrong));
+  EXPECT_EQ(scenario_verdict(scenario, bad, limits, kThesisActuatorHalfStroke, kThesisActuatorForceCapacity), std::uint32_t(kInterlockOutputsWrong));
   bad = good;
   bad.invariants.violations = 1;
-  EXPECT_EQ(scenario_verdict(scenario, bad, limits, 2.0, 2200.0), std::uint32_t(kInvariantViolated));
+  EXPECT_EQ(scenario_verdict(scenario, bad, limits, kThesisActuatorHalfStroke, kThesisActuatorForceCapacity), std::uint32_t(kInvariantViolated));
   bad = good;
   bad.peak_true_force = 2300.0;
-  EXPECT_EQ(scenario_verdict(scenario, bad, limits, 2.0, 2200.0), std::uint32_t(kActuatorPastItsLimits));
+  EXPECT_EQ(scenario_verdict(scenario, bad, limits, kThesisActuatorHalfStroke, kThesisActuatorForceCapacity), std::uint32_t(kActuatorPastItsLimits));
   bad = good;
   bad.detected = false;
-  EXPECT_EQ(scenario_verdict(scenario, bad, limits, 2.0, 2200.0), std::uint32_t(kNotDetected));
+  EXPECT_EQ(scenario_verdict(scenario, bad, limits, kThesisActuatorHalfStroke, kThesisActuatorForceCapacity), std::uint32_t(kNotDetected));
 }
 
 }  // namespace

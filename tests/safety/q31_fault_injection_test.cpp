@@ -30,7 +30,8 @@ TEST_P(EveryFaultInQ31, PassesTheScenarioVerdict) {
   Bench<Q31Arithmetic> bench(setup.scenario.rig);
   const ScenarioResult r = run_fault_scenario(setup.scenario, scenario, *bench.tick, bench.emulated_rig, bench.board);
   ASSERT_EQ(r.status, Status::ok);
-  const std::uint32_t verdict = scenario_verdict(scenario, r, setup.scenario.rig.limits, 2.0, 2200.0);
+  const std::uint32_t verdict = scenario_verdict(scenario, r, setup.scenario.rig.limits, kThesisActuatorHalfStroke,
+                                                   kThesisActuatorForceCapacity);
   std::printf("[safety q31] %-13s %-32s latency %3u ticks (bound %3u), largest step %.4g, peak |f| %.1f, verdict %s\n",
               kThesisControllerNames[file], scenario.name, r.latency, scenario.detect_within, r.invariants.largest_step,
               r.peak_true_force, verdict == 0 ? "pass" : "FAIL");

@@ -6,6 +6,7 @@
 
 #include "host-tools/config/config_error.hpp"
 #include "host-tools/config/rig_file.hpp"
+#include "tests/safety/thesis_actuator.hpp"
 #include "tests/safety/thesis_setup.hpp"
 
 namespace rths::safety_test {
@@ -22,6 +23,13 @@ std::string error_of(const nlohmann::json& json) {
     return error.what();
   }
   return "";
+}
+
+// The safety tests' actuator bounds (tests/safety/thesis_actuator.hpp) are the rig file's.
+TEST(RigLimitsFile, ThesisActuatorIsTheRigFiles) {
+  const nlohmann::json limits = thesis_rig_json().at("limits");
+  EXPECT_EQ(limits.at("actuator_half_stroke").get<double>(), kThesisActuatorHalfStroke);
+  EXPECT_EQ(limits.at("actuator_force_capacity").get<double>(), kThesisActuatorForceCapacity);
 }
 
 TEST(RigLimitsFile, ThesisRigLimitsArrive) {

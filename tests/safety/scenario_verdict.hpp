@@ -2,6 +2,7 @@
 #include <cstdint>
 
 #include "tests/safety/fault_scenarios.hpp"
+#include "tests/safety/thesis_actuator.hpp"
 // The pass/fail rules of a fault scenario (the same as tests/safety/fault_injection_test.cpp's
 // EveryFault), as a plain function, so that an image that runs the scenarios on the target
 // can judge them itself and print one line per scenario. Each failed rule sets one bit.
@@ -25,7 +26,8 @@ enum VerdictBit : std::uint32_t {
   kActuatorPastItsLimits = 1u << 14,
 };
 
-// `half_stroke` and `force_capacity`: the actuator's physical limits (2 in, 2200 lb).
+// `half_stroke` and `force_capacity`: the actuator's physical limits (the thesis's:
+// tests/safety/thesis_actuator.hpp).
 inline std::uint32_t scenario_verdict(const FaultScenario& scenario, const ScenarioResult& r,
                                       const CommandLimits& limits, double half_stroke, double force_capacity) {
   std::uint32_t failed = 0;

@@ -11,13 +11,14 @@
 #include <cmath>
 #include <cstdio>
 
+#include "tests/safety/thesis_actuator.hpp"
 #include "tests/safety/thesis_setup.hpp"
 
 namespace rths::safety_test {
 namespace {
 
-constexpr double kHalfStroke = 2.0;       // in, 4 in stroke actuator
-constexpr double kForceCapacity = 2200.0;  // lb, 2.2 kip actuator
+constexpr double kHalfStroke = kThesisActuatorHalfStroke;
+constexpr double kForceCapacity = kThesisActuatorForceCapacity;
 
 struct UnstableRun {
   double peak_true_displacement = 0;

@@ -8,6 +8,7 @@
 #include "tests/safety/fault_scenarios.hpp"
 #include "tests/safety/random_fault_sequences.hpp"
 #include "tests/safety/scenario_verdict.hpp"
+#include "tests/safety/thesis_actuator.hpp"
 // The safety scenarios as one report, the same code on the target image and on the host, so
 // that tests/target-safety/ can compare the two line by line: every fault scenario
 // (kFaultScenarios) judged by scenario_verdict, then a seeded batch of random fault
@@ -15,10 +16,9 @@
 // (without the newline). Returns whether everything passed.
 namespace rths::safety_test {
 
-// The actuator's physical limits (the thesis actuator: 2 in half stroke, 2200 lb), as the
-// host's EveryFault test uses them.
-constexpr double kHalfStroke = 2.0;
-constexpr double kForceCapacity = 2200.0;
+// The actuator's physical limits, as the host's EveryFault test uses them.
+constexpr double kHalfStroke = kThesisActuatorHalfStroke;
+constexpr double kForceCapacity = kThesisActuatorForceCapacity;
 
 // The converters' scale, as the host's Bench computes it (tests/safety/thesis_setup.hpp).
 inline double units_per_count(const ChannelCalibration& calibration) {

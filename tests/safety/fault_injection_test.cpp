@@ -28,6 +28,14 @@ const HostSetup& shared_setup(int file) {
 
 std::string controller_name(const ::testing::TestParamInfo<int>& info) { return kThesisControllerNames[info.param]; }
 
+// The names of the verdict's failed rules.
+std::string failed_rules(std::uint32_t verdict) {
+  std::string names;
+  for (int i = 0; i < kVerdictRuleCount; ++i)
+    if (verdict & (1u << i)) names += (names.empty() ? "" : ", ") + std::string(verdict_rule_name(1u << i));
+  return names.empty() ? "none" : names;
+}
+
 // (test file, scenario)
 class EveryFault : public ::testing::TestWithParam<std::tuple<int, int>> {};
 
@@ -41,61 +49,31 @@ TEST_P(EveryFault, IsDetectedReactedToAndLatched) {
       run_fault_scenario(setup.scenario, scenario, *bench.tick, bench.emulated_rig, bench.board);
   ASSERT_EQ(r.status, Status::ok);
   ASSERT_TRUE(r.detected) << scenario.name << ": not detected";
-  const LimitAction action = limits.action[static_cast<int>(scenario.expected)];
   std::printf("[safety] %-13s %-32s cause %-26s latency %3u ticks (bound %3u), reaction %-14s safe state after %3u ticks "
               "(bound %3u), largest step %.4g, peak |x| %.4f, peak |f| %.1f\n",
               kThesisControllerNames[std::get<0>(GetParam())], scenario.name, cause_name(scenario.expected), r.latency, scenario.detect_within,
               action_name(r.reaction), r.safe_state_after, r.safe_state_bound, r.invariants.largest_step,
               r.peak_true_displacement, r.peak_true_force);
-  EXPECT_TRUE(r.expected_latched) << scenario.name << ": first cause " << cause_name(r.first_cause);
-  EXPECT_LE(r.latency, scenario.detect_within) << scenario.name;
-  EXPECT_EQ(r.state_at_detection, SafetyState::tripped)
-      << scenario.name << ": " << state_name(r.state_at_detection) << ", first cause " << cause_name(r.first_cause);
-  EXPECT_GE(r.reaction, action);  // the configured reaction, or a more severe co-detected one
-  if (r.reaction >= LimitAction::interlock) {
-    EXPECT_TRUE(r.program_hold_at_detection);
-  }
-  EXPECT_EQ(r.hydraulics_off_at_detection, r.reaction == LimitAction::hydraulics_off);
-  EXPECT_TRUE(r.safe_state_reached) << scenario.name;
-  EXPECT_LE(r.safe_state_after, r.safe_state_bound) << scenario.name;
-  EXPECT_TRUE(r.latch_held) << scenario.name;
-  EXPECT_EQ(r.reset_while_active, CommandResult::refused_cause_active) << scenario.name;
-  // What still holds at the reset after the fault was removed: never the fault's own cause;
-  // at most the numerical substructure's state, which a false force reading drives far away
-  // (the thesis structure's numerical part is very soft, Kn = 0.01 Ke) and which only a new
-  // test (reconfiguration) clears.
+  // What still holds at the reset after the fault was removed may be the numerical
+  // substructure's state (the thesis structure's numerical part is very soft, Kn = 0.01 Ke, and a
+  // false force reading drives it far away): then the reset is refused, which the verdict allows.
   const std::uint32_t persisting = r.active_at_reset & r.latched_at_reset;
-  const std::uint32_t substructure_lost = cause_bit(TripCause::divergence) | cause_bit(TripCause::non_finite);
-  if (scenario.clears) {
-    EXPECT_EQ(r.active_at_reset & cause_bit(scenario.expected), 0u) << scenario.name;
-    EXPECT_EQ(persisting & ~substructure_lost, 0u) << scenario.name << std::hex << ": " << persisting;
-  }
-  if (scenario.clears && persisting != 0) {
+  if (scenario.clears && persisting != 0)
     std::printf("[safety] %-32s reset refused after clearing: the substructure has diverged meanwhile\n",
                 scenario.name);
-    EXPECT_EQ(r.reset_after_clear, CommandResult::refused_cause_active);
-  } else if (scenario.clears) {
-    EXPECT_EQ(r.reset_after_clear, CommandResult::accepted)
-        << scenario.name << ": active " << std::hex << r.active_at_reset << ", latched " << r.latched_at_reset;
-    EXPECT_EQ(r.state_after_reset, SafetyState::safe);
-    EXPECT_EQ(r.arm_result, CommandResult::accepted);
-    EXPECT_EQ(r.start_result, CommandResult::accepted);
-    // The numerical substructure ran on while the actuator was held, so the restarted test
-    // may well trip again (on a limit, with the same guarantees); it must not be in any other
-    // state.
-    EXPECT_TRUE(r.state_after_resume == SafetyState::running || r.state_after_resume == SafetyState::tripped);
-  } else {
-    EXPECT_EQ(r.reset_after_clear, CommandResult::refused_cause_active) << scenario.name;
-  }
-  EXPECT_EQ(r.invariants.violations, 0u) << "non-finite " << r.invariants.non_finite_commands << ", outside limits "
-                                         << r.invariants.commands_outside_limits << ", over rate "
-                                         << r.invariants.steps_over_rate_limit << ", tripped exits "
-                                         << r.invariants.exits_from_tripped_without_reset;
+  // The rules of a scenario are scenario_verdict's (the same the target image judges by).
+  const std::uint32_t verdict =
+      scenario_verdict(scenario, r, limits, kThesisActuatorHalfStroke, kThesisActuatorForceCapacity);
+  EXPECT_EQ(verdict, 0u) << scenario.name << ": failed " << failed_rules(verdict) << "; first cause "
+                         << cause_name(r.first_cause) << ", state at detection " << state_name(r.state_at_detection)
+                         << ", latency " << r.latency << " (bound " << scenario.detect_within << "), safe state after "
+                         << r.safe_state_after << " (bound " << r.safe_state_bound << "), active " << std::hex
+                         << r.active_at_reset << ", latched " << r.latched_at_reset << std::dec << ", invariant violations "
+                         << r.invariants.violations;
+  // Beyond the verdict: the largest command step within the rate limit (to round-off) and the
+  // true displacement within 0.2 in of the soft stroke limit.
   EXPECT_LE(r.invariants.largest_step, limits.max_command_step * (1 + 1e-12));
   EXPECT_LT(r.peak_true_displacement, limits.max_displacement + 0.2);
-  EXPECT_LT(r.peak_true_force, kThesisActuatorForceCapacity);
-  // The portable verdict (what the target image would print) agrees.
-  EXPECT_EQ(scenario_verdict(scenario, r, limits, kThesisActuatorHalfStroke, kThesisActuatorForceCapacity), 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Safety, EveryFault,

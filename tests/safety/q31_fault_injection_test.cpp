@@ -35,8 +35,8 @@ TEST_P(EveryFaultInQ31, PassesTheScenarioVerdict) {
   std::printf("[safety q31] %-13s %-32s latency %3u ticks (bound %3u), largest step %.4g, peak |f| %.1f, verdict %s\n",
               kThesisControllerNames[file], scenario.name, r.latency, scenario.detect_within, r.invariants.largest_step,
               r.peak_true_force, verdict == 0 ? "pass" : "FAIL");
-  EXPECT_EQ(verdict, 0u) << scenario.name << ": failed rules 0x" << std::hex << verdict << ", first cause "
-                         << cause_name(r.first_cause);
+  EXPECT_EQ(verdict, 0u) << scenario.name << ": failed rules 0x" << std::hex << verdict << " (first: "
+                         << verdict_rule_name(verdict & (~verdict + 1)) << "), first cause " << cause_name(r.first_cause);
   EXPECT_EQ(r.invariants.violations, 0u);
 }
 

@@ -3,9 +3,10 @@
 
 #include "tests/safety/fault_scenarios.hpp"
 #include "tests/safety/thesis_actuator.hpp"
-// The pass/fail rules of a fault scenario (the same as tests/safety/fault_injection_test.cpp's
-// EveryFault), as a plain function, so that an image that runs the scenarios on the target
-// can judge them itself and print one line per scenario. Each failed rule sets one bit.
+// The pass/fail rules of a fault scenario, in one place: the host's EveryFault and
+// EveryFaultInQ31 (tests/safety/) judge by them, and so does the image that runs the scenarios
+// on the target (tests/target-safety/image/), which prints one line per scenario. A plain
+// function, portable to the target. Each failed rule sets one bit.
 namespace rths::safety_test {
 
 enum VerdictBit : std::uint32_t {
@@ -25,6 +26,29 @@ enum VerdictBit : std::uint32_t {
   kInvariantViolated = 1u << 13,
   kActuatorPastItsLimits = 1u << 14,
 };
+inline constexpr int kVerdictRuleCount = 15;
+
+// The rule a bit stands for, for the tests' messages and the image's lines.
+inline const char* verdict_rule_name(std::uint32_t bit) {
+  switch (bit) {
+    case kNotDetected: return "not_detected";
+    case kExpectedCauseNotLatched: return "expected_cause_not_latched";
+    case kTooLate: return "detected_too_late";
+    case kNotTripped: return "not_tripped_at_detection";
+    case kReactionTooWeak: return "reaction_weaker_than_configured";
+    case kInterlockOutputsWrong: return "interlock_outputs_wrong";
+    case kSafeStateNotReached: return "safe_state_not_reached";
+    case kSafeStateTooLate: return "safe_state_too_late";
+    case kLatchNotHeld: return "latch_not_held";
+    case kResetAcceptedWhileActive: return "reset_accepted_while_active";
+    case kCauseStillPresentAfterClearing: return "cause_still_present_after_clearing";
+    case kResetAnswerWrong: return "reset_answer_wrong";
+    case kRestartFailed: return "restart_failed";
+    case kInvariantViolated: return "invariant_violated";
+    case kActuatorPastItsLimits: return "actuator_past_its_limits";
+  }
+  return "unknown_rule";
+}
 
 // `half_stroke` and `force_capacity`: the actuator's physical limits (the thesis's:
 // tests/safety/thesis_actuator.hpp).

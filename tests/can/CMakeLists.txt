@@ -4,12 +4,10 @@
 #  - can_uml_*: the real thing over SocketCAN inside User-Mode Linux (the host kernel has no
 #    CAN): one guest boot runs every scenario (uml/guest_session.sh), the tests check its results.
 file(GLOB RTHS_CAN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-add_executable(rths_can_tests ${RTHS_CAN_TEST_SOURCES} asap2_reader.cpp)
-target_link_libraries(rths_can_tests PRIVATE rths_host_tools GTest::gtest_main ${CMAKE_DL_LIBS})
+rths_gtest_group(rths_can_tests LABEL can DISCOVERY_TIMEOUT 60 SOURCES ${RTHS_CAN_TEST_SOURCES} asap2_reader.cpp
+                 LINKS rths_host_tools ${CMAKE_DL_LIBS}
+                 DEFINITIONS RTHS_SEED_KEY_LIBRARY="$<TARGET_FILE:rths_seed_key>")
 add_dependencies(rths_can_tests rths_seed_key)
-target_compile_definitions(rths_can_tests PRIVATE RTHS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                  RTHS_SEED_KEY_LIBRARY="$<TARGET_FILE:rths_seed_key>")
-gtest_discover_tests(rths_can_tests PROPERTIES LABELS can DISCOVERY_TIMEOUT 60)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/uml/uml_tests.cmake OPTIONAL)
 

@@ -1,15 +1,9 @@
 # Host-emulation runs: determinism, the analysis tools of `rths run`, bad test files, and the
 # thesis's stability results in emulation.
-file(GLOB RTHS_EMULATION_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-add_executable(rths_emulation_tests ${RTHS_EMULATION_TEST_SOURCES})
-target_link_libraries(rths_emulation_tests PRIVATE rths_host_tools GTest::gtest_main)
-target_compile_definitions(rths_emulation_tests PRIVATE
-  RTHS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  RTHS_GROUND_MOTION_DIR="${PROJECT_SOURCE_DIR}/../shared/data/ground-motions")
-include(GoogleTest)
 # A hung reader or run fails its test instead of holding the suite (the bad-input tests refuse
 # before anything runs, in milliseconds).
-gtest_discover_tests(rths_emulation_tests PROPERTIES LABELS emulation TIMEOUT 300)
+rths_gtest_group(rths_emulation_tests LABEL emulation TIMEOUT 300
+                 DEFINITIONS RTHS_GROUND_MOTION_DIR="${PROJECT_SOURCE_DIR}/../shared/data/ground-motions")
 
 # The README's main job, end to end (its plots need gnuplot).
 add_test(NAME main_job_runs_and_writes_results

@@ -13,16 +13,21 @@
 # tests/architecture/ proves the rule bites: a deliberately wrong include, compiled with a
 # module's own flags, fails; a right one passes.
 #
-# rths_module(TARGET DIRECTORIES dir... [SOURCES src... | NO_SOURCES] [LINKS target...] [FIRMWARE])
+# rths_module(TARGET DIRECTORIES dir... [SOURCES src... | NO_SOURCES] [EXCLUDE regex] [LINKS target...]
+#             [FIRMWARE] [NO_HEADER_CHECK])
 #   DIRECTORIES  the module's folders, relative to the repository root (usually one)
 #   SOURCES      its .cpp files (default: every .cpp in DIRECTORIES); none: an INTERFACE target
 #   LINKS        the modules (and libraries) it may include and link: the allowed arrows
+#   EXCLUDE      leave out the globbed sources matching this regular expression (the host tools'
+#                commands, *_command.cpp, which sit in their library's folder)
 #   FIRMWARE     its sources are part of the control image (collected in RTHS_FIRMWARE_SOURCES
 #                for the target's image variants, which recompile them with other flags)
+#   NO_HEADER_CHECK  no <target>_headers (the host tools' libraries: every header is included by
+#                its own .cpp, and Eigen makes a header alone cost seconds)
 include_guard(GLOBAL)
 
 function(rths_module target)
-  cmake_parse_arguments(PARSE_ARGV 1 MODULE "NO_SOURCES;FIRMWARE" "" "DIRECTORIES;SOURCES;LINKS")
+  cmake_parse_arguments(PARSE_ARGV 1 MODULE "NO_SOURCES;FIRMWARE;NO_HEADER_CHECK" "EXCLUDE" "DIRECTORIES;SOURCES;LINKS")
   set(root ${CMAKE_BINARY_DIR}/modules/${target})
   set(sources ${MODULE_SOURCES})
   set(headers "")
@@ -41,6 +46,9 @@ function(rths_module target)
     file(GLOB found RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${directory}/*.hpp)
     list(APPEND headers ${found})
   endforeach()
+  if(MODULE_EXCLUDE AND sources)
+    list(FILTER sources EXCLUDE REGEX "${MODULE_EXCLUDE}")
+  endif()
 
   if(sources)
     add_library(${target} STATIC ${sources})
@@ -58,7 +66,7 @@ function(rths_module target)
   string(REPLACE ";" " " folders "${MODULE_DIRECTORIES}")
   set_property(GLOBAL APPEND_STRING PROPERTY RTHS_MODULE_LIST "${target} ${folders}\n")
 
-  if(NOT RTHS_TARGET_BUILD AND headers)
+  if(NOT RTHS_TARGET_BUILD AND headers AND NOT MODULE_NO_HEADER_CHECK)
     set(checks "")
     foreach(header ${headers})
       string(MAKE_C_IDENTIFIER ${header} name)

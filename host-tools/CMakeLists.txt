@@ -27,7 +27,8 @@ rths_module(rths_host_models DIRECTORIES host-tools/config host-tools/design hos
                   nlohmann_json::nlohmann_json Eigen3::Eigen)
 # `rths run`'s engine: one test in host emulation, its reference solution, metrics and verdict.
 rths_module(rths_host_run DIRECTORIES host-tools/run NO_HEADER_CHECK EXCLUDE ${RTHS_COMMAND_FILES}
-            LINKS rths_host_models rths_host_report rths_host_emu rths_specimen rths_tick rths_substructure rths_core)
+            LINKS rths_host_command_line rths_host_models rths_host_report rths_host_emu rths_specimen rths_tick
+                  rths_substructure rths_core)
 # Matrices of tests and Monte Carlo studies.
 rths_module(rths_host_sweep DIRECTORIES host-tools/sweep NO_HEADER_CHECK EXCLUDE ${RTHS_COMMAND_FILES}
             LINKS rths_host_run rths_host_models rths_host_report)

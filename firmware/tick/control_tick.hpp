@@ -51,7 +51,7 @@ class ControlTick {
     if (!(step_error <= 1e-9 * period && step_error >= -1e-9 * period)) return Status::bad_time_step;
     // A second actuator would get no force and no DAC output from this tick.
     if (structure.actuators != kTickChannels) return Status::bad_actuator_count;
-    const Status image_status = check_coefficient_image(coefficients, rig.tick_rate_hz);
+    const Status image_status = check_coefficient_image(coefficients, rig.tick_rate_hz, image_check_scratch_);
     if (image_status != Status::ok) return image_status;
     if (!arithmetic_can_run(coefficients)) return Status::bad_fixed_point_scaling;
     if (SafetySupervisor::check(rig.limits) != Status::ok) return Status::bad_limit;
@@ -176,6 +176,9 @@ class ControlTick {
   GroundMotionBuffer& ground_motion_;
   std::uint32_t tick_ = 0;
   CalibrationPages* calibration_ = nullptr;
+  // The configuration check's working storage: the tick's own (fixed storage on the target,
+  // one per run on the host, where sweeps configure ticks on several threads at once).
+  ImageCheckScratch image_check_scratch_;
   struct LastInputs {
     real command, desired_displacement, filtered_displacement, measured_displacement;
   };

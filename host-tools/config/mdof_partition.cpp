@@ -10,7 +10,7 @@ namespace rths::host {
 namespace {
 
 std::string index_path(const JsonFields& fields, const std::string& key, int index) {
-  return fields.field_path(key) + "[" + std::to_string(index) + "]";
+  return fields.field_path(key) + "/" + std::to_string(index);  // a JSON pointer, as every field path
 }
 
 // A square, symmetric n x n matrix (n from the first one read when n is 0).
@@ -36,7 +36,7 @@ Eigen::MatrixXd square_symmetric(const JsonFields& fields, const std::string& ke
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j)
       if (std::abs(m(i, j) - m(j, i)) > 1e-12 * scale)
-        fields.fail(index_path(fields, key, i) + "[" + std::to_string(j) + "]",
+        fields.fail(index_path(fields, key, i) + "/" + std::to_string(j),
                     "must be symmetric: " + std::to_string(m(i, j)) + " against [" + std::to_string(j) + "][" +
                         std::to_string(i) + "] = " + std::to_string(m(j, i)));
   return m;
@@ -321,8 +321,8 @@ MdofPartition parse_mdof_partition(const JsonFields& fields, std::uint32_t rate_
   StructureProblem problem;
   NumericalSubstructure check;
   if (check.configure(c, problem) != Status::ok)
-    fields.fail(fields.field_path(problem.index >= 0 ? std::string(problem.field) + "[" + std::to_string(problem.index) + "]"
-                                                     : std::string(problem.field)),
+    fields.fail(problem.index >= 0 ? fields.field_path(problem.field) + "/" + std::to_string(problem.index)
+                                   : fields.field_path(problem.field),
                 problem.problem);
   return p;
 }

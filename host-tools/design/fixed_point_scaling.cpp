@@ -40,6 +40,7 @@ void filter_l1(const CoefficientImage& image, double& output_l1, double& largest
   double state[kMaxFilterSections][2] = {};
   double sums[kMaxFilterSections][3] = {};
   double peak = 0;
+  bool decayed = false;
   for (int k = 0; k < kMaxTicks; ++k) {
     double signal = k == 0 ? 1.0 : 0.0;
     double largest_now = 0;
@@ -56,8 +57,14 @@ void filter_l1(const CoefficientImage& image, double& output_l1, double& largest
       signal = output;
     }
     peak = std::fmax(peak, largest_now);
-    if (k > kMinTicks && largest_now < kDecayed * peak) break;
+    if (k > kMinTicks && largest_now <= kDecayed * peak) {
+      decayed = true;
+      break;
+    }
   }
+  // A bound from a response cut off before it decayed is no bound (a pole near the unit circle).
+  if (!decayed) throw std::invalid_argument("fixed-point scaling: the feedback filter's impulse response has not decayed in " +
+                                            std::to_string(kMaxTicks) + " ticks");
   output_l1 = sums[sections - 1][0];
   for (int s = 0; s < sections; ++s)
     for (double sum : sums[s]) largest_signal_l1 = std::fmax(largest_signal_l1, sum);
@@ -89,14 +96,36 @@ FixedPointBounds fixed_point_bounds(const CoefficientImage& image, double displa
     double output_l1 = std::fabs(image.d[j]);
     Eigen::VectorXd x = b.col(j);  // the state one tick after the impulse
     double peak = 0;
+    bool decayed = n == 0;
+    double previous_size = 0, ratio = 0, previous_ratio = 0;
     for (int k = 1; k < kMaxTicks && n > 0; ++k) {
       state_l1 += x.cwiseAbs();
       output_l1 += std::fabs(c.dot(x));
       const double size = x.cwiseAbs().maxCoeff();
       peak = std::fmax(peak, size);
-      if (k > kMinTicks && size <= kDecayed * peak) break;
+      if (k > kMinTicks && size <= kDecayed * peak) {
+        decayed = true;
+        break;
+      }
+      previous_ratio = ratio;
+      ratio = previous_size > 0 ? size / previous_size : 0;
+      previous_size = size;
       x = a * x;
     }
+    // A leaky integrator (integral action, integrator_leak_s up to 1800 s) decays over hundreds
+    // of millions of ticks. Long before kMaxTicks every other mode has died out and the response
+    // is that one real mode: x(k+1) = ratio x(k) in every element, so the rest of the sum is the
+    // geometric tail |x| ratio / (1 - ratio), exactly. Taken only when the ratio is steady to
+    // 1e-9 over the last ticks and below 1; otherwise (a slow complex pair, or no decay) no bound.
+    if (!decayed && ratio > 0 && ratio < 1 && std::fabs(ratio - previous_ratio) <= 1e-9 * ratio) {
+      const double tail = 1.0 / (1.0 - ratio);  // x is already one tick on: sum_{j>=0} ratio^j
+      state_l1 += x.cwiseAbs() * tail;
+      output_l1 += std::fabs(c.dot(x)) * tail;
+      decayed = true;
+    }
+    if (!decayed)
+      throw std::invalid_argument("fixed-point scaling: the controller's impulse response has not decayed in " +
+                                  std::to_string(kMaxTicks) + " ticks");
     state_bounds += state_l1 * input_full_scale[j];
     bounds.output_bound += output_l1 * input_full_scale[j];
   }

@@ -145,7 +145,7 @@ try {
     message: document.querySelector('[data-error-for="structure.frequency_hz"]').textContent,
     marked: document.getElementById("structure.frequency_hz").classList.contains("invalid"),
   }));
-  check(bad.message.includes("structure.frequency_hz") && bad.message.includes("bad-frequency.json") && bad.marked,
+  check(bad.message.includes("/structure/frequency_hz") && bad.message.includes("bad-frequency.json") && bad.marked,
         `the bad field is named beside it: "${bad.message}"`);
   await page.evaluate(() => window.scrollTo(0, 0));
   await page.screenshot({path: path.join(out, "dashboard-bad-field.png")});

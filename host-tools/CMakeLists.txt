@@ -18,13 +18,16 @@ rths_module(rths_host_command_line DIRECTORIES host-tools/command_line NO_HEADER
 rths_module(rths_host_report DIRECTORIES host-tools/report NO_HEADER_CHECK)
 # Ground-motion records (PEER/plain text) resampled to the tick.
 rths_module(rths_host_ground_motion DIRECTORIES host-tools/ground_motion NO_HEADER_CHECK)
+# Generic control mathematics: polynomials, linear systems, Riccati equations, balanced
+# truncation (Eigen only; nothing of RTHS).
+rths_module(rths_host_control_math DIRECTORIES host-tools/control_math NO_HEADER_CHECK LINKS Eigen3::Eigen)
 # The configuration readers, controller synthesis and frequency-domain analysis: one library,
 # because they use each other (a test file names its design, the design checks itself on the
 # analysis's loop model, the analysis reads designs).
 rths_module(rths_host_models DIRECTORIES host-tools/config host-tools/design host-tools/analysis NO_HEADER_CHECK
             EXCLUDE ${RTHS_COMMAND_FILES}
-            LINKS rths_host_report rths_host_ground_motion rths_specimen rths_tick rths_signal rths_substructure rths_core
-                  nlohmann_json::nlohmann_json Eigen3::Eigen)
+            LINKS rths_host_control_math rths_host_report rths_host_ground_motion rths_specimen rths_tick rths_signal
+                  rths_substructure rths_core nlohmann_json::nlohmann_json Eigen3::Eigen)
 # `rths run`'s engine: one test in host emulation, its reference solution, metrics and verdict.
 rths_module(rths_host_run DIRECTORIES host-tools/run NO_HEADER_CHECK EXCLUDE ${RTHS_COMMAND_FILES}
             LINKS rths_host_command_line rths_host_models rths_host_report rths_host_emu rths_specimen rths_tick
@@ -34,7 +37,7 @@ rths_module(rths_host_sweep DIRECTORIES host-tools/sweep NO_HEADER_CHECK EXCLUDE
             LINKS rths_host_run rths_host_models rths_host_report)
 # Transfer-function identification.
 rths_module(rths_host_identify DIRECTORIES host-tools/identify NO_HEADER_CHECK EXCLUDE ${RTHS_COMMAND_FILES}
-            LINKS rths_host_models)
+            LINKS rths_host_models rths_host_control_math)
 # Q31 and float against double.
 rths_module(rths_host_arithmetic DIRECTORIES host-tools/arithmetic NO_HEADER_CHECK EXCLUDE ${RTHS_COMMAND_FILES}
             LINKS rths_host_models rths_signal)

@@ -4,7 +4,7 @@
 #include "firmware/coefficients/coefficient_image.hpp"
 #include "host-tools/config/mdof_partition.hpp"
 #include "host-tools/config/thesis_table1.hpp"
-#include "host-tools/design/linear_system.hpp"
+#include "host-tools/control_math/linear_system.hpp"
 // The whole RTHS loop as one linear system, ground acceleration in, displacements out, in the
 // two forms the analysis compares.
 //

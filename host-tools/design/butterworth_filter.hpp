@@ -2,7 +2,7 @@
 #include <vector>
 
 #include "firmware/coefficients/coefficient_image.hpp"
-#include "host-tools/design/linear_system.hpp"
+#include "host-tools/control_math/linear_system.hpp"
 // The unity-gain Butterworth low-pass of the feedback path, F(s), and its discrete form F(z)
 // as biquads for the coefficient image.
 //

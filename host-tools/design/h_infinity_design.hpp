@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "firmware/coefficients/coefficient_image.hpp"
-#include "host-tools/design/balanced_truncation.hpp"
+#include "host-tools/control_math/balanced_truncation.hpp"
 #include "host-tools/design/butterworth_filter.hpp"
 #include "host-tools/design/loop_analysis.hpp"
 #include "host-tools/design/ncf_loop_shaping.hpp"

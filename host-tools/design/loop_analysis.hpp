@@ -2,7 +2,7 @@
 #include <functional>
 #include <vector>
 
-#include "host-tools/design/linear_system.hpp"
+#include "host-tools/control_math/linear_system.hpp"
 // The tracking loop of Figure 4: e = x_d - F x_m, x_c = C e (or, for any strategy, the two-input
 // form x_c = C1 x_d + C2 F x_m), x_m = G x_c. Frequency responses, margins, closed-loop poles.
 namespace rths::host {

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "host-tools/design/butterworth_filter.hpp"
-#include "host-tools/design/linear_system.hpp"
+#include "host-tools/control_math/linear_system.hpp"
 
 namespace rths::host {
 

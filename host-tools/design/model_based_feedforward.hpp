@@ -2,7 +2,7 @@
 #include <cstdint>
 
 #include "firmware/coefficients/coefficient_image.hpp"
-#include "host-tools/design/polynomial.hpp"
+#include "host-tools/control_math/polynomial.hpp"
 // Model-based feed-forward compensation in the manner of Carrion and Spencer (2007): the
 // actuator (inner loop included) is modelled by an all-pole transfer function
 //     G_m(s) = b0 / (a_n s^n + ... + a_1 s + a_0),

@@ -3,7 +3,7 @@
 
 #include "firmware/coefficients/coefficient_image.hpp"
 #include "host-tools/config/json_fields.hpp"
-#include "host-tools/design/polynomial.hpp"
+#include "host-tools/control_math/polynomial.hpp"
 // The JSON form of model-based feed-forward, shared by test files and analysis files:
 //   {"strategy": "model_based_feedforward", "model": {"numerator": [...], "denominator": [...]},
 //    "low_pass_order": 2, "low_pass_hz": 200}

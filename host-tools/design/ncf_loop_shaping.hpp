@@ -1,6 +1,6 @@
 #pragma once
-#include "host-tools/design/linear_system.hpp"
-#include "host-tools/design/riccati.hpp"
+#include "host-tools/control_math/linear_system.hpp"
+#include "host-tools/control_math/riccati.hpp"
 // Glover-McFarlane normalised-coprime-factor robust stabilisation of a shaped plant
 // Gs = (A, B, C, 0) (McFarlane and Glover 1990; the thesis's eqs. 7-10 with D = 0):
 //   control Riccati  A'X + XA - X B B' X + C'C = 0

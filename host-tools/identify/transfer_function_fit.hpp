@@ -3,7 +3,7 @@
 #include <complex>
 #include <vector>
 
-#include "host-tools/design/polynomial.hpp"
+#include "host-tools/control_math/polynomial.hpp"
 // Fitting a continuous transfer function b(s)/a(s) (n poles, m zeros) to a sampled
 // command/displacement record, as the thesis identified G(s) from a 0-10 Hz chirp.
 //

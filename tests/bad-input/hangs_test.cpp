@@ -7,7 +7,7 @@
 #include "host-tools/config/config_error.hpp"
 #include "host-tools/config/test_file.hpp"
 #include "host-tools/design/design_file.hpp"
-#include "host-tools/design/linear_system.hpp"
+#include "host-tools/control_math/linear_system.hpp"
 #include "tests/bad-input/bad_input_support.hpp"
 
 // The eight hangs, each now a prompt refusal. Each test has its CTest TIMEOUT: were a

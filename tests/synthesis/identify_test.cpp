@@ -6,7 +6,7 @@
 #include <fstream>
 #include <random>
 
-#include "host-tools/design/linear_system.hpp"
+#include "host-tools/control_math/linear_system.hpp"
 #include "host-tools/identify/identify_command.hpp"
 
 namespace rths::host {

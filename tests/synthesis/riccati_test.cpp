@@ -4,7 +4,7 @@
 #include <random>
 
 #include "host-tools/design/ncf_loop_shaping.hpp"
-#include "host-tools/design/riccati.hpp"
+#include "host-tools/control_math/riccati.hpp"
 
 namespace rths::host {
 namespace {

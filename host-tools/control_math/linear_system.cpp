@@ -1,4 +1,4 @@
-#include "host-tools/design/linear_system.hpp"
+#include "host-tools/control_math/linear_system.hpp"
 
 #include <cmath>
 #include <stdexcept>

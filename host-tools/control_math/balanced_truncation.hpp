@@ -1,7 +1,7 @@
 #pragma once
 #include <vector>
 
-#include "host-tools/design/linear_system.hpp"
+#include "host-tools/control_math/linear_system.hpp"
 // Balanced truncation of a stable continuous system (square-root method): the Gramians
 // A P + P A' + B B' = 0 and A'Q + Q A + C'C = 0 are solved by a Kronecker-product linear
 // system (fine for the few dozen states here), their Hankel singular values sigma_i ordered,

@@ -1,4 +1,4 @@
-#include "host-tools/design/balanced_truncation.hpp"
+#include "host-tools/control_math/balanced_truncation.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -2,7 +2,7 @@
 #include <Eigen/Dense>
 #include <complex>
 
-#include "host-tools/design/polynomial.hpp"
+#include "host-tools/control_math/polynomial.hpp"
 // Linear time-invariant systems in state space, continuous (x' = A x + B u) or discrete
 // (x(k+1) = A x(k) + B u(k)), with the few operations the design and the analysis need.
 // Everything is dense Eigen: the systems here have at most a few dozen states.

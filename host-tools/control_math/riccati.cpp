@@ -1,4 +1,4 @@
-#include "host-tools/design/riccati.hpp"
+#include "host-tools/control_math/riccati.hpp"
 
 #include <unsupported/Eigen/KroneckerProduct>
 

@@ -1,4 +1,4 @@
-#include "host-tools/design/polynomial.hpp"
+#include "host-tools/control_math/polynomial.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>

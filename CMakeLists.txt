@@ -39,7 +39,11 @@ if(NOT RTHS_TARGET_BUILD)
   if(RTHS_SANITIZER_LABEL)
     set_property(DIRECTORY APPEND PROPERTY LABELS ${RTHS_SANITIZER_LABEL})
   endif()
-  add_subdirectory(tests)
+  # The module picture's own configure (cmake/module_graph.cmake) needs the modules, not the tests.
+  option(RTHS_MODULE_GRAPH_ONLY "configure for the module graph only: no tests" OFF)
+  if(NOT RTHS_MODULE_GRAPH_ONLY)
+    add_subdirectory(tests)
+  endif()
 endif()
 
 # The modules and their allowed arrows as a picture (docs/architecture.md), from CMake's own

@@ -11,7 +11,7 @@ file(MAKE_DIRECTORY ${WORK})
 # Only the whole graph: no per-target files, no external libraries.
 file(WRITE ${WORK}/CMakeGraphVizOptions.cmake
      "set(GRAPHVIZ_EXTERNAL_LIBS OFF)\nset(GRAPHVIZ_GENERATE_PER_TARGET OFF)\nset(GRAPHVIZ_GENERATE_DEPENDERS OFF)\n")
-execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE} -B ${WORK} -G Ninja --graphviz=${WORK}/rths.dot
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE} -B ${WORK} -G Ninja -DRTHS_MODULE_GRAPH_ONLY=ON --graphviz=${WORK}/rths.dot
                 OUTPUT_FILE ${WORK}/configure.log ERROR_FILE ${WORK}/configure.log RESULT_VARIABLE configured)
 if(NOT configured EQUAL 0)
   message(FATAL_ERROR "module_graph.cmake: configuring ${SOURCE} in ${WORK} failed (${WORK}/configure.log)")

@@ -56,4 +56,5 @@ set_tests_properties(template_board_runs_the_tick PROPERTIES LABELS architecture
 add_test(NAME architecture_picture_is_current
          COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/graphviz
                  -DPYTHON=${Python3_EXECUTABLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/picture_is_current.cmake)
-set_tests_properties(architecture_picture_is_current PROPERTIES LABELS architecture TIMEOUT 300)
+# A configure of the project without its tests: about 15 s on an idle machine, minutes under load.
+set_tests_properties(architecture_picture_is_current PROPERTIES LABELS architecture TIMEOUT 900)

@@ -79,11 +79,8 @@ function(rths_finish_image target output_name)
     VERBATIM)
 endfunction()
 
-# The board as a module (cmake/rths_module.cmake): its code may include the specimen, the tick
-# (and what the tick includes) and core, nothing else. The images compile its sources with
-# these paths.
-include(${PROJECT_SOURCE_DIR}/cmake/rths_module.cmake)
-rths_module(rths_board_mps2_an386 DIRECTORIES bsp/mps2-an386 NO_SOURCES LINKS rths_specimen rths_tick rths_core)
+# The board's module, rths_board_mps2_an386 (bsp/CMakeLists.txt), gives the images their
+# include paths: the specimen, the tick (and what the tick includes) and core, nothing else.
 # Frame sizes and call graphs of every module's objects (tests/target/static_stack_depth.sh).
 get_property(RTHS_MODULE_TARGETS GLOBAL PROPERTY RTHS_MODULES)
 foreach(module ${RTHS_MODULE_TARGETS})

@@ -46,8 +46,8 @@ void print_run_summary(const RunSummary& s, std::uint32_t tick_rate_hz) {
         l.unsigned_decimal(s.ticks).text(" (").fixed(s.ticks / double(tick_rate_hz), line.digits).text(" s at ");
         l.unsigned_decimal(tick_rate_hz).text(" Hz)");
         break;
-      case SummaryField::fixed: l.fixed(line.value(s), line.digits); break;
-      case SummaryField::general: l.general(line.value(s), line.digits); break;
+      case SummaryField::fixed: l.fixed(summary_value(s, line.value), line.digits); break;
+      case SummaryField::general: l.general(summary_value(s, line.value), line.digits); break;
       case SummaryField::safety: l.text(summary_safety_word(s)); break;
       case SummaryField::checksum: l.hex(s.checksum, line.digits); break;
     }

@@ -30,8 +30,8 @@ std::vector<std::string> run_summary_lines(const RunSummary& s, std::uint32_t ra
       case SummaryField::ticks:
         lines.push_back(formatted("%s%u (%.*f s at %u Hz)", line.label, s.ticks, line.digits, s.ticks / double(rate_hz), rate_hz));
         break;
-      case SummaryField::fixed: lines.push_back(formatted("%s%.*f", line.label, line.digits, line.value(s))); break;
-      case SummaryField::general: lines.push_back(formatted("%s%.*g", line.label, line.digits, line.value(s))); break;
+      case SummaryField::fixed: lines.push_back(formatted("%s%.*f", line.label, line.digits, summary_value(s, line.value))); break;
+      case SummaryField::general: lines.push_back(formatted("%s%.*g", line.label, line.digits, summary_value(s, line.value))); break;
       case SummaryField::safety: lines.push_back(formatted("%s%s", line.label, summary_safety_word(s))); break;
       case SummaryField::checksum:
         lines.push_back(formatted("%s%0*llx", line.label, line.digits, static_cast<unsigned long long>(s.checksum)));

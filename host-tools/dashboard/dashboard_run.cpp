@@ -24,14 +24,23 @@ nlohmann::json cause_names(std::uint32_t mask) {
   return names;
 }
 
+// A multi-storey structure's drawing needs every storey's displacement, which the tick records
+// (the actuated DOF only) do not carry.
+TestRunOptions options_for(const TestSetup& setup) {
+  TestRunOptions options;
+  options.keep_storey_history = setup.structure.dofs > 1;
+  return options;
+}
+
 }  // namespace
 
 DashboardRun::DashboardRun(std::unique_ptr<TestSetup> setup, std::string out_directory, std::uint64_t id)
     : setup_(std::move(setup)),
       out_directory_(std::move(out_directory)),
       id_(id),
-      run_(*setup_, TestRunOptions{}),
-      records_(setup_->ticks) {
+      run_(*setup_, options_for(*setup_)),
+      records_(setup_->ticks),
+      storeys_(setup_->structure.dofs > 1 ? std::size_t(setup_->ticks) * std::size_t(setup_->structure.dofs) : 0) {
   status_ = make_status();
   thread_ = std::thread([this] { loop(); });
 }
@@ -121,11 +130,14 @@ void DashboardRun::publish() {
     const TickRecord& r = history[k];
     records_[k] = {run_.reference()[k],         run_.rths_displacement(k), double(r.measured_displacement),
                    double(r.measured_force),    double(r.command),         static_cast<std::uint8_t>(r.safety_state)};
+    if (!storeys_.empty())
+      for (int j = 0; j < run_.storeys(); ++j)
+        storeys_[k * std::size_t(run_.storeys()) + std::size_t(j)] = float(run_.storey_displacement(k, j));
   }
   published_.store(count, std::memory_order_release);
 }
 
-void DashboardRun::store_status() {
+void DashboardRun::store_status(bool outputs_now_done) {
   nlohmann::json status = make_status();
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -133,6 +145,11 @@ void DashboardRun::store_status() {
       status_ = std::move(status);
       ++status_version_;
     }
+    // In the same critical section as the status that carries the outputs: whoever reads that
+    // status (a stream, then the page asking for a plot) finds outputs_done() already true, and
+    // whoever sees outputs_done() finds that status. Set after the lock, a preempted run thread
+    // left a window in which the page's plot requests were refused with 409 (seen in CI).
+    if (outputs_now_done) outputs_done_.store(true, std::memory_order_release);
   }
   news_.notify_all();
 }
@@ -152,11 +169,7 @@ void DashboardRun::end_run() {
     output_error_ = error.what();
   }
   outputs_written_ = true;
-  // The status with the outputs is stored before outputs_done() says so, so that a stream
-  // that sees the end has this status to send before it.
-  store_status();
-  outputs_done_.store(true, std::memory_order_release);
-  news_.notify_all();
+  store_status(true);
 }
 
 void DashboardRun::loop() {

@@ -92,6 +92,16 @@ std::string records_event(const DashboardRun& run, std::size_t first, std::size_
   column("f", [](const StreamRecord& r) { return r.force; });
   column("xc", [](const StreamRecord& r) { return r.command; });
   column("s", [](const StreamRecord& r) { return double(r.safety_state); });
+  // Every storey at the event's last tick only: the drawing shows the newest state, and a column
+  // per storey would multiply the stream for a picture that redraws a few times a second.
+  if (run.storeys() > 0 && last > first) {
+    out += ",\"storeys\":[";
+    for (int j = 0; j < run.storeys(); ++j) {
+      if (j) out += ',';
+      append_number(out, run.storey_displacement(last - 1, j));
+    }
+    out += ']';
+  }
   out += "}\n\n";
   return out;
 }
@@ -301,10 +311,13 @@ void DashboardServer::add_routes() {
   });
 
   // Files of the run's end: only the ones it wrote, by name, never a path from the request.
+  // A request naming its run (`?run=N`, as the page's report links do) is refused with 410 once
+  // another run has replaced it: a plot of the wrong run is never shown as this one's.
   const auto run_file = [this](const Request& request, Response& response, const std::string& name, const char* type) {
-    (void)request;
     const std::shared_ptr<DashboardRun> run = current_run();
     if (!run) return refuse(response, 409, "no run is loaded");
+    if (request.has_param("run") && request.get_param_value("run") != std::to_string(run->id()))
+      return refuse(response, 410, "run " + request.get_param_value("run") + " is no longer the current run");
     if (!run->outputs_done()) return refuse(response, 409, "the run has not ended yet");
     try {
       response.set_content(read_file(run->out_directory() + "/" + name), type);

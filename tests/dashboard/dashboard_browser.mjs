@@ -8,7 +8,7 @@
 import fs from "node:fs";
 import os from "node:os";
 import path from "node:path";
-import {checker, launchChromium, parseArguments, startDashboard, thesisWorstCaseCopy} from "./browser_session.mjs";
+import {checker, endSession, launchChromium, parseArguments, startDashboard, thesisWorstCaseCopy} from "./browser_session.mjs";
 
 const args = parseArguments(process.argv.slice(2));
 const out = path.resolve(args.out);
@@ -179,19 +179,42 @@ try {
         `the bad field is named beside it: "${bad.message}"`);
   await page.evaluate(() => window.scrollTo(0, 0));
   await page.screenshot({path: path.join(out, "dashboard-bad-field.png")});
+  // The CAN node view: a bad interface name is refused beside the field; an interface this
+  // machine does not have is watched and the server's reason shown (the CAN part itself runs in
+  // the UML session, can_uml_dashboard_node).
+  await page.$eval("#node-iface", (input) => { input.value = "../etc"; });
+  await page.click("#node-watch");
+  await page.waitForFunction(() => document.getElementById("node-iface-error").textContent !== "");
+  const badNode = await page.evaluate(() => ({
+    message: document.getElementById("node-iface-error").textContent,
+    marked: document.getElementById("node-iface").classList.contains("invalid"),
+    watching: document.getElementById("node-watching").textContent,
+  }));
+  check(badNode.message.includes("not an interface name") && badNode.marked && badNode.watching === "not watching",
+        `a bad interface name is refused beside the field ("${badNode.message}", ${badNode.watching})`);
+  await page.$eval("#node-iface", (input) => { input.value = "rthsnone0"; });
+  await page.click("#node-watch");
+  await page.waitForFunction(() => document.getElementById("node-error").textContent.includes("rthsnone0"));
+  const missing = await page.evaluate(() => ({
+    error: document.getElementById("node-error").textContent,
+    watching: document.getElementById("node-watching").textContent,
+    marked: document.getElementById("node-iface").classList.contains("invalid"),
+  }));
+  check(missing.watching === "watching rthsnone0" && !missing.marked,
+        `a missing interface is watched and its error shown ("${missing.error}")`);
+  await page.click("#node-stop");
+  await page.waitForFunction(() => document.getElementById("node-watching").textContent !== "watching rthsnone0");
+  const afterStop = await (await fetch(`${url}api/node/status`)).json();
+  check(afterStop.watching === false && await page.$eval("#node-watching", (e) => e.textContent) === "not watching",
+        `Stop ends the watch (server watching: ${afterStop.watching})`);
   check(consoleErrors.length === 0, `no errors in the page's console (${consoleErrors.join("; ")})`);
   exitCode = results.failed === 0 ? 0 : 1;
 } catch (error) {
   console.log(`FAILED: ${error.stack || error}`);
   results.failed += 1;
 } finally {
-  if (chromium) await chromium.close();
-  server.kill("SIGTERM");
-  const code = await new Promise((resolve) => server.on("exit", (c) => resolve(c)));
-  check(code === 0, `the server stops cleanly on SIGTERM (exit ${code})`);
-  if (code !== 0) exitCode = 1;
-  fs.rmSync(mine, {recursive: true, force: true});
+  exitCode = await endSession({chromium, server, folder: mine, results, exitCode});
 }
 console.log(`screenshots: ${out}`);
 console.log(`${results.passed} passed, ${results.failed} failed`);
-process.exit(results.failed === 0 ? exitCode : 1);
+process.exit(exitCode);

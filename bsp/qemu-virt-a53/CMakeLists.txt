@@ -32,8 +32,12 @@ add_executable(rths_qemu_virt_a53
   ${PROJECT_SOURCE_DIR}/bsp/mps2-an386/run_report.cpp
   ${PROJECT_SOURCE_DIR}/bsp/mps2-an386/decimal_format.cpp
   ${RTHS_TARGET_TEST_SOURCE})
-target_link_libraries(rths_qemu_virt_a53 PRIVATE rths_specimen rths_firmware rths_drivers)
-target_include_directories(rths_qemu_virt_a53 PRIVATE ${PROJECT_SOURCE_DIR})
+# The board as a module (cmake/rths_module.cmake): besides what the Cortex-M board's module
+# gives (specimen, tick, core), the calibration pages and their flash store, the XCP slave and
+# the CAN driver (CTU CAN FD); nothing else, no repository root.
+rths_module(rths_board_qemu_virt_a53 DIRECTORIES bsp/qemu-virt-a53 NO_SOURCES
+            LINKS rths_board_mps2_an386 rths_calibration rths_xcp rths_driver_can)
+target_link_libraries(rths_qemu_virt_a53 PRIVATE rths_board_qemu_virt_a53)
 # The byte loops of memcpy and friends must not be turned back into calls to themselves.
 set_source_files_properties(freestanding_runtime.cpp PROPERTIES COMPILE_OPTIONS "-fno-builtin;-fno-tree-loop-distribute-patterns")
 set_target_properties(rths_qemu_virt_a53 PROPERTIES OUTPUT_NAME rths-qemu-virt-a53 SUFFIX .elf LINK_DEPENDS ${RTHS_LINKER_SCRIPT})

@@ -50,7 +50,8 @@ constexpr std::uint8_t kCanPriority = 0xA0;  // below the tick (no preemption: I
 
 rths::EmulatedRig rig;
 Mps2Board board(rig);
-rths::ControlTick<Mps2Board> tick(board);
+rths::GroundMotionBuffer ground_motion;  // the board's 512 KiB ground-motion record: in .bss
+rths::ControlTick<Mps2Board> tick(board, ground_motion);
 rths::target::Gic gic;
 rths::target::GenericTickTimer tick_timer;
 rths::target::TickTimingCounters counters;

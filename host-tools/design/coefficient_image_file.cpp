@@ -54,6 +54,30 @@ void write_coefficient_image(const std::string& path, CoefficientImage image) {
   if (std::rename(temporary.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot rename into place");
 }
 
+namespace {
+
+// The file's first bytes, at most one more than an image: enough to tell a long file.
+std::vector<char> image_file_bytes(const std::string& path) {
+  std::ifstream stream(path, std::ios::binary);
+  if (!stream) throw std::runtime_error(path + ": cannot open the coefficient image");
+  std::vector<char> bytes(sizeof(CoefficientImage) + 1);
+  stream.read(bytes.data(), std::streamsize(bytes.size()));
+  bytes.resize(std::size_t(stream.gcount()));
+  return bytes;
+}
+
+// Exactly one image's bytes, or the refusal naming the size (`also`: what else was acceptable).
+CoefficientImage image_of_size(const std::string& path, const std::vector<char>& bytes, const std::string& also) {
+  CoefficientImage image{};
+  if (bytes.size() > sizeof(image))
+    throw std::runtime_error(path + ": coefficient image is longer than " + std::to_string(sizeof(image)) + " bytes");
+  if (bytes.size() != sizeof(image))
+    throw std::runtime_error(path + ": coefficient image is " + std::to_string(bytes.size()) + " bytes, expected " +
+                             std::to_string(sizeof(image)) + also);
+  std::memcpy(&image, bytes.data(), sizeof(image));
+  return image;
+}
+
 CoefficientImage upgrade_layout1_image(const std::string& path, const std::vector<char>& bytes) {
   // Layout 1 is layout 2 without the producer: its bytes up to its CRC are layout 2's up to
   // rths_version (static_assert beside the struct); its CRC covers them.
@@ -71,27 +95,22 @@ CoefficientImage upgrade_layout1_image(const std::string& path, const std::vecto
   return image;
 }
 
+}  // namespace
+
+CoefficientImage read_coefficient_image_bytes(const std::string& path) {
+  return image_of_size(path, image_file_bytes(path), "");
+}
+
 CoefficientImage read_coefficient_image(const std::string& path) {
-  std::ifstream stream(path, std::ios::binary);
-  if (!stream) throw std::runtime_error(path + ": cannot open the coefficient image");
-  // At most one byte more than an image: enough to tell a long file from an image.
-  std::vector<char> bytes(sizeof(CoefficientImage) + 1);
-  stream.read(bytes.data(), std::streamsize(bytes.size()));
-  bytes.resize(std::size_t(stream.gcount()));
-  CoefficientImage image{};
+  const std::vector<char> bytes = image_file_bytes(path);
   std::uint16_t layout = 0;
   if (bytes.size() >= 6) std::memcpy(&layout, bytes.data() + offsetof(CoefficientImage, layout_version), sizeof layout);
-  if (bytes.size() == kLayout1ImageBytes && layout == 1) {
-    image = upgrade_layout1_image(path, bytes);
-  } else if (bytes.size() == sizeof(image)) {
-    std::memcpy(&image, bytes.data(), sizeof(image));
-  } else if (bytes.size() > sizeof(image)) {
-    throw std::runtime_error(path + ": coefficient image is longer than " + std::to_string(sizeof(image)) + " bytes");
-  } else {
-    throw std::runtime_error(path + ": coefficient image is " + std::to_string(bytes.size()) + " bytes, expected " +
-                             std::to_string(sizeof(image)) + " (layout " + std::to_string(kCoefficientLayoutVersion) +
-                             ") or " + std::to_string(kLayout1ImageBytes) + " (layout 1)");
-  }
+  const CoefficientImage image =
+      bytes.size() == kLayout1ImageBytes && layout == 1
+          ? upgrade_layout1_image(path, bytes)
+          : image_of_size(path, bytes,
+                          " (layout " + std::to_string(kCoefficientLayoutVersion) + ") or " +
+                              std::to_string(kLayout1ImageBytes) + " (layout 1)");
   if (!terminated(image.rths_version, sizeof image.rths_version) || !terminated(image.rths_commit, sizeof image.rths_commit))
     throw std::runtime_error(path + ": invalid coefficient image: rths_version or rths_commit is not NUL-terminated text");
   // Checked for the rate it was designed for; the test file checks that it is the rig's.

@@ -19,6 +19,10 @@ CoefficientImage read_coefficient_image(const std::string& path);
 void stamp_producer(CoefficientImage& image);
 // "rths 0.1.0 (commit 0123456789ab)", or why there is none.
 std::string image_producer(const CoefficientImage& image);
+// The file's bytes as an image, only its size checked (exactly sizeof(CoefficientImage)): for
+// `rths upload --no-local-check`, which sends a damaged image on purpose so that the node's
+// own checks can be seen refusing it. read_coefficient_image reads through it.
+CoefficientImage read_coefficient_image_bytes(const std::string& path);
 
 const char* strategy_name(TrackingStrategy strategy);
 

@@ -58,6 +58,10 @@ set(RTHS_IMAGE_CODE
   ${CMAKE_CURRENT_SOURCE_DIR}/decimal_format.cpp)
 set(RTHS_IMAGE_SOURCES ${RTHS_IMAGE_CODE} ${RTHS_TARGET_TEST_SOURCE})
 set(RTHS_LINKER_SCRIPT ${PROJECT_SOURCE_DIR}/linker/mps2-an386.ld)
+# Every image's header names the version and commit it was built from, as the host tools do.
+include(${PROJECT_SOURCE_DIR}/host-tools/command_line/build_identity.cmake)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/image_header.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/image_header.cpp @ONLY)
+set(RTHS_IMAGE_HEADER_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/image_header.cpp)
 find_program(RTHS_ARM_SIZE arm-none-eabi-size REQUIRED)
 
 # Link options, map file and sealing of one image. Sealing: the flat binary of the link, its
@@ -66,6 +70,7 @@ find_program(RTHS_ARM_SIZE arm-none-eabi-size REQUIRED)
 # same bytes, and the startup code checks them.
 function(rths_finish_image target output_name)
   set_target_properties(${target} PROPERTIES OUTPUT_NAME ${output_name} SUFFIX .elf LINK_DEPENDS ${RTHS_LINKER_SCRIPT})
+  target_sources(${target} PRIVATE ${RTHS_IMAGE_HEADER_SOURCE})
   # Frame sizes and call graphs (.su, .ci next to the objects) for tests/target/static_stack_depth.sh.
   target_compile_options(${target} PRIVATE -fstack-usage -fcallgraph-info=su)
   set(base ${CMAKE_CURRENT_BINARY_DIR}/${output_name})

@@ -14,7 +14,8 @@
 namespace rths::target {
 
 inline constexpr std::uint32_t kImageHeaderMagic = 0x49485452u;  // "RTHI" little-endian
-inline constexpr std::uint16_t kImageHeaderVersion = 1;
+// Version 2 added the producer (rths_version, rths_commit), as the coefficient image has it.
+inline constexpr std::uint16_t kImageHeaderVersion = 2;
 inline constexpr std::uint32_t kImageHeaderOffset = 0xC0;  // after the 48-entry vector table
 
 struct ImageHeader {
@@ -23,8 +24,12 @@ struct ImageHeader {
   std::uint16_t header_size;  // sizeof(ImageHeader)
   std::uint32_t length;       // bytes of the image from its first (address 0), header included
   std::uint32_t crc32;        // CRC-32 of those bytes with this field taken as zero
+  // The rths version and git commit this image was built from (build_identity.cmake, the same
+  // as the host tools of that configure), NUL-terminated text: a target's result traces to its code.
+  char rths_version[16];
+  char rths_commit[24];
 };
-static_assert(sizeof(ImageHeader) == 16, "the image header layout is fixed");
+static_assert(sizeof(ImageHeader) == 56, "the image header layout is fixed");
 static_assert(offsetof(ImageHeader, crc32) == 12, "the image header layout is fixed");
 
 // The CRC as the header defines it, over `length` bytes of an image that starts at `image`.

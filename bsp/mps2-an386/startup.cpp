@@ -140,9 +140,7 @@ void unexpected_interrupt_handler() {
 
 }  // extern "C"
 
-// The header placeholder: the link fixes magic and version, `rths seal-image` length and CRC.
-__attribute__((section(".image_header"), used)) const rths::target::ImageHeader kImageHeader = {
-    rths::target::kImageHeaderMagic, rths::target::kImageHeaderVersion, sizeof(rths::target::ImageHeader), 0, 0};
+// The header placeholder (kImageHeader) is generated into every image: image_header.cpp.in.
 
 // The Cortex-M4 vector table: initial stack pointer, then the handlers by exception number,
 // then the board's external interrupts (none used; 32 covers those the AN386 wires up).

@@ -100,7 +100,11 @@ int seal_image(const SealImageArguments& arguments) {
     output.stream().write(reinterpret_cast<const char*>(image.data()), static_cast<std::streamsize>(image.size()));
     output.commit();
   }
-  std::printf("rths seal-image: %s: %u bytes, CRC-32 0x%08x\n", image_path.c_str(), header.length, header.crc32);
+  const bool named = std::memchr(header.rths_version, '\0', sizeof header.rths_version) != nullptr &&
+                     std::memchr(header.rths_commit, '\0', sizeof header.rths_commit) != nullptr;
+  if (!named) throw std::runtime_error(image_path + ": the image header's rths_version or rths_commit is not NUL-terminated text");
+  std::printf("rths seal-image: %s: %u bytes, CRC-32 0x%08x, built by rths %s (commit %s)\n", image_path.c_str(), header.length,
+              header.crc32, header.rths_version, header.rths_commit);
   return 0;
 }
 

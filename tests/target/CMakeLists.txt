@@ -34,6 +34,11 @@ add_test(NAME target_timer_driven
          COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR} 100)
 set_tests_properties(target_timer_driven PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run)
 
+add_test(NAME target_image_names_its_build
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_image_identity.sh $<TARGET_FILE:rths>
+                 ${RTHS_TARGET_BUILD_DIR}/bsp/mps2-an386/rths-mps2-an386.bin)
+set_tests_properties(target_image_names_its_build PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image)
+
 add_test(NAME target_no_heap_and_size
          COMMAND ${RTHS_TARGET_SCRIPTS}/check_image_symbols.sh ${RTHS_TARGET_IMAGE})
 set_tests_properties(target_no_heap_and_size PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image)

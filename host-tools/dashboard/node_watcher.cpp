@@ -28,7 +28,8 @@ int commands_heard(CanPort& sniffer) {
 NodeWatcher::~NodeWatcher() { stop(); }
 
 void NodeWatcher::watch(const CanOptions& options) {
-  stop();
+  std::lock_guard<std::mutex> control(control_);
+  stop_watching();
   std::lock_guard<std::mutex> lock(mutex_);
   quit_ = false;
   state_ = {{"watching", true}, {"interface", options.interface}, {"ok", false}, {"error", "not read yet"},
@@ -38,6 +39,11 @@ void NodeWatcher::watch(const CanOptions& options) {
 }
 
 void NodeWatcher::stop() {
+  std::lock_guard<std::mutex> control(control_);
+  stop_watching();
+}
+
+void NodeWatcher::stop_watching() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     quit_ = true;

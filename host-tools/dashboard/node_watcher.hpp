@@ -35,7 +35,12 @@ class NodeWatcher {
  private:
   void loop(CanOptions options);
 
-  mutable std::mutex mutex_;
+  void stop_watching();  // with control_ held
+
+  // watch() and stop() one at a time (two pages may ask at once): a second thread must never
+  // be started over a running one.
+  std::mutex control_;
+  mutable std::mutex mutex_;  // state_ and quit_
   std::condition_variable wake_;
   std::thread thread_;
   bool quit_ = false;

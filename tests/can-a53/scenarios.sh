@@ -103,12 +103,18 @@ check_switch() {
         if (abs(abs(step) - L) > 1e-9 || step * want < 0) { print "tick " s ": bumpless step " want " exceeds the rate limit but the command moved " step; exit 1 }
         first_law = 10; how = "bumpless, step clipped to the rate limit"
       } else if (abs(step - want) > 1e-9) { print "not bumpless at tick " s ": step " step ", expected " want; exit 1 }
-      for (i = first_law; i < 17; i++) { r = abs(cc[i] - (a * dd[i] - (a - 1) * dd[i-1]))
+      # After the switch the same rate limit applies at every tick: where the law asks for a step
+      # beyond L the command moves exactly L, and the law holds again from the tick after next.
+      for (i = first_law; i < 17; i++) { law = a * dd[i] - (a - 1) * dd[i-1]; want = law - cc[i-1]; step = cc[i] - cc[i-1]
+        if (abs(want) > L) {
+          if (abs(abs(step) - L) > 1e-9 || step * want < 0) { print "tick " tk[i] ": the law asks for a step " want " beyond the rate limit but the command moved " step; exit 1 }
+          clipped++; i++; continue }
+        r = abs(cc[i] - law)
         if (r > 1e-9) { print "tick " tk[i] " after the switch does not follow alpha " a ": residual " r; exit 1 } }
       worst = 0
       for (i = 1; i < 8; i++) { r = abs(cc[i] - (a * dd[i] - (a - 1) * dd[i-1])); if (r > worst) worst = r }
       if (worst <= 1e-6) { print "before the switch the command already followed alpha " a " (worst residual " worst ")"; exit 1 }
-      printf "switch at tick %d to alpha %s: %s (step %.3g in), the new law after it, the old one before (residual %.3g in)\n", s, a, how, step, worst
+      printf "switch at tick %d to alpha %s: %s, the new law after it (%d later steps clipped to the rate limit), the old one before (residual %.3g in)\n", s, a, how, clipped, worst
     }' "$1"
 }
 

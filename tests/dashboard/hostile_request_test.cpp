@@ -449,3 +449,23 @@ TEST_F(DashboardServerTest, NodeWatchRefusesBadInterfacesAndShowsWhyItCannotRead
   EXPECT_EQ(stopped->status, 202);
   EXPECT_FALSE(body_of(stopped)["watching"].get<bool>());
 }
+
+// Two pages (or a page and a script) asking to watch at once: one watcher at a time, never a
+// second thread started over a running one (that would end the server with std::terminate).
+TEST_F(DashboardServerTest, WatchRequestsAtOnceLeaveOneWatcher) {
+  std::vector<std::thread> pages;
+  std::atomic<int> accepted{0};
+  for (int i = 0; i < 8; ++i)
+    pages.emplace_back([this, &accepted, i] {
+      httplib::Client page("127.0.0.1", port_);
+      const std::string iface = "rthsnone" + std::to_string(i);
+      const auto result = page.Post("/api/node/watch", json{{"iface", iface}}.dump(), "application/json");
+      if (result && result->status == 202) ++accepted;
+      page.Post("/api/node/stop", "{}", "application/json");
+    });
+  for (std::thread& page : pages) page.join();
+  EXPECT_EQ(accepted.load(), 8);
+  const auto status = client_->Get("/api/node/status");
+  ASSERT_TRUE(status) << "the server is gone";
+  EXPECT_EQ(status->status, 200);
+}

@@ -3,6 +3,8 @@
 // And bad design files: each names its field, and `rths design` writes nothing.
 #include <gtest/gtest.h>
 
+#include "host-tools/command_line/build_identity.hpp"
+
 #include <filesystem>
 #include <fstream>
 
@@ -205,7 +207,9 @@ TEST(DesignCommand, WritesAValidImageAndReport) {
   CoefficientImage read{};
   stream.read(reinterpret_cast<char*>(&read), sizeof read);
   EXPECT_EQ(check_coefficient_image(read, 1024), Status::ok);
-  EXPECT_EQ(std::memcmp(&read, &thesis_design().image, sizeof read), 0);
+  // The file is the design's image with the producer stamped in (and so its own CRC).
+  EXPECT_EQ(std::memcmp(&read, &thesis_design().image, offsetof(CoefficientImage, rths_version)), 0);
+  EXPECT_STREQ(read.rths_commit, rths::host::rths_commit());
   std::ifstream report_stream(report);
   const nlohmann::json r = nlohmann::json::parse(report_stream);
   EXPECT_NEAR(r["ncf"]["gamma_min"].get<double>(), thesis_design().ncf.gamma_min, 1e-12);

@@ -72,7 +72,9 @@ if grep -q '^ticks: ' "$out/corrupted.txt"; then fail "the corrupted image ran t
 
 # 3. A header that was never sealed (length and CRC zero, as the link leaves it).
 cp "$image" "$out/unsealed.elf"
-printf 'RTHI\001\000\020\000\000\000\000\000\000\000\000\000' >"$out/unsealed-header.bin"
+# The header as the link leaves it (bsp/mps2-an386/image_header.hpp, version 2, 56 bytes): magic,
+# version, size, length 0, CRC 0, then the producer text (zeros will do: the length fails first).
+{ printf 'RTHI\002\000\070\000\000\000\000\000\000\000\000\000'; head -c 40 /dev/zero; } >"$out/unsealed-header.bin"
 arm-none-eabi-objcopy --update-section .image_header="$out/unsealed-header.bin" "$out/unsealed.elf"
 flash_and_run "$out/unsealed.elf" "$out/unsealed.txt"
 grep -q 'target: image check failed: the image was never sealed' "$out/unsealed.txt" || fail "the unsealed image was not refused"

@@ -78,11 +78,13 @@ TEST(ScriptedXcpMaster, StressActivatesBothSetsInTurnAndEveryBadFrameIsRefused) 
   EXPECT_GE(c.corrupted_sets_refused, 5u);
   EXPECT_EQ(bench->pages.activations(), c.activations_accepted);  // a refused set is never published
   EXPECT_GT(c.activations_busy, 0u);  // the tick stand-in is slower than the master: busy answers happen
-  // Per batch: 8 malformed frames answered with their errors, 3 oversized, 1 empty.
+  // Per batch: 8 malformed frames answered with their errors, 3 oversized, 1 empty. The run stops
+  // after a fixed number of frames, which may fall inside a batch: that one counts in part.
   EXPECT_GE(c.malformed_refused, 8u * 20);
-  EXPECT_EQ(c.malformed_refused % 8, 0u);
   EXPECT_EQ(c.oversized_sent, std::uint32_t(bench->dropped_oversized));
-  EXPECT_EQ(c.oversized_sent, c.malformed_refused / 8 * 3);
+  const std::uint32_t batches = c.malformed_refused / 8;  // the last of them possibly not finished
+  EXPECT_GE(c.oversized_sent, (batches - 1) * 3);
+  EXPECT_LE(c.oversized_sent, (batches + 1) * 3);
   // The sets the tick took alternate A, B, A, ... (the corrupted ones never arrive).
   ASSERT_GE(bench->taken, 15);
   for (int i = 0; i < 15; ++i)

@@ -21,12 +21,15 @@ NodeStatus read_node_status(XcpMaster& master, int attempts) {
   }
 }
 
+std::string hex32(std::uint32_t value) {
+  char text[16];
+  std::snprintf(text, sizeof(text), "0x%08X", value);
+  return text;
+}
+
 void print_node_status(std::ostream& out, const NodeStatus& status) {
   const xcp::NodeStatusBlock& b = status.block;
-  char crc[16], design[16], staged[16];
-  std::snprintf(crc, sizeof(crc), "0x%08X", b.active_crc32);
-  std::snprintf(design, sizeof(design), "0x%08X", b.active_design_id);
-  std::snprintf(staged, sizeof(staged), "0x%08X", b.staged_crc32);
+  const std::string crc = hex32(b.active_crc32), design = hex32(b.active_design_id), staged = hex32(b.staged_crc32);
   out << "active set: crc " << crc << ", strategy " << strategy_name(static_cast<TrackingStrategy>(b.active_strategy))
       << ", design_id " << design << ", layout " << b.active_layout_version
       << ((b.active_flags & kFlagBumpless) ? ", bumpless" : "") << "\n";
@@ -37,16 +40,6 @@ void print_node_status(std::ostream& out, const NodeStatus& status) {
   out << "last activation: " << describe(static_cast<Status>(b.last_activation_status)) << "\n";
   out << "staged set: crc " << staged << " (computed)\n";
 }
-
-namespace {
-
-std::string hex32(std::uint32_t value) {
-  char text[16];
-  std::snprintf(text, sizeof(text), "0x%08X", value);
-  return text;
-}
-
-}  // namespace
 
 NodeState read_node_state(const CanOptions& options) {
   auto port = open_socketcan_port(options.interface, options.identifiers.response_id, options.identifiers.extended,

@@ -14,6 +14,8 @@ struct NodeStatus {
 };
 
 NodeStatus read_node_status(XcpMaster& master, int attempts = 3);
+// A CRC or design_id as the commands print it: "0x0000ABCD".
+std::string hex32(std::uint32_t value);
 void print_node_status(std::ostream& out, const NodeStatus& status);
 
 // What `rths status` and the dashboard's node view show: the node's identity, whether its

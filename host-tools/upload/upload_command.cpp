@@ -23,12 +23,6 @@ namespace {
 
 using namespace rths::xcp;
 
-std::string hex32(std::uint32_t value) {
-  char text[16];
-  std::snprintf(text, sizeof(text), "0x%08X", value);
-  return text;
-}
-
 // The checksum step. CRC-32 over a sealed image's data, its own CRC field and the zero tail is
 // one constant for every sealed image (the CRC residue), so a whole-page checksum cannot tell
 // the image sent from another valid one. Instead: XCP_CRC_32 over the bytes the image's CRC

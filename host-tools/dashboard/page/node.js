@@ -1,6 +1,6 @@
 // The calibration node over CAN (`rths node`, or a target's XCP slave): watch one by its
 // interface (POST /api/node/watch) and show its newest state, which the server reads every
-// second as `rths status` does (host-tools/dashboard/node_watcher.hpp).
+// second as `rths status` does (host-tools/dashboard/node_watcher.hpp). Uses dashboard.js's api().
 "use strict";
 
 const NodeView = (() => {
@@ -24,18 +24,11 @@ const NodeView = (() => {
     for (const [id, value] of Object.entries(rows)) byId(id).textContent = value || "—";
   }
 
-  async function send(path, body) {
-    const response = await fetch(path, {method: "POST", headers: {"Content-Type": "application/json"}, body: JSON.stringify(body)});
-    let json = {};
-    try { json = await response.json(); } catch (e) { json = {error: `HTTP ${response.status}`}; }
-    return {status: response.status, json};
-  }
-
   async function watch() {
     const field = byId("node-iface");
     field.classList.remove("invalid");
     byId("node-iface-error").textContent = "";
-    const answer = await send("/api/node/watch", {iface: field.value.trim()});
+    const answer = await api("POST", "/api/node/watch", {iface: field.value.trim()});
     if (answer.status !== 202) {
       const errors = answer.json.errors || [{message: answer.json.error || `HTTP ${answer.status}`}];
       byId("node-iface-error").textContent = errors.map((e) => e.message).join("; ");
@@ -56,7 +49,7 @@ const NodeView = (() => {
 
   function wire() {
     byId("node-watch").addEventListener("click", watch);
-    byId("node-stop").addEventListener("click", async () => show((await send("/api/node/stop", {})).json));
+    byId("node-stop").addEventListener("click", async () => show((await api("POST", "/api/node/stop", {})).json));
     poll();
     setInterval(poll, 1000);
   }

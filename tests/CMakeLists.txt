@@ -37,15 +37,53 @@ function(rths_gtest_group target)
   gtest_discover_tests(${target} ${discovery} PROPERTIES ${properties})
 endfunction()
 file(GLOB RTHS_TEST_GROUPS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
-# The sanitizer presets skip the groups whose tests they do not run (benchmarks, QEMU images,
-# the fuzzer, the SLICOT cross-check): building them would only cost CI time.
+
+# `make test` runs each test once. The tests that need QEMU, User-Mode Linux or an optimised
+# build (benchmarks), and the generated bad-input sweep (too slow under a sanitizer), carry the
+# label "plain" and run in the plain host build (test preset "plain"); every other test runs
+# under ASan + UBSan instead (preset "asan", which excludes the label). So the plain build need
+# only make the programs of the "plain" tests: the target rths_plain_suite.
+#  - The groups below are "plain" as a whole; a sanitizer build does not build them at all.
+#  - A "plain" test elsewhere (the UML sessions, the sweep, the benchmarks) is labelled where it
+#    is defined, and names its programs with rths_plain_suite_programs().
+set(RTHS_PLAIN_ONLY_TEST_GROUPS bench-emulation bench-substructure can-a53 fuzz slicot target target-a53
+    target-safety target-step-benchmark)
+add_custom_target(rths_plain_suite)
+add_dependencies(rths_plain_suite rths)
+function(rths_plain_suite_programs)
+  add_dependencies(rths_plain_suite ${ARGN})
+endfunction()
+# Every target a plain-only group defines (in its folder or below) that a full build makes.
+function(rths_plain_suite_group directory)
+  get_property(targets DIRECTORY ${directory} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(target ${targets})
+    get_target_property(excluded ${target} EXCLUDE_FROM_ALL)
+    if(NOT excluded)
+      add_dependencies(rths_plain_suite ${target})
+    endif()
+  endforeach()
+  get_property(subdirectories DIRECTORY ${directory} PROPERTY SUBDIRECTORIES)
+  foreach(subdirectory ${subdirectories})
+    rths_plain_suite_group(${subdirectory})
+  endforeach()
+endfunction()
+
 set(RTHS_SKIP_TEST_GROUPS "" CACHE STRING "folders under tests/ not built (a ;-list)")
 foreach(group ${RTHS_TEST_GROUPS})
   get_filename_component(group_name ${group} NAME)
-  if(group_name IN_LIST RTHS_SKIP_TEST_GROUPS)
+  if(NOT IS_DIRECTORY ${group} OR NOT EXISTS ${group}/CMakeLists.txt OR group_name IN_LIST RTHS_SKIP_TEST_GROUPS)
     continue()
   endif()
-  if(IS_DIRECTORY ${group} AND EXISTS ${group}/CMakeLists.txt)
-    add_subdirectory(${group})
+  set(plain_only FALSE)
+  if(group_name IN_LIST RTHS_PLAIN_ONLY_TEST_GROUPS)
+    set(plain_only TRUE)
+  endif()
+  if(plain_only AND RTHS_SANITIZER_LABEL)
+    continue()  # a sanitizer build would only spend CI time building what it never runs
+  endif()
+  add_subdirectory(${group})
+  if(plain_only)
+    set_property(DIRECTORY ${group} APPEND PROPERTY LABELS plain)
+    rths_plain_suite_group(${group})
   endif()
 endforeach()

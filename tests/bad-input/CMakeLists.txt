@@ -14,6 +14,11 @@ target_compile_definitions(rths_bad_input_tests PRIVATE
   RTHS_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/scratch")
 add_dependencies(rths_bad_input_tests rths)
 include(GoogleTest)
-# 600 s: the generated sweeps run some 400 full tests each, three times slower under ASan on a
-# loaded 2-core machine; a hang still fails, it only fails later.
-gtest_discover_tests(rths_bad_input_tests PROPERTIES LABELS bad_input TIMEOUT 600 DISCOVERY_TIMEOUT 60)
+# The generated sweeps (NumericFieldSweep.*) run some 400 full tests each: they run in the plain
+# build only (label "plain", tests/CMakeLists.txt), the rest under ASan as well. 600 s: a hang
+# still fails, it only fails later on a loaded 2-core machine.
+gtest_discover_tests(rths_bad_input_tests TEST_FILTER "NumericFieldSweep.*"
+                     PROPERTIES LABELS "bad_input;plain" TIMEOUT 600 DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(rths_bad_input_tests TEST_FILTER "-NumericFieldSweep.*"
+                     PROPERTIES LABELS bad_input TIMEOUT 600 DISCOVERY_TIMEOUT 60)
+rths_plain_suite_programs(rths_bad_input_tests)

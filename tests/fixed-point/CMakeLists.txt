@@ -16,10 +16,11 @@ gtest_discover_tests(fixed_point_tests PROPERTIES LABELS fixed_point DISCOVERY_T
 # on the thesis H-infinity image: ratios in one run (the target's instruction counts are in
 # tests/target, docs/target.md).
 find_package(benchmark QUIET)
-if(benchmark_FOUND)
+if(benchmark_FOUND AND NOT RTHS_SANITIZER_LABEL)  # benchmarks mean nothing under a sanitizer
   add_executable(fixed_point_benchmarks fixed_point_benchmark.cpp)
   target_link_libraries(fixed_point_benchmarks PRIVATE rths_host_tools benchmark::benchmark)
   target_compile_definitions(fixed_point_benchmarks PRIVATE RTHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_test(NAME fixed_point_benchmarks COMMAND fixed_point_benchmarks --benchmark_min_time=0.05)
-  set_tests_properties(fixed_point_benchmarks PROPERTIES LABELS bench)
+  set_tests_properties(fixed_point_benchmarks PROPERTIES LABELS "bench;plain")
+  rths_plain_suite_programs(fixed_point_benchmarks)
 endif()

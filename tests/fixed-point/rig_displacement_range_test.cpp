@@ -85,7 +85,9 @@ TEST(RigDisplacementRange, AnSiRigsRangeInMetresSetsTheExponents) {
   }
   // The SI 3-storey test runs with its rig's range.
   const host::TestSetup setup = host::read_test_file(kExamples + "/tests/frame-3storey-si-4096.json");
-  if (setup.coefficients.flags & kFlagFixedPointScaled) EXPECT_EQ(setup.coefficients.input_exponent[0], -3);
+  if (setup.coefficients.flags & kFlagFixedPointScaled) {
+    EXPECT_EQ(setup.coefficients.input_exponent[0], -3);
+  }
 }
 
 TEST(RigDisplacementRange, BadRangesAreRefusedWithTheFieldAndItsUnit) {

@@ -18,10 +18,11 @@ target_compile_definitions(synthesis_tests PRIVATE RTHS_SOURCE_DIR="${CMAKE_SOUR
 gtest_discover_tests(synthesis_tests PROPERTIES LABELS synthesis TIMEOUT 120 DISCOVERY_TIMEOUT 60)
 
 find_package(benchmark QUIET)
-if(benchmark_FOUND)
+if(benchmark_FOUND AND NOT RTHS_SANITIZER_LABEL)  # benchmarks mean nothing under a sanitizer
   add_executable(synthesis_benchmarks synthesis_benchmark.cpp)
   target_link_libraries(synthesis_benchmarks PRIVATE rths_host_tools benchmark::benchmark)
   target_compile_definitions(synthesis_benchmarks PRIVATE RTHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_test(NAME synthesis_benchmarks COMMAND synthesis_benchmarks --benchmark_min_time=0.05)
-  set_tests_properties(synthesis_benchmarks PROPERTIES LABELS bench)
+  set_tests_properties(synthesis_benchmarks PROPERTIES LABELS "bench;plain")
+  rths_plain_suite_programs(synthesis_benchmarks)
 endif()

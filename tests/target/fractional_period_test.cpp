@@ -24,7 +24,9 @@ TEST(FractionalPeriod, Mps2TickPattern) {
     const std::int64_t error = std::int64_t(elapsed * 1024) - std::int64_t(k * 25000000);
     ASSERT_GT(error, -1024) << "tick " << k;
     ASSERT_LT(error, 1024) << "tick " << k;
-    if (k % 1024 == 0) ASSERT_EQ(elapsed, k / 1024 * 25000000) << "one second must be exactly 25e6 counts";
+    if (k % 1024 == 0) {
+      ASSERT_EQ(elapsed, k / 1024 * 25000000) << "one second must be exactly 25e6 counts";
+    }
   }
   EXPECT_EQ(long_periods, 60 * 64);  // 25e6 mod 1024 = 64 long periods a second
 }

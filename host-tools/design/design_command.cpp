@@ -14,6 +14,26 @@
 
 namespace rths::host {
 
+// The reference path (issue 14): what P inverts, what it leaves, and the tracking T P it gives
+// against the one-tick target.
+void print_reference_path(const HInfinityDesign& d) {
+  const ReferencePrefilter& r = d.reference_prefilter;
+  std::printf("reference path: P inverts T (order %d) towards z^-%d; not inverted:", r.tracking.states(), r.delay_ticks);
+  for (const auto& z : r.not_inverted) std::printf(" z = %.4f%+.4fi", z.real(), z.imag());
+  std::printf("; phase-matching FIR");
+  for (double h : r.fir) std::printf(" %.5f", h);
+  std::printf("; P order %d (exact %d, truncation bound %.3g)\n", r.used.states(), r.exact.states(), r.reduction_error_bound);
+  const double period = 1.0 / d.parameters.sample_rate_hz;
+  std::printf("tracking x_m/x_d, without -> with P (delay beyond the %d-tick target):", r.delay_ticks);
+  for (double hz : {1.0, 5.0, 10.0, 30.0, 70.0}) {
+    const std::complex<double> z = std::polar(1.0, 2 * M_PI * hz * period);
+    const auto t = siso_response(r.tracking, z), tp = t * siso_response(r.used, z), shift = std::pow(z, r.delay_ticks);
+    std::printf(" %g Hz %.3f/%.3f ms -> %.4f/%.3f ms;", hz, std::abs(t), -1e3 * std::arg(t * shift) / (2 * M_PI * hz), std::abs(tp),
+                -1e3 * std::arg(tp * shift) / (2 * M_PI * hz));
+  }
+  std::printf("\n");
+}
+
 void print_real_loop(const HInfinityDesign& d) {
   const RealLoopRequirements& q = d.parameters.requirements;
   std::printf("real loop (plant ZOH at %g Hz, %d extra latency ticks, image filter and controller): %s\n",
@@ -126,6 +146,7 @@ int design(const DesignArguments& arguments) {
               m.gain_margin_db, m.phase_crossover_hz, m.phase_margin_deg, m.gain_crossover_hz, m.peak_sensitivity,
               m.peak_sensitivity_hz);
   print_real_loop(d);
+  if (d.parameters.reference_path.enabled) print_reference_path(d);
   const std::int8_t* states = d.image.state_exponent;
   const int order = d.image.controller_order;
   std::printf("Q31 scaling: inputs 2^%d 2^%d, output 2^%d, filter 2^%d, states 2^%d..2^%d (docs/target.md)\n",

@@ -110,11 +110,51 @@ nlohmann::json margins_json(const Margins& m) {
           {"peak_complementary_sensitivity", m.peak_complementary}};
 }
 
+nlohmann::json complex_vector(const std::vector<std::complex<double>>& v) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& x : v) list.push_back({x.real(), x.imag()});
+  return list;
+}
+
+// P's design and the tracking it gives, T P against the one-tick target z^-d.
+nlohmann::json reference_path_json(const HInfinityDesign& d) {
+  const ReferencePrefilter& r = d.reference_prefilter;
+  const ReferencePathParameters& q = d.parameters.reference_path;
+  const double period = 1.0 / d.parameters.sample_rate_hz;
+  nlohmann::json tracking = nlohmann::json::array();
+  for (double hz : {1.0, 2.0, 5.0, 10.0, 20.0, 30.0, 50.0, 70.0, 100.0, 200.0}) {
+    const std::complex<double> z = std::polar(1.0, 2 * M_PI * hz * period);
+    const auto t = siso_response(r.tracking, z);
+    const auto shift = std::pow(z, r.delay_ticks);
+    const auto with_p = t * siso_response(r.used, z);
+    tracking.push_back({{"frequency_hz", hz},
+                        {"without_prefilter_magnitude", std::abs(t)},
+                        {"without_prefilter_delay_beyond_target_s", -std::arg(t * shift) / (2 * M_PI * hz)},
+                        {"magnitude", std::abs(with_p)},
+                        {"delay_beyond_target_s", -std::arg(with_p * shift) / (2 * M_PI * hz)}});
+  }
+  return {{"type", "one_tick_inverse"},
+          {"fir_taps", q.fir_taps},
+          {"band_hz", q.band_hz},
+          {"above_band_weight", q.above_band_weight},
+          {"invertible_radius", q.invertible_radius},
+          {"minimum_damping", q.minimum_damping},
+          {"target_delay_ticks", r.delay_ticks},
+          {"tracking_order", r.tracking.states()},
+          {"not_inverted_zeros", complex_vector(r.not_inverted)},
+          {"fir", r.fir},
+          {"exact_order", r.exact.states()},
+          {"order", r.used.states()},
+          {"hankel_singular_values", r.hankel_singular_values},
+          {"reduction_error_bound", r.reduction_error_bound},
+          {"tracking", tracking}};
+}
+
 }  // namespace
 
 HInfinityDesignParameters parse_design(const JsonFields& fields) {
   fields.only({"name", "comment", "sample_rate_hz", "plant", "target", "filter", "precompensator", "gamma_factor",
-               "discretisation", "reduced_order", "real_loop", "plant_set", "units"});
+               "discretisation", "reduced_order", "real_loop", "plant_set", "units", "reference_path"});
   HInfinityDesignParameters p;
   p.sample_rate_hz = fields.has("sample_rate_hz") ? fields.positive("sample_rate_hz") : 1024.0;
   parse_transfer_function(fields.object("plant"), p.plant_numerator, p.plant_denominator);
@@ -193,6 +233,30 @@ HInfinityDesignParameters parse_design(const JsonFields& fields) {
     units.only({"displacement"});
     p.displacement_unit = units.text("displacement");
     if (p.displacement_unit.empty()) units.fail(units.field_path("displacement"), "is empty");
+  }
+  if (fields.has("reference_path")) {
+    const JsonFields path = fields.object("reference_path");
+    path.only({"comment", "type", "fir_taps", "band_hz", "above_band_weight", "invertible_radius", "minimum_damping", "order"});
+    const std::string type = path.text_or("type", "one_tick_inverse");
+    if (type != "one_tick_inverse") path.fail(path.field_path("type"), "unknown type '" + type + "' (known: one_tick_inverse)");
+    ReferencePathParameters& r = p.reference_path;
+    r.enabled = true;
+    const long taps = path.integer_or("fir_taps", r.fir_taps);
+    if (taps < 1 || taps > 16) path.fail(path.field_path("fir_taps"), "must be 1..16, found " + std::to_string(taps));
+    r.fir_taps = static_cast<int>(taps);
+    r.band_hz = path.has("band_hz") ? path.positive("band_hz") : r.band_hz;
+    if (!(r.band_hz < p.sample_rate_hz / 2)) path.fail(path.field_path("band_hz"), "must be below the Nyquist frequency");
+    r.above_band_weight = path.has("above_band_weight") ? path.non_negative("above_band_weight") : r.above_band_weight;
+    r.invertible_radius = path.number_or("invertible_radius", r.invertible_radius);
+    if (!(r.invertible_radius > 0 && r.invertible_radius <= 1))
+      path.fail(path.field_path("invertible_radius"), "must be in (0, 1] (a radius in the z-plane)");
+    r.minimum_damping = path.number_or("minimum_damping", r.minimum_damping);
+    if (!(r.minimum_damping >= 0 && r.minimum_damping < 1))
+      path.fail(path.field_path("minimum_damping"), "must be in [0, 1) (a damping ratio)");
+    const long order = path.integer_or("order", 0);
+    if (order < 0 || order > kMaxControllerOrder)
+      path.fail(path.field_path("order"), "must be 0.." + std::to_string(kMaxControllerOrder) + " (0: all the image has room for)");
+    r.order = static_cast<int>(order);
   }
   if (fields.has("plant_set")) parse_plant_set(fields.object("plant_set"));  // checked here, used by read_plant_set
   return p;
@@ -274,6 +338,7 @@ nlohmann::json design_report(const HInfinityDesign& d) {
   r["closed_loop_modes_discrete"] = modes;
   r["second_mode"] = {{"frequency_hz", d.second_mode.frequency_hz}, {"damping_ratio", d.second_mode.damping_ratio}};
   r["real_loop"] = real_loop_json(d);
+  if (p.reference_path.enabled) r["reference_path"] = reference_path_json(d);
   // Loop, S and T, continuous and discrete, on a log grid.
   const double period = 1.0 / p.sample_rate_hz;
   const StateSpace plant_zoh = zero_order_hold(d.plant, period);

@@ -181,6 +181,12 @@ HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
   for (std::size_t s = 0; s < d.filter.sections.size(); ++s) image.feedback_filter[s] = d.filter.sections[s];
   scale_for_fixed_point(image);
   seal_coefficient_image(image);
+  if (p.reference_path.enabled) {
+    // Two degrees of freedom: the feedback C F above is final (its margins do not change);
+    // the reference path P is designed on the tick's tracking loop with this very image.
+    d.reference_prefilter = design_reference_prefilter(d.plant, image, p.requirements.io_latency_ticks, p.reference_path);
+    image = with_reference_prefilter(image, d.reference_prefilter.used);
+  }
   d.image = image;
   d.real_loop = assess_real_loop(d.plant, d.image, p.requirements.io_latency_ticks);
   d.violations = real_loop_violations(d.real_loop, p.requirements, d.plant);

@@ -8,6 +8,7 @@
 #include "host-tools/design/loop_analysis.hpp"
 #include "host-tools/design/ncf_loop_shaping.hpp"
 #include "host-tools/design/real_loop.hpp"
+#include "host-tools/design/reference_prefilter.hpp"
 // The thesis's H-infinity loop-shaping design (chapter 4), from plant and target to image:
 //  1. pre-compensator W = Gd / G * 1/R(s), R(s) = (s/wr + 1)^r: the exact plant inverse times the
 //     target, made proper by r extra roll-off poles at wr (r = rel. degree of G minus that of
@@ -45,6 +46,7 @@ struct HInfinityDesignParameters {
   double damping_floor = 0;       // plant poles damped below it are inverted at this damping (0: exact inverse)
   double integrator_leak_s = 600; // a target integrator is realised in W as 1/(s + 1/leak)
   RealLoopRequirements requirements;  // what the loop that runs must meet (real_loop.hpp)
+  ReferencePathParameters reference_path;  // the tracking prefilter P (issue 14; off by default)
   std::string displacement_unit = "the plant's displacement unit";  // for exports ("units" field)
 };
 
@@ -70,6 +72,7 @@ struct HInfinityDesign {
   Eigen::VectorXcd closed_loop_poles_discrete;
   std::vector<Mode> closed_loop_modes;  // discrete loop, as s-plane modes
   Mode second_mode{0, 0};               // least-damped closed-loop mode above 10 Hz
+  ReferencePrefilter reference_prefilter;  // when parameters.reference_path.enabled: P, merged into the image
   CoefficientImage image;
   RealLoop real_loop;                   // the image with the plant as the tick runs it
   std::vector<std::string> violations;  // of parameters.requirements by real_loop; empty: acceptable

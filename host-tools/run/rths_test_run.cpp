@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <unistd.h>
 
+#include "host-tools/analysis/rths_error_prediction.hpp"
 #include "host-tools/report/gnuplot_plot.hpp"
 #include "host-tools/run/mdof_reference_solution.hpp"
 #include "host-tools/run/reference_solution.hpp"
@@ -95,6 +96,10 @@ TestOutcome SteppableTestRun::finish() {
   outcome.verdict = judge_stability(outcome.rths, outcome.reference, setup_.ground_acceleration.size(), period, tripped,
                                     outcome.emulation.aborted);
   if (!options_.keep_history) outcome.emulation.history.clear();
+  if (!setup_.mdof && setup_.structure.integrator == Integrator::chen_ricles && count > 0) {
+    outcome.has_floor = true;
+    outcome.floor_normalised_rms_rths_error = one_tick_floor_error(setup_.partition, setup_.ground_acceleration, period, count);
+  }
   const SensorModel& sensors = setup_.rig.emulated.sensors;
   if (options_.noise_free_companion && (sensors.displacement_noise_rms > 0 || sensors.force_noise_rms > 0)) {
     TestSetup quiet = setup_;
@@ -186,6 +191,9 @@ std::vector<std::string> write_test_outputs(const TestSetup& setup, const TestOu
                              {"delay_s", q.delay_s},
                              {"cross_spectrum_delay_s", q.cross_spectrum_delay_s}};
   }
+  if (outcome.has_floor)
+    summary["one_tick_floor"] = {{"normalised_rms_rths_error", outcome.floor_normalised_rms_rths_error},
+                                 {"what", "a perfect actuator reaching x_d(k+1) exactly one tick later (same test)"}};
   std::ofstream(directory + "/summary.json") << summary.dump(2) << "\n";
 
   std::vector<std::string> written;
@@ -257,6 +265,15 @@ std::string summary_text(const TestSetup& setup, const TestOutcome& outcome) {
                   "RMS tracking error %.4g (noisy %.4g), delay %.3f ms (noisy %.3f)\n",
                   outcome.noise_free_stable ? "stable" : "UNSTABLE", q.normalised_rms_rths_error, m.normalised_rms_rths_error,
                   q.rms_tracking_error, m.rms_tracking_error, 1e3 * q.cross_spectrum_delay_s, 1e3 * m.cross_spectrum_delay_s);
+    result += text;
+  }
+  if (outcome.has_floor) {
+    std::snprintf(text, sizeof text,
+                  "floor of the tick (a perfect actuator reaching x_d(k+1) exactly one tick later, same test): "
+                  "normalised RMS RTHS error %.4g (achieved %.4g%s)\n",
+                  outcome.floor_normalised_rms_rths_error,
+                  outcome.has_noise_free ? outcome.noise_free_metrics.normalised_rms_rths_error : m.normalised_rms_rths_error,
+                  outcome.has_noise_free ? " without noise" : "");
     result += text;
   }
   return result;

@@ -1,15 +1,25 @@
 #include "host-tools/design/h_infinity_design.hpp"
 #include "host-tools/design/fixed_point_scaling.hpp"
 
+#include "firmware/core/status.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
 namespace rths::host {
 namespace {
 
-[[noreturn]] void bad(const std::string& field, const std::string& problem) {
-  throw std::invalid_argument(field + ": " + problem);
-}
+// A refusal that names its field; anything else that fails inside the design is reported with
+// the inputs it comes from (design_h_infinity below).
+struct FieldError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+[[noreturn]] void bad(const std::string& field, const std::string& problem) { throw FieldError(field + ": " + problem); }
+
+constexpr const char* kDesignInputs =
+    "plant/numerator, plant/denominator, target/numerator, target/denominator, precompensator/gain, "
+    "precompensator/roll_off_hz and filter/cutoff_hz";
 
 void check_polynomial(const Polynomial& p, const std::string& field) {
   if (p.empty()) bad(field, "is empty");
@@ -45,7 +55,9 @@ void transfer_function_of(const StateSpace& s, Polynomial& numerator, Polynomial
   numerator = add(scale(denominator, s.d(0, 0)), add(from_roots(shifted), scale(denominator, -1.0)));
 }
 
-HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
+namespace {
+
+HInfinityDesign design_steps(const HInfinityDesignParameters& parameters) {
   HInfinityDesign d;
   d.parameters = parameters;
   const HInfinityDesignParameters& p = parameters;
@@ -60,6 +72,9 @@ HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
   if (plant_relative == 0) bad("plant", "has a direct feed-through (relative degree 0); a sampled loop needs a strictly proper plant");
   if (target_relative < 1) bad("target", "must be strictly proper");
   check_stable_minimum_phase(p.plant_numerator, p.plant_denominator, "plant");
+  // The actuator moves the way it is commanded: a negative DC gain is a sign error in the file.
+  if (!(p.plant_numerator.back() / p.plant_denominator.back() > 0))
+    bad("plant.numerator", "the plant's DC gain (numerator / denominator constant terms) must be positive");
   // Integral action: one pole of the target exactly at s = 0 (a zero constant coefficient).
   Polynomial target_rest = trim_leading_zeros(p.target_denominator);
   while (target_rest.size() > 1 && target_rest.back() == 0.0) {
@@ -72,9 +87,16 @@ HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
   if (!(p.integrator_leak_s > 0) || !(p.integrator_leak_s <= 1800))
     bad("precompensator.integrator_leak_s", "must be in (0, 1800] s (the image check refuses slower controller poles)");
   if (!(p.damping_floor >= 0 && p.damping_floor < 1)) bad("precompensator.damping_floor", "must be in [0, 1)");
+  // The target is the loop shape the actuator is to follow: a negative (or zero) DC gain (of s
+  // times the target, when it integrates) asks for a loop that turns the command round, and the
+  // synthesis returns a degenerate controller.
+  if (!(p.target_numerator.back() / target_rest.back() > 0))
+    bad("target.numerator", "the target's DC gain (numerator / denominator constant terms) must be positive");
   const int roll_off_poles = p.roll_off_poles < 0 ? std::max(0, plant_relative - target_relative) : p.roll_off_poles;
   if (roll_off_poles < plant_relative - target_relative)
-    bad("precompensator.roll_off_poles", "must be at least " + std::to_string(plant_relative - target_relative) + " to make W proper");
+    bad("precompensator.roll_off_poles", "must be at least " + std::to_string(plant_relative - target_relative) +
+                                             " to make W = Gd / G proper (the plant's relative degree less the "
+                                             "target's, from plant/denominator and target/denominator)");
   if (roll_off_poles > 0 && !(p.roll_off_hz > 0)) bad("precompensator.roll_off_hz", "must be positive");
   if (!(p.gamma_factor > 1.0) || !std::isfinite(p.gamma_factor)) bad("gamma_factor", "must be greater than 1");
   const double period = 1.0 / p.sample_rate_hz;
@@ -118,7 +140,13 @@ HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
   if (p.filter_in_design_plant) d.shaped_plant = balance_diagonally(series(d.shaped_plant, d.filter.continuous));
 
   d.ncf = ncf_synthesis(d.shaped_plant, p.gamma_factor);
-  d.sign_route_gamma_min = ncf_gamma_min_sign_route(d.shaped_plant);
+  // The sign-function route is a cross-check of gamma_min, not the design: when its iteration
+  // does not converge, the check is reported as not made (NaN, printed as such), never as a value.
+  try {
+    d.sign_route_gamma_min = ncf_gamma_min_sign_route(d.shaped_plant);
+  } catch (const std::runtime_error&) {
+    d.sign_route_gamma_min = NAN;
+  }
   StateSpace controller = balance_diagonally(series(d.ncf.controller, d.precompensator));
   d.full_order = controller.states();
   if (p.reduced_order > 0 && p.reduced_order < d.full_order) {
@@ -151,6 +179,12 @@ HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
            at_hz_discrete(d.filter.discrete, hz, period);
   };
   d.discrete_margins = loop_margins(discrete_loop, 0.01, 0.999 * p.sample_rate_hz / 2, 4000);
+  // A loop whose gain never crosses 1 has no bandwidth to track with (an "infinite" phase
+  // margin), and gamma_min = 1 means the shaped plant carries no gain: both are degenerate.
+  if (!std::isfinite(d.discrete_margins.phase_margin_deg) || !std::isfinite(d.continuous_margins.phase_margin_deg))
+    bad("target", "degenerate design: the loop gain never crosses 1 (no phase margin); check the target and the gain");
+  if (!(d.ncf.gamma_min > 1.0 + 1e-9) || !std::isfinite(d.ncf.gamma_min))
+    bad("target", "degenerate design: gamma_min is " + std::to_string(d.ncf.gamma_min) + " (the shaped plant carries no gain)");
 
   const StateSpace loop_c = close_tracking_loop(d.plant, error_feedback_form(controller), d.filter.continuous);
   d.closed_loop_poles_continuous = poles(loop_c);
@@ -181,16 +215,34 @@ HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
   for (std::size_t s = 0; s < d.filter.sections.size(); ++s) image.feedback_filter[s] = d.filter.sections[s];
   scale_for_fixed_point(image);
   seal_coefficient_image(image);
+  const Status status = check_coefficient_image(image, image.sample_rate_hz);
+  if (status != Status::ok) throw std::runtime_error(std::string("the designed controller fails the image check: ") + describe(status));
   if (p.reference_path.enabled) {
     // Two degrees of freedom: the feedback C F above is final (its margins do not change);
     // the reference path P is designed on the tick's tracking loop with this very image.
     d.reference_prefilter = design_reference_prefilter(d.plant, image, p.requirements.io_latency_ticks, p.reference_path);
     image = with_reference_prefilter(image, d.reference_prefilter.used);
+    const Status merged = check_coefficient_image(image, image.sample_rate_hz);
+    if (merged != Status::ok)
+      throw std::runtime_error(std::string("the controller with its reference path fails the image check: ") + describe(merged));
   }
   d.image = image;
   d.real_loop = assess_real_loop(d.plant, d.image, p.requirements.io_latency_ticks);
   d.violations = real_loop_violations(d.real_loop, p.requirements, d.plant);
   return d;
+}
+
+}  // namespace
+
+HInfinityDesign design_h_infinity(const HInfinityDesignParameters& parameters) {
+  try {
+    return design_steps(parameters);
+  } catch (const FieldError&) {
+    throw;
+  } catch (const std::exception& error) {
+    throw std::invalid_argument(std::string("(design): ") + error.what() + " (the design's inputs: " + kDesignInputs +
+                                "; check their values and scale)");
+  }
 }
 
 }  // namespace rths::host

@@ -11,6 +11,7 @@
 
 #include "host-tools/analysis/gnuplot_figure.hpp"
 #include "host-tools/analysis/mdof_analysis_report.hpp"
+#include "host-tools/analysis/rths_error_prediction.hpp"
 #include "host-tools/command_line/build_identity.hpp"
 #include "host-tools/command_line/out_directory.hpp"
 #include "host-tools/design/design_file.hpp"
@@ -141,8 +142,20 @@ void write_figures(const AnalysisSetup& setup, const std::vector<StrategySweep>&
   }
   fig8 << "\n";
   fig10 << "\n";
+  // Figure 11 (issue 14): the predicted RTHS error of each strategy beside the floor of the tick.
+  std::ostringstream fig11;
+  const bool accuracy = !setup.accuracy_test_file.empty();
+  if (accuracy) {
+    fig11 << common << "set output 'fig11_predicted_error.png'\nset xlabel 'w (Hz)'\nset ylabel 'normalised RMS RTHS error'\n"
+          << "set logscale y\nset title 'Predicted RTHS error (linear loop, noise-free) and the floor of the tick'\n"
+          << "plot 'sweep.csv' using 1:(strcol(2) eq '" << sweeps[0].name << "' ? $20 : NaN) with lines lw 3 dt 2 title 'floor (one tick)'";
+    for (const auto& sweep : sweeps)
+      fig11 << ", '' using 1:(strcol(2) eq '" << sweep.name << "' ? $19 : NaN) with linespoints title '" << sweep.name << "'";
+    fig11 << "\n";
+  }
   bool ok = run_gnuplot_script(out + "/fig9.gp", fig9.str(), problem) && run_gnuplot_script(out + "/fig7.gp", fig7.str(), problem) &&
-            run_gnuplot_script(out + "/fig8.gp", fig8.str(), problem) && run_gnuplot_script(out + "/fig10.gp", fig10.str(), problem);
+            run_gnuplot_script(out + "/fig8.gp", fig8.str(), problem) && run_gnuplot_script(out + "/fig10.gp", fig10.str(), problem) &&
+            (!accuracy || run_gnuplot_script(out + "/fig11.gp", fig11.str(), problem));
   if (ok && have_design) {
     const std::string fig5 = common +
                              "set output 'fig5_loop_shape.png'\nset logscale xy\nset xlabel 'frequency (Hz)'\n"
@@ -153,7 +166,7 @@ void write_figures(const AnalysisSetup& setup, const std::vector<StrategySweep>&
     ok = run_gnuplot_script(out + "/fig5.gp", fig5, problem);
   }
   if (!ok) std::fprintf(text, "figures: %s\n", problem.c_str());
-  else std::fprintf(text, "figures: %s/fig{5,7,8,9,10}*.png\n", out.c_str());
+  else std::fprintf(text, "figures: %s/fig{5,7,8,9,10%s}*.png\n", out.c_str(), accuracy ? ",11" : "");
 }
 
 }  // namespace
@@ -169,14 +182,43 @@ std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup) {
     std::vector<bool> discrete_stable, continuous_stable;
     for (double hz : setup.sweep_hz) {
       sweep.points.push_back(analyse_point(setup.structure_at(hz), setup.plant, strategy.model, settings));
-      discrete_stable.push_back(sweep.points.back().stable_discrete);
-      continuous_stable.push_back(sweep.points.back().stable_continuous);
+      AnalysisPoint& point = sweep.points.back();
+      if (!setup.accuracy_test_file.empty()) {
+        const PartitionedStructure structure = setup.structure_at(hz);
+        point.floor_normalised_rms_rths_error =
+            one_tick_floor_error(structure, setup.accuracy_ground_acceleration, settings.period, setup.accuracy_ticks);
+        if (point.stable_discrete)
+          point.predicted_normalised_rms_rths_error =
+              predict_rths_error(structure, setup.plant, strategy.model.image, settings.io_latency_ticks,
+                                 setup.accuracy_ground_acceleration, setup.accuracy_ticks)
+                  .normalised_rms_rths_error;
+      }
+      discrete_stable.push_back(point.stable_discrete);
+      continuous_stable.push_back(point.stable_continuous);
     }
     if (setup.sweep) {
       sweep.discrete_limit = stability_limit(setup.sweep_hz, discrete_stable, [&](double hz) {
         return spectral_radius(discrete_rths_loop(setup.structure_at(hz), setup.plant, strategy.model.image, settings.period,
                                                   settings.io_latency_ticks).a) < 1;
       });
+      // The pole that leaves the unit circle: the loop's largest eigenvalue a little beyond the
+      // refined limit (on the unstable side of the bisection), else at the first unstable point.
+      if (!sweep.discrete_limit.stable_everywhere) {
+        const auto largest = [&](double hz) {
+          const Eigen::VectorXcd p = discrete_rths_loop(setup.structure_at(hz), setup.plant, strategy.model.image,
+                                                        settings.period, settings.io_latency_ticks).a.eigenvalues();
+          Eigen::Index worst = 0;
+          p.cwiseAbs().maxCoeff(&worst);
+          return p(worst);
+        };
+        const double just_beyond = sweep.discrete_limit.unstable_at_first
+                                       ? sweep.discrete_limit.first_unstable_hz
+                                       : std::min(sweep.discrete_limit.refined_hz + 1e-3, sweep.discrete_limit.first_unstable_hz);
+        std::complex<double> pole = largest(just_beyond);
+        if (!(std::abs(pole) > 1)) pole = largest(sweep.discrete_limit.first_unstable_hz);
+        sweep.escaping_pole_hz = std::abs(std::arg(pole)) / (2 * M_PI * settings.period);
+        sweep.escaping_pole_radius = std::abs(pole);
+      }
       sweep.continuous_limit = stability_limit(setup.sweep_hz, continuous_stable, [&](double hz) {
         return max_real_part(continuous_rths_loop(setup.structure_at(hz), setup.plant, strategy.model.continuous_controller,
                                                   strategy.model.continuous_filter).a) < 0;
@@ -232,6 +274,19 @@ int analyze(const AnalyzeArguments& arguments) {
   for (const auto& strategy : setup.strategies) {
     const RealLoop loop = assess_real_loop(setup.plant, strategy.model.image, setup.io_latency_ticks);
     std::fprintf(text, "%s real loop: %s\n", strategy.model.name.c_str(), real_loop_summary(loop).c_str());
+    {
+      // Noise amplification (issue 14's goal: |x_m/x_d| <= 1.5 above 50 Hz): the tracking
+      // transfer function's peak from 50 Hz to Nyquist on a fine grid.
+      const double period = 1.0 / setup.sample_rate_hz;
+      const StateSpace plant_zoh = zero_order_hold(setup.plant, period);
+      double peak = 0, peak_hz = 0;
+      for (double hz = 50; hz < 0.5 * setup.sample_rate_hz; hz += 0.25) {
+        const double m = std::abs(discrete_tracking(plant_zoh, strategy.model.image, hz, period));
+        if (m > peak) peak = m, peak_hz = hz;
+      }
+      std::fprintf(text, "%s tracking |x_m/x_d| above 50 Hz: at most %.3f (at %.2f Hz)\n", strategy.model.name.c_str(), peak,
+                   peak_hz);
+    }
     if (!strategy.design) continue;
     const HInfinityDesign& d = *strategy.design;
     std::fprintf(text, "%s: gamma_min %.4f, gamma %.4f (epsilon %.4f), controller order %d; shaped plant, discrete controller: GM %.2f dB "
@@ -249,7 +304,8 @@ int analyze(const AnalyzeArguments& arguments) {
   std::ostringstream csv;
   csv << "frequency_hz,strategy,stable_discrete,spectral_radius,stable_continuous,max_real_part,es_discrete,es_continuous,"
          "peak_rths_hz,peak_reference_hz,tracking_amplitude,tracking_delay_ms,tracking_amplitude_continuous,"
-         "tracking_delay_continuous_ms,second_mode_hz,delay_bound_ms,exact_delay_bound_ms,second_mode_damping\n";
+         "tracking_delay_continuous_ms,second_mode_hz,delay_bound_ms,exact_delay_bound_ms,second_mode_damping,"
+         "predicted_normalised_rms_rths_error,floor_normalised_rms_rths_error\n";
   nlohmann::json summary;
   summary["analysis"] = path;
   summary["rths_version"] = rths_version();
@@ -262,7 +318,8 @@ int analyze(const AnalyzeArguments& arguments) {
           << number(p.tracking_amplitude) << "," << number(p.tracking_delay_ms) << ","
           << number(p.tracking_amplitude_continuous) << "," << number(p.tracking_delay_continuous_ms) << ","
           << number(p.second_mode_hz) << "," << number(p.delay_bound_ms) << "," << number(p.exact_delay_bound_ms) << ","
-          << number(p.second_mode_damping) << "\n";
+          << number(p.second_mode_damping) << "," << number(p.predicted_normalised_rms_rths_error) << ","
+          << number(p.floor_normalised_rms_rths_error) << "\n";
     nlohmann::json entry;
     const auto limit_json = [](const StabilityLimit& l) {
       return nlohmann::json{{"stable_to_hz", json_number(l.refined_hz)},
@@ -274,15 +331,49 @@ int analyze(const AnalyzeArguments& arguments) {
     if (setup.sweep) {
       entry["discrete_limit"] = limit_json(sweep.discrete_limit);
       entry["continuous_limit"] = limit_json(sweep.continuous_limit);
-      std::fprintf(text, "%-26s discrete (tick-exact): %s\n%-26s continuous (ideal):    %s\n", sweep.name.c_str(),
-                  limit_text(sweep.discrete_limit).c_str(), "", limit_text(sweep.continuous_limit).c_str());
+      std::string escaping;
+      if (std::isfinite(sweep.escaping_pole_hz)) {
+        char buffer[120];
+        std::snprintf(buffer, sizeof buffer, "; the pole leaving the unit circle: %.1f Hz (radius %.6f)", sweep.escaping_pole_hz,
+                      sweep.escaping_pole_radius);
+        escaping = buffer;
+        entry["discrete_limit"]["escaping_pole_hz"] = sweep.escaping_pole_hz;
+      }
+      std::fprintf(text, "%-26s discrete (tick-exact): %s%s\n%-26s continuous (ideal):    %s\n", sweep.name.c_str(),
+                  limit_text(sweep.discrete_limit).c_str(), escaping.c_str(), "", limit_text(sweep.continuous_limit).c_str());
     } else {
       const AnalysisPoint& p = sweep.points[0];
       std::fprintf(text, "%-26s w = %.3f Hz: discrete %s (radius %.6f), continuous %s; Es %.4f\n", sweep.name.c_str(), p.frequency_hz,
                   p.stable_discrete ? "stable" : "UNSTABLE", p.spectral_radius, p.stable_continuous ? "stable" : "UNSTABLE",
                   p.es_discrete);
     }
+    if (!setup.accuracy_test_file.empty()) {
+      nlohmann::json rows = nlohmann::json::array();
+      for (const AnalysisPoint& p : sweep.points)
+        rows.push_back({{"frequency_hz", p.frequency_hz},
+                        {"predicted_normalised_rms_rths_error", json_number(p.predicted_normalised_rms_rths_error)},
+                        {"floor_normalised_rms_rths_error", json_number(p.floor_normalised_rms_rths_error)}});
+      entry["predicted_error"] = rows;
+    }
     summary["strategies"][sweep.name] = entry;
+  }
+  if (!setup.accuracy_test_file.empty()) {
+    summary["accuracy_test"] = setup.accuracy_test_file;
+    // The predicted error beside the floor, one row per w (a column per strategy).
+    std::fprintf(text, "predicted normalised RMS RTHS error (tick-exact linear loop, noise-free, the record of %s, %zu ticks) "
+                       "beside the floor of the tick (a perfect actuator one tick late; '-': unstable):\n%8s %10s",
+                 setup.accuracy_test_file.c_str(), setup.accuracy_ticks, "w (Hz)", "floor");
+    for (const auto& sweep : sweeps) std::fprintf(text, " %14.14s", sweep.name.c_str());
+    std::fprintf(text, "\n");
+    for (std::size_t i = 0; i < setup.sweep_hz.size(); ++i) {
+      std::fprintf(text, "%8.3f %10.3g", setup.sweep_hz[i], sweeps[0].points[i].floor_normalised_rms_rths_error);
+      for (const auto& sweep : sweeps) {
+        const double e = sweep.points[i].predicted_normalised_rms_rths_error;
+        if (std::isfinite(e)) std::fprintf(text, " %14.4g", e);
+        else std::fprintf(text, " %14s", "-");
+      }
+      std::fprintf(text, "\n");
+    }
   }
   write_text(out + "/sweep.csv", csv.str());
   write_text(out + "/summary.json", summary.dump(2) + "\n");

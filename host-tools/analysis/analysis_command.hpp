@@ -14,6 +14,9 @@ struct StrategySweep {
   std::string name;
   std::vector<AnalysisPoint> points;
   StabilityLimit discrete_limit, continuous_limit;
+  // Which pole ends the discrete range: the tick-exact loop's largest eigenvalue just beyond
+  // the limit, its frequency |arg z| / (2 pi T) and its radius (NAN without a limit).
+  double escaping_pole_hz = NAN, escaping_pole_radius = NAN;
 };
 
 std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup);

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "host-tools/config/relative_path.hpp"
+#include "host-tools/config/test_file.hpp"
 #include "host-tools/config/json_fields.hpp"
 #include "host-tools/design/coefficient_image_file.hpp"
 #include "host-tools/design/design_file.hpp"
@@ -82,7 +83,7 @@ AnalysisSetup read_analysis_file(const std::string& path) {
   }
   const JsonFields fields(json, path, "");
   fields.only({"name", "comment", "sample_rate_hz", "plant", "structure", "sweep", "io_latency_ticks", "strategies",
-               "transfer_plot_hz", "plots"});
+               "transfer_plot_hz", "plots", "accuracy_test"});
   AnalysisSetup setup;
   setup.file = path;
   setup.name = fields.text_or("name", std::filesystem::path(path).stem().string());
@@ -147,6 +148,22 @@ AnalysisSetup read_analysis_file(const std::string& path) {
   setup.transfer_plot_hz =
       fields.number_in_or("transfer_plot_hz", 8.0, {0, setup.sample_rate_hz / 2, "Hz (below Nyquist)", true, true});
   setup.plots = fields.boolean_or("plots", true);
+  if (fields.has("accuracy_test")) {
+    if (setup.mdof)
+      fields.fail(fields.field_path("accuracy_test"), "only for a 1-DOF structure (recipe thesis_table1 or explicit)");
+    setup.accuracy_test_file = relative_to(path, fields.text("accuracy_test"));
+    TestSetup test;
+    try {
+      test = read_test_file(setup.accuracy_test_file);
+    } catch (const std::exception& e) {
+      fields.fail(fields.field_path("accuracy_test"), e.what());
+    }
+    if (double(test.rate_hz()) != setup.sample_rate_hz)
+      fields.fail(fields.field_path("accuracy_test"), "the test's tick rate (" + std::to_string(test.rate_hz()) +
+                                                          " Hz) differs from sample_rate_hz");
+    setup.accuracy_ground_acceleration = test.ground_acceleration;
+    setup.accuracy_ticks = test.ticks;
+  }
 
   const nlohmann::json& list = fields.raw("strategies");
   if (!list.is_array() || list.empty()) fields.fail(fields.field_path("strategies"), "must be a non-empty array");

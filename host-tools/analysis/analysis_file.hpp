@@ -31,6 +31,13 @@ struct AnalysisSetup {
   double transfer_plot_hz = 8;        // w of the thesis's Figure 9
   bool plots = true;
   std::vector<AnalysisStrategy> strategies;
+  // "accuracy_test" (optional, issue 14): a test file whose ground-motion record and duration
+  // drive the predicted RTHS error of every strategy at every w (rths_error_prediction.hpp),
+  // printed beside the floor of the tick for the same record. The prediction is linear, so the
+  // record's scale does not change the normalised error.
+  std::string accuracy_test_file;                 // empty: no prediction
+  std::vector<double> accuracy_ground_acceleration;  // on the tick grid
+  std::size_t accuracy_ticks = 0;
   // "recipe": "mdof": the partition and the swept parameter ("frequency_scale" or
   // "specimen_stiffness_ratio", see scaled_partition) with its values.
   std::optional<MdofPartition> mdof;

@@ -29,6 +29,11 @@ struct AnalysisPoint {
   double delay_bound_ms = NAN;       // C / (Ke - Me w^2)
   double exact_delay_bound_ms = NAN; // exact pure-delay limit
   double second_mode_hz = NAN, second_mode_damping = NAN;  // least-damped discrete mode other than the fundamental
+  // With an accuracy test (analysis_file.hpp): the normalised RMS RTHS error the tick-exact
+  // linear loop predicts for the test's record (NAN when the loop is unstable), and the floor of
+  // the tick for the same record (a perfect actuator one tick late).
+  double predicted_normalised_rms_rths_error = NAN;
+  double floor_normalised_rms_rths_error = NAN;
 };
 
 struct AnalysisSettings {

@@ -20,7 +20,8 @@
 //          near z = -0.9: inverted, it would be a pole of P ringing near the Nyquist frequency
 //          and a huge gain from x_d to the command there),
 //   their factor b_u(q) = prod(1 - zeta_u q) / prod(1 - zeta_u)  (q = z^-1, b_u(1) = 1) is a lag
-//   of about 1.4 ticks on the thesis loop, matched in phase over the band by a short FIR h(q):
+//   of about 1.9 ticks at low frequency on the thesis loop (z = -8.77, -1, -0.89), matched in
+//   phase over the band by a short FIR h(q):
 //   least squares of b_u(q) h(q) - 1 over 0..band_hz plus above_band_weight |b_u h|^2 above it,
 //   with sum h = 1 (exact static gain); the overall gain makes T(1) P(1) = 1 exactly.
 // So T P = z^-d b_u(q) h(q): one tick of delay, times the FIR's residual in the band.
@@ -39,7 +40,7 @@ struct ReferencePathParameters {
   double band_hz = 30;              // where b_u h = 1 is fitted
   double above_band_weight = 0;     // weight of |b_u h|^2 from band_hz to Nyquist (keeps |T P| down there)
   double invertible_radius = 0.95;  // zeros of T at or beyond this radius are not inverted
-  double minimum_damping = 0.3;     // nor zeros whose mode ln(z)/T is damped below this (they would ring near Nyquist in P)
+  double minimum_damping = 0.2;     // nor zeros whose mode ln(z)/T is damped below this (they would ring near Nyquist in P; 0.3 would also leave out the thesis loop's 59 Hz zero pair, damping 0.27)
   int order = 0;                    // states of P in the image; 0: all that fit beside the controller
 };
 

@@ -1,12 +1,18 @@
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "host-tools/config/test_file.hpp"
+#include "host-tools/run/reference_solution.hpp"
 #include "host-tools/run/rths_test_run.hpp"
 // The thesis worst-case test with a chosen design, frequency, arithmetic and sensor noise: the
-// accuracy tests' one way to build a run (the test file's record, rig and scale, unchanged).
+// accuracy tests' one way to build a run (the test file's record and rig), the record scaled as
+// the test matrix scales it (examples/sweeps/test-matrix*.json "intensity": the reference's peak
+// spring force 500 lb, the scale at most 0.2), so that no w trips the rig's 1500 lb force limit
+// (the file's fixed scale 0.1 gives a 1640 lb reference force at 2 Hz).
 namespace rths::accuracy {
 
 inline std::string source(const std::string& relative) { return std::string(RTHS_SOURCE_DIR) + "/" + relative; }
@@ -20,6 +26,13 @@ inline host::TestSetup thesis_setup(const std::string& design, double frequency_
   test["controller"] = {{"design", "../designs/" + design}};
   if (arithmetic != "floating_point") test["controller_arithmetic"] = arithmetic;
   host::TestSetup setup = host::parse_test(test, base);
+  const std::vector<double> reference =
+      host::reference_displacement(setup.partition, setup.ground_acceleration, 1.0 / setup.rate_hz(), setup.ticks);
+  double peak = 0;
+  for (double x : reference) peak = std::max(peak, std::abs(x));
+  const double scale = std::min(0.2, setup.ground_motion_scale * 500.0 / (peak * setup.partition.physical_stiffness));
+  for (double& a : setup.ground_acceleration) a *= scale / setup.ground_motion_scale;
+  setup.ground_motion_scale = scale;
   if (!noise) {
     setup.rig.emulated.sensors.displacement_noise_rms = 0;
     setup.rig.emulated.sensors.force_noise_rms = 0;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdio>
 
 #include "host-tools/config/config_error.hpp"
 #include "host-tools/design/design_file.hpp"
@@ -32,24 +33,39 @@ TEST(ReferencePrefilter, TrackingIsOneTickWithinTheBand) {
   const ReferencePrefilter& r = with_prefilter().reference_prefilter;
   ASSERT_EQ(r.delay_ticks, 1);
   // The tracking transfer function of the merged image, computed afresh from the image (not
-  // from the prefilter's own pieces): x_m / x_d = z^-1 within 0.6 % and 0.02 ms up to 10 Hz,
-  // 5 % and 0.02 ms up to 30 Hz (the 2-tap FIR's magnitude residual grows as w^2).
+  // from the prefilter's own pieces). Measured (docs/synthesis.md): |T P z| 0.9998 / 0.9977 /
+  // 1.0011 / 1.0683, lag beyond one tick 0.25 / 0.16 / 0.05 / 0.16 ms at 1 / 5 / 10 / 30 Hz
+  // (what the 2-tap FIR leaves of the 1.9-tick lag of the zeros left out). Bounds: 1.5 % and
+  // 0.3 ms up to 10 Hz, 8 % and 0.3 ms up to 30 Hz.
   const StateSpace merged = tracking_transfer(with_prefilter().plant, with_prefilter().image, 0);
   for (double hz : {1.0, 2.0, 5.0, 10.0, 20.0, 30.0}) {
     const std::complex<double> z = on_circle(hz);
     const std::complex<double> tp = rths::host::siso_response(merged, z) * z;
     const double delay_s = -std::arg(tp) / (2 * M_PI * hz);
-    EXPECT_NEAR(std::abs(tp), 1.0, hz <= 10 ? 0.006 : 0.05) << hz << " Hz";
-    EXPECT_NEAR(delay_s, 0.0, 2e-5) << hz << " Hz";
+    std::printf("%4.0f Hz: |T P z| %.4f, lag beyond one tick %.3f ms\n", hz, std::abs(tp), 1e3 * delay_s);
+    EXPECT_NEAR(std::abs(tp), 1.0, hz <= 10 ? 0.015 : 0.08) << hz << " Hz";
+    EXPECT_NEAR(delay_s, 0.0, 3e-4) << hz << " Hz";
     // Without the prefilter the same loop leads by about 0.6 ms and is 3 % low at 1 Hz.
     const std::complex<double> t = rths::host::siso_response(r.tracking, z) * z;
-    EXPECT_GT(std::abs(-std::arg(t) / (2 * M_PI * hz)), 4e-4) << hz << " Hz";
+    EXPECT_LT(-std::arg(t) / (2 * M_PI * hz), -4e-4) << hz << " Hz";
   }
   // Static gain exact: T(1) P(1) = 1.
   EXPECT_NEAR(rths::host::siso_response(merged, 1.0).real(), 1.0, 1e-9);
 }
 
-TEST(ReferencePrefilter, LeavesOutThePlantSamplingZeroAndTheTustinZero) {
+TEST(ReferencePrefilter, ThreeTapFirIsOneTickWithinAFewHundredthsOfAMillisecond) {
+  // The accuracy end of the trade (thesis-hinf-prefilter-3tap.json): measured within 0.3 % and
+  // 0.02 ms of z^-1 from 1 to 30 Hz; bounds 0.5 % and 0.03 ms.
+  const HInfinityDesign d = design_h_infinity_from_file(source("examples/designs/thesis-hinf-prefilter-3tap.json"));
+  const StateSpace merged = tracking_transfer(d.plant, d.image, 0);
+  for (double hz : {1.0, 2.0, 5.0, 10.0, 20.0, 30.0}) {
+    const std::complex<double> tp = rths::host::siso_response(merged, on_circle(hz)) * on_circle(hz);
+    EXPECT_NEAR(std::abs(tp), 1.0, 0.005) << hz << " Hz";
+    EXPECT_NEAR(-std::arg(tp) / (2 * M_PI * hz), 0.0, 3e-5) << hz << " Hz";
+  }
+}
+
+TEST(ReferencePrefilter, LeavesOutThePlantSamplingZerosAndTheTustinZero) {
   const HInfinityDesign& d = with_prefilter();
   const ReferencePrefilter& r = d.reference_prefilter;
   // The plant's ZOH zeros, computed another way: the numerator of the discrete plant's
@@ -59,18 +75,23 @@ TEST(ReferencePrefilter, LeavesOutThePlantSamplingZeroAndTheTustinZero) {
   double largest = 0;
   for (double c : denominator) largest = std::max(largest, std::abs(c));
   while (numerator.size() > 1 && std::abs(numerator[0]) < 1e-12 * largest) numerator.erase(numerator.begin());
+  const std::vector<std::complex<double>> plant_zeros = roots(numerator);
   double outside = 0;
-  for (const auto& root : roots(numerator))
+  for (const auto& root : plant_zeros)
     if (std::abs(root) > 1) outside = root.real();
   ASSERT_LT(outside, -1.0);
-  ASSERT_EQ(r.not_inverted.size(), 2u);
-  bool found_sampling = false, found_tustin = false;
+  // Left out: the sampling zero outside the circle, the Tustin zero at -1 and the real zero near
+  // -0.89 (damping 0.04 as a mode, below the file's 0.2); each is a zero of the ZOH plant or -1.
+  ASSERT_EQ(r.not_inverted.size(), 3u);
+  bool found_sampling = false, found_tustin = false, found_inner = false;
   for (const auto& zeta : r.not_inverted) {
     found_sampling |= std::abs(zeta - outside) < 1e-6 * std::abs(outside);
     found_tustin |= std::abs(zeta + 1.0) < 1e-6;
+    found_inner |= std::abs(zeta.imag()) < 1e-9 && zeta.real() > -0.95 && zeta.real() < -0.8;
   }
   EXPECT_TRUE(found_sampling) << "sampling zero " << outside;
   EXPECT_TRUE(found_tustin);
+  EXPECT_TRUE(found_inner);
   // Every other zero is inverted, so it must be inside the radius (P stable).
   EXPECT_LT(rths::host::spectral_radius(r.used.a), 1.0);
 }
@@ -96,13 +117,16 @@ TEST(ReferencePrefilter, FeedbackAndItsMarginsAreUntouched) {
 TEST(ReferencePrefilter, TruncationStaysWithinItsBound) {
   const ReferencePrefilter& r = with_prefilter().reference_prefilter;
   ASSERT_GT(r.exact.states(), r.used.states());
-  double worst = 0;
+  // The bound is for the truncation before the static gain is restored: used = k u0 with
+  // u0(1) = used(1) / k, so exact - used = (exact - u0) + (u0(1) - exact(1)) used / used(1) and,
+  // at each frequency, |exact - used| <= bound (1 + |used| / |used(1)|).
+  const double unit = std::abs(siso_response(r.used, 1.0));
   for (double hz = 0.5; hz < 512; hz *= 1.05) {
     const std::complex<double> z = on_circle(hz);
-    worst = std::max(worst, std::abs(siso_response(r.exact, z) - siso_response(r.used, z)));
+    const double used = std::abs(siso_response(r.used, z));
+    EXPECT_LE(std::abs(siso_response(r.exact, z) - siso_response(r.used, z)), r.reduction_error_bound * (1 + used / unit) * 1.0001)
+        << hz << " Hz";
   }
-  // The bound is for the truncation before the static gain is restored (a factor within 1 %).
-  EXPECT_LE(worst, 1.01 * r.reduction_error_bound + 1e-3);
 }
 
 TEST(ReferencePrefilter, BadFieldsAreRefusedByName) {
@@ -117,14 +141,14 @@ TEST(ReferencePrefilter, BadFieldsAreRefusedByName) {
       EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
     }
   };
-  refused({{"fir_taps", 0}}, "reference_path.fir_taps");
-  refused({{"fir_taps", 2.5}}, "reference_path.fir_taps");
-  refused({{"band_hz", 600}}, "reference_path.band_hz");
-  refused({{"band_hz", -1}}, "reference_path.band_hz");
-  refused({{"invertible_radius", 1.5}}, "reference_path.invertible_radius");
-  refused({{"order", 40}}, "reference_path.order");
-  refused({{"type", "zpetc"}}, "reference_path.type");
-  refused({{"taps", 2}}, "reference_path");
+  refused({{"fir_taps", 0}}, "/reference_path/fir_taps");
+  refused({{"fir_taps", 2.5}}, "/reference_path/fir_taps");
+  refused({{"band_hz", 600}}, "/reference_path/band_hz");
+  refused({{"band_hz", -1}}, "/reference_path/band_hz");
+  refused({{"invertible_radius", 1.5}}, "/reference_path/invertible_radius");
+  refused({{"order", 40}}, "/reference_path/order");
+  refused({{"type", "zpetc"}}, "/reference_path/type");
+  refused({{"taps", 2}}, "/reference_path");
   // An order that does not fit beside the 10-state controller is refused by the design.
   HInfinityDesignParameters p = read_design_file(source("examples/designs/thesis-hinf-prefilter.json"));
   p.reference_path.order = 7;

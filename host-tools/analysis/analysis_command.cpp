@@ -339,8 +339,13 @@ int analyze(const AnalyzeArguments& arguments) {
         escaping = buffer;
         entry["discrete_limit"]["escaping_pole_hz"] = sweep.escaping_pole_hz;
       }
-      std::fprintf(text, "%-26s discrete (tick-exact): %s%s\n%-26s continuous (ideal):    %s\n", sweep.name.c_str(),
-                  limit_text(sweep.discrete_limit).c_str(), escaping.c_str(), "", limit_text(sweep.continuous_limit).c_str());
+      // The continuous model has no reference path (it is designed in discrete time on the tick).
+      const AnalysisStrategy& strategy = setup.strategies[std::size_t(&sweep - &sweeps[0])];
+      const bool reference_path = strategy.design && strategy.design->parameters.reference_path.enabled;
+      std::fprintf(text, "%-26s discrete (tick-exact): %s%s\n%-26s continuous (ideal%s):    %s\n", sweep.name.c_str(),
+                  limit_text(sweep.discrete_limit).c_str(), escaping.c_str(), "",
+                  reference_path ? ", feedback only: the reference path is discrete" : "",
+                  limit_text(sweep.continuous_limit).c_str());
     } else {
       const AnalysisPoint& p = sweep.points[0];
       std::fprintf(text, "%-26s w = %.3f Hz: discrete %s (radius %.6f), continuous %s; Es %.4f\n", sweep.name.c_str(), p.frequency_hz,
@@ -363,14 +368,15 @@ int analyze(const AnalyzeArguments& arguments) {
     std::fprintf(text, "predicted normalised RMS RTHS error (tick-exact linear loop, noise-free, the record of %s, %zu ticks) "
                        "beside the floor of the tick (a perfect actuator one tick late; '-': unstable):\n%8s %10s",
                  setup.accuracy_test_file.c_str(), setup.accuracy_ticks, "w (Hz)", "floor");
-    for (const auto& sweep : sweeps) std::fprintf(text, " %14.14s", sweep.name.c_str());
+    const auto width = [](const StrategySweep& sweep) { return int(std::max<std::size_t>(10, sweep.name.size())); };
+    for (const auto& sweep : sweeps) std::fprintf(text, " %*s", width(sweep), sweep.name.c_str());
     std::fprintf(text, "\n");
     for (std::size_t i = 0; i < setup.sweep_hz.size(); ++i) {
       std::fprintf(text, "%8.3f %10.3g", setup.sweep_hz[i], sweeps[0].points[i].floor_normalised_rms_rths_error);
       for (const auto& sweep : sweeps) {
         const double e = sweep.points[i].predicted_normalised_rms_rths_error;
-        if (std::isfinite(e)) std::fprintf(text, " %14.4g", e);
-        else std::fprintf(text, " %14s", "-");
+        if (std::isfinite(e)) std::fprintf(text, " %*.4g", width(sweep), e);
+        else std::fprintf(text, " %*s", width(sweep), "-");
       }
       std::fprintf(text, "\n");
     }

@@ -56,12 +56,18 @@ std::string number_text(double value) {
   return text;
 }
 
+std::string optional_text(double value) { return std::isfinite(value) ? number_text(value) : std::string(); }
+
 double metric_of(const CaseResult& result, const std::string& metric) {
   const RthsMetrics& m = result.outcome.metrics;
   if (!result.outcome.verdict.enough_signal) return NAN;  // neither stable nor unstable
   if (metric == "stable") return result.outcome.verdict.stable ? 1.0 : 0.0;
   if (!result.outcome.verdict.stable) return NAN;  // an unstable case has no accuracy to plot
   if (metric == "normalised_rms_rths_error") return m.normalised_rms_rths_error;
+  if (metric == "one_tick_floor") return result.outcome.has_floor ? result.outcome.floor_normalised_rms_rths_error : NAN;
+  if (metric == "noise_free_normalised_rms_rths_error")
+    return result.outcome.has_noise_free && result.outcome.noise_free_stable ? result.outcome.noise_free_metrics.normalised_rms_rths_error
+                                                                             : NAN;
   if (metric == "normalised_rms_tracking_error") return m.normalised_rms_tracking_error;
   if (metric == "rms_tracking_error") return m.rms_tracking_error;
   if (metric == "delay_ms") return 1e3 * m.delay_s;
@@ -186,6 +192,7 @@ int sweep(const SweepArguments& arguments) {
     for (std::size_t index = next++; index < results.size(); index = next++) {
       TestRunOptions options;
       options.keep_history = false;
+      options.noise_free_companion = plan.noise_free_companion;
       try {
         results[index].outcome = run_test(results[index].setup, options);
       } catch (const std::exception& error) {
@@ -205,7 +212,8 @@ int sweep(const SweepArguments& arguments) {
     csv << csv_field(plan.axes[0].name);
     if (plan.axes.size() > 1) csv << "," << csv_field(plan.axes[1].name);
     csv << ",stable,reason,ground_motion_scale,reference_peak_displacement,normalised_rms_rths_error,"
-           "normalised_peak_rths_error,rms_tracking_error,normalised_rms_tracking_error,delay_ms,peak_measured_force\n";
+           "normalised_peak_rths_error,rms_tracking_error,normalised_rms_tracking_error,delay_ms,peak_measured_force,"
+           "noise_free_normalised_rms_rths_error,one_tick_floor\n";
     for (const CaseResult& r : results) {
       csv << csv_field(plan.axes[0].labels[r.indices[0]]);
       if (plan.axes.size() > 1) csv << "," << csv_field(plan.axes[1].labels[r.indices[1]]);
@@ -216,8 +224,10 @@ int sweep(const SweepArguments& arguments) {
           << number_text(r.setup.ground_motion_scale) << "," << number_text(m.reference_peak) << ","
           << number_text(m.normalised_rms_rths_error) << "," << number_text(m.normalised_peak_rths_error) << ","
           << number_text(m.rms_tracking_error) << "," << number_text(m.normalised_rms_tracking_error) << ","
-          << number_text(1e3 * m.delay_s) << "," << number_text(r.outcome.emulation.summary.peak_measured_force)
-          << "\n";
+          << number_text(1e3 * m.delay_s) << "," << number_text(r.outcome.emulation.summary.peak_measured_force) << ","
+          // empty: no noise-free companion (or it was unstable), or no floor (not a 1-DOF Chen-Ricles test)
+          << optional_text(metric_of(r, "noise_free_normalised_rms_rths_error")) << ","
+          << optional_text(metric_of(r, "one_tick_floor")) << "\n";
     }
     csv.commit();
   }
@@ -252,8 +262,10 @@ int sweep(const SweepArguments& arguments) {
            << first_unstable << " |\n";
   }
   report << "\n## All cases\n\n| " << plan.axes[0].name << (plan.axes.size() > 1 ? " | " + plan.axes[1].name : "")
-         << " | stable | scale | normalised RMS RTHS error | normalised RMS tracking error | delay (ms) |\n|---|"
-         << (plan.axes.size() > 1 ? "---|" : "") << "---|---|---|---|---|\n";
+         << " | stable | scale | normalised RMS RTHS error |"
+         << (plan.noise_free_companion ? " the same without sensor noise |" : "")
+         << " floor of the tick | normalised RMS tracking error | delay (ms) |\n|---|"
+         << (plan.axes.size() > 1 ? "---|" : "") << (plan.noise_free_companion ? "---|" : "") << "---|---|---|---|---|---|\n";
   for (const CaseResult& r : results) {
     const RthsMetrics& m = r.outcome.metrics;
     report << "| " << plan.axes[0].labels[r.indices[0]]
@@ -263,6 +275,8 @@ int sweep(const SweepArguments& arguments) {
                                                  : "not enough signal to judge: " + r.outcome.verdict.reason)
            << " | "
            << number_text(r.setup.ground_motion_scale) << " | " << number_text(m.normalised_rms_rths_error) << " | "
+           << (plan.noise_free_companion ? optional_text(metric_of(r, "noise_free_normalised_rms_rths_error")) + " | " : "")
+           << optional_text(metric_of(r, "one_tick_floor")) << " | "
            << number_text(m.normalised_rms_tracking_error) << " | " << number_text(1e3 * m.delay_s) << " |\n";
   }
 
@@ -275,11 +289,21 @@ int sweep(const SweepArguments& arguments) {
         {"stable", "stable (1) / unstable (0)"}};
     for (const auto& [metric, title] : metrics) {
       const std::string csv_path = out_directory + "/" + metric + ".csv";
+      // The RTHS error's plot also carries, per series, the noise-free error (with the
+      // companion runs) and the floor of the tick (of the first series: it depends on the test,
+      // not on the controller).
+      const bool rths_error = metric == "normalised_rms_rths_error";
+      const bool with_noise_free = rths_error && plan.noise_free_companion;
+      const bool with_floor = rths_error && results[0].outcome.has_floor;
       {
         AtomicFile csv(csv_path);
         csv << csv_field(plan.axes[0].name);
         for (std::size_t j = 0; j < second_count; ++j)
           csv << "," << csv_field(plan.axes.size() > 1 ? plan.axes[1].labels[j] : plan.name);
+        if (with_noise_free)
+          for (std::size_t j = 0; j < second_count; ++j)
+            csv << "," << csv_field((plan.axes.size() > 1 ? plan.axes[1].labels[j] : plan.name) + ", without sensor noise");
+        if (with_floor) csv << ",floor of the tick";
         csv << "\n";
         for (std::size_t i = 0; i < first_count; ++i) {
           csv << csv_field(plan.axes[0].labels[i]);
@@ -288,6 +312,10 @@ int sweep(const SweepArguments& arguments) {
             const double value = metric_of(results[j * first_count + i], metric);
             csv << "," << (std::isfinite(value) ? number_text(value) : std::string());
           }
+          if (with_noise_free)
+            for (std::size_t j = 0; j < second_count; ++j)
+              csv << "," << optional_text(metric_of(results[j * first_count + i], "noise_free_normalised_rms_rths_error"));
+          if (with_floor) csv << "," << optional_text(metric_of(results[i], "one_tick_floor"));
           csv << "\n";
         }
         csv.commit();
@@ -297,6 +325,13 @@ int sweep(const SweepArguments& arguments) {
       for (std::size_t j = 0; j < second_count; ++j)
         request.series.push_back({1, static_cast<int>(j) + 2,
                                   plan.axes.size() > 1 ? plan.axes[1].labels[j] : plan.name, "linespoints"});
+      if (with_noise_free)
+        for (std::size_t j = 0; j < second_count; ++j)
+          request.series.push_back({1, static_cast<int>(second_count + j) + 2,
+                                    (plan.axes.size() > 1 ? plan.axes[1].labels[j] : plan.name) + ", without sensor noise",
+                                    "lines"});
+      if (with_floor)
+        request.series.push_back({1, static_cast<int>((with_noise_free ? 2 : 1) * second_count) + 2, "floor of the tick", "lines"});
       request.log_y = metric == "normalised_rms_rths_error" || metric == "normalised_rms_tracking_error";
       plot(request);
       report << "![" << title << "](" << metric << ".png)\n\n";

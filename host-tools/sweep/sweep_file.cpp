@@ -121,7 +121,7 @@ MonteCarloPlan read_monte_carlo(const JsonFields& f) {
 SweepPlan read_sweep_file(const std::string& path) {
   const nlohmann::json json = read_json_file(path);
   const JsonFields fields(json, path, "");
-  fields.only({"name", "base_test", "set", "axes", "intensity", "monte_carlo"});
+  fields.only({"name", "base_test", "set", "axes", "intensity", "monte_carlo", "noise_free_companion"});
   SweepPlan plan;
   plan.file = path;
   plan.name = fields.text_or("name", std::filesystem::path(path).stem().string());
@@ -195,6 +195,9 @@ SweepPlan read_sweep_file(const std::string& path) {
     plan.reference_peak_force = intensity.number_in("reference_peak_force", {0, 1e12, "(force units)", true});
     plan.max_scale = intensity.number_in_or("max_scale", 1.0, {0, 100, "(factor on the record)", true});
   }
+  plan.noise_free_companion = fields.boolean_or("noise_free_companion", false);
+  if (plan.noise_free_companion && plan.monte_carlo)
+    fields.fail(fields.field_path("noise_free_companion"), "only for a matrix sweep (\"axes\"), not a Monte Carlo one");
   // Every case must be a valid test before any runs: checked by the caller, which parses each.
   return plan;
 }

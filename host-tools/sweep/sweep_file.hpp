@@ -55,6 +55,9 @@ struct SweepPlan {
   nlohmann::json settings = nlohmann::json::object();  // "set": fixed for every case
   double reference_peak_force = 0;  // 0: keep the base test's scale
   double max_scale = 1.0;
+  // "noise_free_companion" (optional, issue 14): each case whose rig has sensor noise is run a
+  // second time with the noise off; the report gives both errors and the floor of the tick.
+  bool noise_free_companion = false;
   bool monte_carlo = false;  // then axes holds one axis "draw" 1..N and draws the values
   MonteCarloPlan draws;
 };

@@ -1,0 +1,93 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "host-tools/analysis/analysis_command.hpp"
+#include "host-tools/analysis/analysis_file.hpp"
+#include "host-tools/analysis/rths_error_prediction.hpp"
+#include "host-tools/config/config_error.hpp"
+#include "tests/accuracy/accuracy_setup.hpp"
+
+// `rths analyze` with an accuracy test (issue 14): the predicted RTHS error of every strategy
+// at every w beside the floor, checked against the emulation of the same record, and the pole
+// that ends each discrete range.
+namespace {
+
+using namespace rths::host;
+using rths::accuracy::source;
+
+const std::string kAnalysis = source("examples/designs/thesis-analysis-reference-path.json");
+
+const std::vector<StrategySweep>& analysed() {
+  static const std::vector<StrategySweep> sweeps = [] {
+    AnalysisSetup setup = read_analysis_file(kAnalysis);
+    setup.plots = false;
+    return run_analysis(setup);
+  }();
+  return sweeps;
+}
+
+const AnalysisPoint& at(const StrategySweep& sweep, double hz) {
+  for (const AnalysisPoint& p : sweep.points)
+    if (std::abs(p.frequency_hz - hz) < 1e-9) return p;
+  throw std::logic_error("no sweep point at the frequency");
+}
+
+TEST(AnalysisPrediction, EmulationConfirmsThePredictedErrorOfEveryStrategy) {
+  const char* designs[] = {"thesis-hinf.json", "thesis-hinf-prefilter.json", "thesis-hinf-prefilter-3tap.json"};
+  ASSERT_EQ(analysed().size(), 3u);
+  for (std::size_t s = 0; s < 3; ++s) {
+    for (double hz : {2.0, 5.0, 10.0}) {
+      const AnalysisPoint& p = at(analysed()[s], hz);
+      ASSERT_TRUE(std::isfinite(p.predicted_normalised_rms_rths_error)) << designs[s] << " " << hz << " Hz";
+      // The emulation: the same record (scaled as the test matrix scales it: the prediction is
+      // linear, so the normalised error does not depend on the scale), noise off, DAC and ADC
+      // codes, the supervisor's rate limit.
+      const TestOutcome e = run_test(rths::accuracy::thesis_setup(designs[s], hz, false));
+      ASSERT_TRUE(e.verdict.stable) << designs[s] << " " << hz << " Hz";
+      const double emulated = e.metrics.normalised_rms_rths_error;
+      std::printf("%-34s w %4.1f Hz: predicted %.5f, emulated %.5f, floor %.5f (emulation's %.5f)\n", designs[s], hz,
+                  p.predicted_normalised_rms_rths_error, emulated, p.floor_normalised_rms_rths_error,
+                  e.floor_normalised_rms_rths_error);
+      EXPECT_NEAR(p.predicted_normalised_rms_rths_error, emulated, std::max(0.2 * emulated, 1e-4)) << designs[s] << " " << hz;
+      EXPECT_NEAR(p.floor_normalised_rms_rths_error, e.floor_normalised_rms_rths_error,
+                  1e-6 * e.floor_normalised_rms_rths_error)
+          << "the floor is linear in the record: its scale does not change it";
+    }
+  }
+}
+
+TEST(AnalysisPrediction, EachDiscreteLimitNamesThePoleThatLeavesTheUnitCircle) {
+  // Feedback only: 35.86 Hz, a loop mode near 152 Hz (StabilityLimitMechanism checks the same
+  // by its own bisection). With the reference path the escaping mode is faster still.
+  const StrategySweep& h = analysed()[0];
+  EXPECT_NEAR(h.discrete_limit.refined_hz, 35.86, 0.02);
+  EXPECT_GT(h.escaping_pole_hz, 140.0);
+  EXPECT_LT(h.escaping_pole_hz, 165.0);
+  EXPECT_GT(h.escaping_pole_radius, 1.0);
+  for (std::size_t s = 1; s < 3; ++s) {
+    const StrategySweep& r = analysed()[s];
+    ASSERT_FALSE(r.discrete_limit.stable_everywhere);
+    EXPECT_GT(r.escaping_pole_radius, 1.0);
+    EXPECT_GT(r.escaping_pole_hz, 250.0) << r.name;
+    std::printf("%s: stable to %.2f Hz, pole leaving at %.1f Hz\n", r.name.c_str(), r.discrete_limit.refined_hz, r.escaping_pole_hz);
+  }
+}
+
+TEST(AnalysisPrediction, AMissingAccuracyTestIsRefusedByName) {
+  std::ifstream stream(kAnalysis);
+  nlohmann::json analysis = nlohmann::json::parse(stream);
+  analysis["accuracy_test"] = "../tests/no-such-test.json";
+  const std::string path = ::testing::TempDir() + "/accuracy-missing-test.json";
+  std::ofstream(path) << analysis.dump();
+  try {
+    read_analysis_file(path);
+    ADD_FAILURE() << "accepted a missing accuracy test";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("accuracy_test"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace

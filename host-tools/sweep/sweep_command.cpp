@@ -17,6 +17,7 @@
 #include "host-tools/config/test_file.hpp"
 #include "host-tools/report/atomic_file.hpp"
 #include "host-tools/report/csv_field.hpp"
+#include "host-tools/analysis/rths_error_prediction.hpp"
 #include "host-tools/report/gnuplot_plot.hpp"
 #include "host-tools/report/output_directory.hpp"
 #include "host-tools/run/reference_solution.hpp"
@@ -60,14 +61,15 @@ std::string optional_text(double value) { return std::isfinite(value) ? number_t
 
 double metric_of(const CaseResult& result, const std::string& metric) {
   const RthsMetrics& m = result.outcome.metrics;
-  if (!result.outcome.verdict.enough_signal) return NAN;  // neither stable nor unstable
-  if (metric == "stable") return result.outcome.verdict.stable ? 1.0 : 0.0;
-  if (!result.outcome.verdict.stable) return NAN;  // an unstable case has no accuracy to plot
-  if (metric == "normalised_rms_rths_error") return m.normalised_rms_rths_error;
+  // The floor and the noise-free companion do not depend on the noisy run's verdict.
   if (metric == "one_tick_floor") return result.outcome.has_floor ? result.outcome.floor_normalised_rms_rths_error : NAN;
   if (metric == "noise_free_normalised_rms_rths_error")
     return result.outcome.has_noise_free && result.outcome.noise_free_stable ? result.outcome.noise_free_metrics.normalised_rms_rths_error
                                                                              : NAN;
+  if (!result.outcome.verdict.enough_signal) return NAN;  // neither stable nor unstable
+  if (metric == "stable") return result.outcome.verdict.stable ? 1.0 : 0.0;
+  if (!result.outcome.verdict.stable) return NAN;  // an unstable case has no accuracy to plot
+  if (metric == "normalised_rms_rths_error") return m.normalised_rms_rths_error;
   if (metric == "normalised_rms_tracking_error") return m.normalised_rms_tracking_error;
   if (metric == "rms_tracking_error") return m.rms_tracking_error;
   if (metric == "delay_ms") return 1e3 * m.delay_s;
@@ -315,7 +317,11 @@ int sweep(const SweepArguments& arguments) {
           if (with_noise_free)
             for (std::size_t j = 0; j < second_count; ++j)
               csv << "," << optional_text(metric_of(results[j * first_count + i], "noise_free_normalised_rms_rths_error"));
-          if (with_floor) csv << "," << optional_text(metric_of(results[i], "one_tick_floor"));
+          // The floor over the whole test (a case that was aborted has it over its shorter run only).
+          if (with_floor) {
+            const TestSetup& setup = results[i].setup;
+            csv << "," << number_text(one_tick_floor_error(setup.partition, setup.ground_acceleration, 1.0 / setup.rate_hz(), setup.ticks));
+          }
           csv << "\n";
         }
         csv.commit();

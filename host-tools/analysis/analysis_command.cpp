@@ -11,7 +11,7 @@
 
 #include "host-tools/analysis/gnuplot_figure.hpp"
 #include "host-tools/analysis/mdof_analysis_report.hpp"
-#include "host-tools/analysis/rths_error_prediction.hpp"
+#include "host-tools/run/rths_error_prediction.hpp"
 #include "host-tools/command_line/build_identity.hpp"
 #include "host-tools/command_line/out_directory.hpp"
 #include "host-tools/design/design_file.hpp"

@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <unistd.h>
 
-#include "host-tools/analysis/rths_error_prediction.hpp"
+#include "host-tools/run/rths_error_prediction.hpp"
 #include "host-tools/report/atomic_file.hpp"
 #include "host-tools/report/gnuplot_plot.hpp"
 #include "host-tools/run/mdof_reference_solution.hpp"

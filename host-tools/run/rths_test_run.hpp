@@ -37,7 +37,7 @@ struct TestOutcome {
   bool has_noise_free = false;     // noise_free_companion ran (the rig has sensor noise)
   RthsMetrics noise_free_metrics;
   bool noise_free_stable = false;
-  // The floor of the tick for this test (issue 14, analysis/rths_error_prediction.hpp): the
+  // The floor of the tick for this test (issue 14, run/rths_error_prediction.hpp): the
   // normalised RMS RTHS error of a perfect actuator that reaches x_d(k+1) exactly one tick
   // later. Computed for 1-DOF Chen-Ricles tests (the integrator the floor models).
   bool has_floor = false;

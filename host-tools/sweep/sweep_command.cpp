@@ -17,7 +17,7 @@
 #include "host-tools/config/test_file.hpp"
 #include "host-tools/report/atomic_file.hpp"
 #include "host-tools/report/csv_field.hpp"
-#include "host-tools/analysis/rths_error_prediction.hpp"
+#include "host-tools/run/rths_error_prediction.hpp"
 #include "host-tools/report/gnuplot_plot.hpp"
 #include "host-tools/report/output_directory.hpp"
 #include "host-tools/run/reference_solution.hpp"

@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "host-tools/analysis/rths_error_prediction.hpp"
+#include "host-tools/run/rths_error_prediction.hpp"
 #include "host-tools/design/design_file.hpp"
 #include "tests/accuracy/accuracy_setup.hpp"
 

@@ -6,7 +6,7 @@
 
 #include "host-tools/analysis/analysis_command.hpp"
 #include "host-tools/analysis/analysis_file.hpp"
-#include "host-tools/analysis/rths_error_prediction.hpp"
+#include "host-tools/run/rths_error_prediction.hpp"
 #include "host-tools/config/config_error.hpp"
 #include "tests/accuracy/accuracy_setup.hpp"
 

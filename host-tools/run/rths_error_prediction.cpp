@@ -1,4 +1,4 @@
-#include "host-tools/analysis/rths_error_prediction.hpp"
+#include "host-tools/run/rths_error_prediction.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -23,6 +23,8 @@ class LockstepEmulation::Engine {
   virtual const SafetySupervisor& safety() const = 0;
   virtual const std::vector<TickRecord>& history() const = 0;
   virtual const std::vector<double>& true_displacement() const = 0;
+  virtual const std::vector<float>& storey_history() const = 0;
+  virtual int storeys() const = 0;
   virtual EmulationResult take_result() = 0;
 };
 
@@ -96,9 +98,10 @@ class EngineFor final : public LockstepEmulation::Engine {
     inputs_ = inputs;
     Status status = rig_.configure(inputs.emulated_rig);
     if (status != Status::ok) return status;
-    // The tick holds its ground-motion buffer (fixed storage, 512 KiB): heap-allocated once
-    // here on the host so that runs can be made side by side; on the target it is static.
-    tick_ = std::make_unique<ControlTick<HostBoard, Arithmetic>>(board_);
+    // The board's ground-motion buffer (fixed storage, 512 KiB): heap-allocated once here on
+    // the host so that runs can be made side by side; on the target it is static.
+    if (!ground_motion_) ground_motion_ = std::make_unique<GroundMotionBuffer>();
+    tick_ = std::make_unique<ControlTick<HostBoard, Arithmetic>>(board_, *ground_motion_);
     status = tick_->configure(inputs.rig, inputs.structure, inputs.coefficients);
     if (status != Status::ok) return status;
     status = tick_->ground_motion().load(inputs.ground_acceleration, inputs.ground_samples);
@@ -107,6 +110,8 @@ class EngineFor final : public LockstepEmulation::Engine {
       board_.history.reserve(inputs.ticks);
       board_.true_displacement.reserve(inputs.ticks);
     }
+    storey_history_.clear();
+    if (inputs.keep_storey_history) storey_history_.reserve(std::size_t(inputs.ticks) * std::size_t(inputs.structure.dofs));
     board_.watchdog.configure(kNanosecondsPerSecond, inputs.rig.tick_rate_hz);
     clock_.configure(inputs.timing_faults, inputs.pacer, inputs.rig.tick_rate_hz);
     finished_ = inputs.ticks == 0;
@@ -123,12 +128,32 @@ class EngineFor final : public LockstepEmulation::Engine {
       const std::uint32_t k = next_tick_;
       board_.watchdog.tick_started(clock_.start(k));  // waits for the tick when paced
       tick_->run_once();
+      if (inputs_.keep_storey_history)
+        for (int dof = 0; dof < inputs_.structure.dofs; ++dof)
+          storey_history_.push_back(float(tick_->substructure().displacement(dof)));
       rig_.advance();
       board_.watchdog.tick_finished(clock_.finish(k));
       ++next_tick_;
       ++done;
       if (next_tick_ >= inputs_.ticks) finished_ = true;
-      if (inputs_.abort_displacement > 0 && board_.summary.peak_desired_displacement > inputs_.abort_displacement) {
+      // The time after a trip counts from the trip; an accepted reset (an operator's, on a
+      // dashboard) ends that trip.
+      const bool tripped = tick_->safety().state() == SafetyState::tripped;
+      if (tripped && !tripped_) trip_tick_ = k;
+      tripped_ = tripped;
+      if (tripped_ && inputs_.stop_ticks_after_trip > 0 && k - trip_tick_ >= inputs_.stop_ticks_after_trip) {
+        finished_ = true;
+        break;
+      }
+      // The divergence abort guards a running RTHS loop. After a trip the loop is open: the
+      // command is held and the numerical substructure runs on against the held specimen's
+      // force, which on the thesis structure (numerical stiffness 1 % of the specimen's) drifts
+      // to ~100x the reference peak. Within the window kept after a trip that drift is what the
+      // operator is to see, and the window itself bounds the run; aborting on it cut an E-stop
+      // in strong motion short (0.44 s instead of 2 s, a dashboard E-stop at tick 4301).
+      const bool trip_window_bounds_run = tripped_ && inputs_.stop_ticks_after_trip > 0;
+      if (!trip_window_bounds_run && inputs_.abort_displacement > 0 &&
+          board_.summary.peak_desired_displacement > inputs_.abort_displacement) {
         aborted_ = true;
         finished_ = true;
         break;
@@ -136,15 +161,6 @@ class EngineFor final : public LockstepEmulation::Engine {
       // A simulated plant that diverged: its sensors read as broken; stop as after a trip.
       if (plant_diverged_tick_ < 0 && !rig_.state_finite()) plant_diverged_tick_ = k;
       if (plant_diverged_tick_ >= 0 && k - plant_diverged_tick_ >= inputs_.stop_ticks_after_trip) {
-        finished_ = true;
-        break;
-      }
-      // The time after a trip counts from the trip; an accepted reset (an operator's, on a
-      // dashboard) ends that trip.
-      const bool tripped = tick_->safety().state() == SafetyState::tripped;
-      if (tripped && !tripped_) trip_tick_ = k;
-      tripped_ = tripped;
-      if (tripped_ && inputs_.stop_ticks_after_trip > 0 && k - trip_tick_ >= inputs_.stop_ticks_after_trip) {
         finished_ = true;
         break;
       }
@@ -162,6 +178,8 @@ class EngineFor final : public LockstepEmulation::Engine {
   const SafetySupervisor& safety() const override { return tick_->safety(); }
   const std::vector<TickRecord>& history() const override { return board_.history; }
   const std::vector<double>& true_displacement() const override { return board_.true_displacement; }
+  const std::vector<float>& storey_history() const override { return storey_history_; }
+  int storeys() const override { return inputs_.structure.dofs; }
 
   EmulationResult take_result() override {
     EmulationResult result;
@@ -182,7 +200,9 @@ class EngineFor final : public LockstepEmulation::Engine {
   EmulationInputs inputs_{};
   EmulatedRig rig_;
   HostBoard board_;
+  std::unique_ptr<GroundMotionBuffer> ground_motion_;
   std::unique_ptr<ControlTick<HostBoard, Arithmetic>> tick_;
+  std::vector<float> storey_history_;
   std::uint32_t next_tick_ = 0;
   std::uint32_t trip_tick_ = 0;
   bool tripped_ = false;
@@ -224,6 +244,8 @@ const InterlockOutputs& LockstepEmulation::interlock_outputs() const { return en
 const SafetySupervisor& LockstepEmulation::safety() const { return engine_->safety(); }
 const std::vector<TickRecord>& LockstepEmulation::history() const { return engine_->history(); }
 const std::vector<double>& LockstepEmulation::true_displacement() const { return engine_->true_displacement(); }
+const std::vector<float>& LockstepEmulation::storey_history() const { return engine_->storey_history(); }
+int LockstepEmulation::storeys() const { return configured_ ? engine_->storeys() : 0; }
 
 EmulationResult LockstepEmulation::take_result() {
   if (!configured_) {

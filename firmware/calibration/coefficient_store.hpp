@@ -2,7 +2,7 @@
 #include "firmware/coefficients/coefficient_image.hpp"
 #include "firmware/core/status.hpp"
 // Where the active coefficient set survives a restart: a file on the host-emulation board
-// (host-tools/upload/file_coefficient_store.hpp), a flash region on the target
+// (bsp/host-emu/file_coefficient_store.hpp), a flash region on the target
 // (flash_coefficient_store.hpp). Called at configuration time only (activation, boot), never
 // from the tick, so the one virtual call is not on the tick path.
 namespace rths {

@@ -1,16 +1,17 @@
 #pragma once
 #include <cstdint>
 
-#include "drivers/adc/adc_scaling.hpp"
-#include "drivers/dac/dac_scaling.hpp"
 #include "firmware/calibration/bumpless_transfer.hpp"
 #include "firmware/calibration/calibration_pages.hpp"
 #include "firmware/coefficients/coefficient_image.hpp"
+#include "firmware/io/adc_scaling.hpp"
+#include "firmware/io/dac_scaling.hpp"
 #include "firmware/safety/anti_windup.hpp"
 #include "firmware/safety/safety_supervisor.hpp"
 #include "firmware/signal/tracking_arithmetic.hpp"
 #include "firmware/substructure/ground_motion_buffer.hpp"
 #include "firmware/substructure/numerical_substructure.hpp"
+#include "firmware/tick/board_contract.hpp"
 #include "firmware/tick/rig_configuration.hpp"
 #include "firmware/tick/tick_record.hpp"
 // The control tick, in the order of the thesis's Figure 1:
@@ -21,18 +22,22 @@
 //   5. check interlocks and limits (the safety supervisor may replace the command),
 //   6. write the DAC and the interlock outputs.
 //
-// `Board` is bound at compile time (no virtual calls on the tick). It provides
-//   AdcFrame read_adc();                  InterlockInputs read_interlock_inputs();
-//   void write_dac(std::int32_t counts);  void write_interlock_outputs(const InterlockOutputs&);
-//   void record(const TickRecord&);       (telemetry; may do nothing)
+// `Board` is bound at compile time (no virtual calls on the tick) and must meet the board
+// contract (firmware/tick/board_contract.hpp, checked below): read_adc, read_interlock_inputs,
+// write_dac, write_interlock_outputs, record.
 // `Arithmetic` is the filter's and controller's (firmware/signal/tracking_arithmetic.hpp): the
 // build's on the target; the host emulation also runs the Q31 one.
 namespace rths {
 
 template <class Board, class Arithmetic = BuildArithmetic>
 class ControlTick {
+  static_assert(BoardContract<Board>::value, "board contract: see firmware/tick/board_contract.hpp");
+
  public:
-  explicit ControlTick(Board& board) : board_(board) {}
+  // The ground-motion record is the board's storage (512 KiB at the default size: static on a
+  // target, where the board's linker map puts it), not the tick's: the tick keeps a reference,
+  // so that a tick is small enough to live anywhere and a board sizes the record to its RAM.
+  ControlTick(Board& board, GroundMotionBuffer& ground_motion) : board_(board), ground_motion_(ground_motion) {}
 
   // Configuration happens before the timer starts (or between tests); each part validates
   // its input first and nothing is taken when any part refuses. The tick rate is the rig's:
@@ -49,8 +54,11 @@ class ControlTick {
     const Status image_status = check_coefficient_image(coefficients, rig.tick_rate_hz, image_check_scratch_);
     if (image_status != Status::ok) return image_status;
     if (!arithmetic_can_run(coefficients)) return Status::bad_fixed_point_scaling;
-    if (SafetySupervisor::check(rig.limits) != Status::ok || (rig.dac_bits != 16 && rig.dac_bits != 18))
-      return Status::bad_limit;
+    if (SafetySupervisor::check(rig.limits) != Status::ok) return Status::bad_limit;
+    if (rig.dac_bits != 16 && rig.dac_bits != 18) return Status::bad_dac_bits;
+    if (!calibration_usable(rig.displacement_sensor) || !calibration_usable(rig.force_sensor) ||
+        !calibration_usable(rig.command_output))
+      return Status::bad_calibration;
     NumericalSubstructure candidate;
     const Status structure_status = candidate.configure(structure);
     if (structure_status != Status::ok) return structure_status;
@@ -165,7 +173,7 @@ class ControlTick {
   typename Arithmetic::TrackingController controller_;
   SafetySupervisor safety_;
   real desired_feedthrough_ = 0;  // d[0] of the controller: x_c per unit x_d this tick
-  GroundMotionBuffer ground_motion_;
+  GroundMotionBuffer& ground_motion_;
   std::uint32_t tick_ = 0;
   CalibrationPages* calibration_ = nullptr;
   // The configuration check's working storage: the tick's own (fixed storage on the target,

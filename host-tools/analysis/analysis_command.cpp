@@ -8,13 +8,14 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 
-#include "host-tools/analysis/gnuplot_figure.hpp"
 #include "host-tools/analysis/mdof_analysis_report.hpp"
 #include "host-tools/run/rths_error_prediction.hpp"
 #include "host-tools/command_line/build_identity.hpp"
 #include "host-tools/command_line/out_directory.hpp"
 #include "host-tools/design/design_file.hpp"
+#include "host-tools/report/gnuplot_script.hpp"
 
 namespace rths::host {
 namespace {
@@ -108,7 +109,6 @@ void write_figures(const AnalysisSetup& setup, const std::vector<StrategySweep>&
     break;
   }
   if (!setup.plots) return;
-  std::string problem;
   const std::string common = "set terminal pngcairo size 900,600 noenhanced\nset datafile separator ','\nset key outside right\nset grid\n";
   std::ostringstream fig9;
   fig9 << common << "set output 'fig9_transfer_functions.png'\nset logscale xy\nset xlabel 'frequency (Hz)'\n"
@@ -153,20 +153,27 @@ void write_figures(const AnalysisSetup& setup, const std::vector<StrategySweep>&
       fig11 << ", '' using 1:(strcol(2) eq '" << sweep.name << "' ? $19 : NaN) with linespoints title '" << sweep.name << "'";
     fig11 << "\n";
   }
-  bool ok = run_gnuplot_script(out + "/fig9.gp", fig9.str(), problem) && run_gnuplot_script(out + "/fig7.gp", fig7.str(), problem) &&
-            run_gnuplot_script(out + "/fig8.gp", fig8.str(), problem) && run_gnuplot_script(out + "/fig10.gp", fig10.str(), problem) &&
-            (!accuracy || run_gnuplot_script(out + "/fig11.gp", fig11.str(), problem));
-  if (ok && have_design) {
-    const std::string fig5 = common +
-                             "set output 'fig5_loop_shape.png'\nset logscale xy\nset xlabel 'frequency (Hz)'\n"
-                             "set title 'Loop shape: target Gd, loop G C F, S and T'\n"
-                             "plot 'fig5_loop_shape.csv' using 1:2 with lines lw 3 title 'target Gd', '' using 1:3 with lines "
-                             "title 'loop (continuous)', '' using 1:6 with lines title 'loop (discrete)', '' using 1:4 with lines "
-                             "title 'S', '' using 1:5 with lines title 'T'\n";
-    ok = run_gnuplot_script(out + "/fig5.gp", fig5, problem);
+  // The CSV tables are the results and the figures only show them: a figure that cannot be
+  // drawn is reported, and the analysis stands.
+  try {
+    run_gnuplot_script(out + "/fig9.gp", fig9.str());
+    run_gnuplot_script(out + "/fig7.gp", fig7.str());
+    run_gnuplot_script(out + "/fig8.gp", fig8.str());
+    run_gnuplot_script(out + "/fig10.gp", fig10.str());
+    if (have_design) {
+      const std::string fig5 = common +
+                               "set output 'fig5_loop_shape.png'\nset logscale xy\nset xlabel 'frequency (Hz)'\n"
+                               "set title 'Loop shape: target Gd, loop G C F, S and T'\n"
+                               "plot 'fig5_loop_shape.csv' using 1:2 with lines lw 3 title 'target Gd', '' using 1:3 with lines "
+                               "title 'loop (continuous)', '' using 1:6 with lines title 'loop (discrete)', '' using 1:4 with lines "
+                               "title 'S', '' using 1:5 with lines title 'T'\n";
+      run_gnuplot_script(out + "/fig5.gp", fig5);
+    }
+    if (accuracy) run_gnuplot_script(out + "/fig11.gp", fig11.str());
+    std::fprintf(text, "figures: %s/fig{5,7,8,9,10%s}*.png\n", out.c_str(), accuracy ? ",11" : "");
+  } catch (const std::runtime_error& problem) {
+    std::fprintf(text, "figures: %s\n", problem.what());
   }
-  if (!ok) std::fprintf(text, "figures: %s\n", problem.c_str());
-  else std::fprintf(text, "figures: %s/fig{5,7,8,9,10%s}*.png\n", out.c_str(), accuracy ? ",11" : "");
 }
 
 }  // namespace

@@ -18,6 +18,11 @@ namespace {
 constexpr std::size_t kMaxRecordsPerEvent = 16384;
 // A stream sends the status at most this often (it changes with every pacing piece).
 constexpr std::chrono::milliseconds kStatusInterval(100);
+// A stream with nothing to send writes an SSE comment this often. A page that went away is
+// found only by a write that fails (the library's writability check is a select(), which a
+// socket the peer closed passes): without it, the stream of a run that sends nothing (loaded
+// and never started) held its worker and one of the stream slots for ever.
+constexpr std::chrono::milliseconds kHeartbeatInterval(1000);
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -87,6 +92,16 @@ std::string records_event(const DashboardRun& run, std::size_t first, std::size_
   column("f", [](const StreamRecord& r) { return r.force; });
   column("xc", [](const StreamRecord& r) { return r.command; });
   column("s", [](const StreamRecord& r) { return double(r.safety_state); });
+  // Every storey at the event's last tick only: the drawing shows the newest state, and a column
+  // per storey would multiply the stream for a picture that redraws a few times a second.
+  if (run.storeys() > 0 && last > first) {
+    out += ",\"storeys\":[";
+    for (int j = 0; j < run.storeys(); ++j) {
+      if (j) out += ',';
+      append_number(out, run.storey_displacement(last - 1, j));
+    }
+    out += ']';
+  }
   out += "}\n\n";
   return out;
 }
@@ -95,6 +110,7 @@ struct StreamCursor {
   std::size_t next = 0;
   std::uint64_t version = ~std::uint64_t(0);
   std::chrono::steady_clock::time_point last_status{};
+  std::chrono::steady_clock::time_point last_write{};
   bool greeted = false;
   bool ended = false;
 };
@@ -108,6 +124,7 @@ DashboardServer::DashboardServer(DashboardSettings settings)
   static_files_["/"] = {"text/html; charset=utf-8", read_file(page + "/index.html")};
   static_files_["/dashboard.js"] = {"text/javascript; charset=utf-8", read_file(page + "/dashboard.js")};
   static_files_["/structure.js"] = {"text/javascript; charset=utf-8", read_file(page + "/structure.js")};
+  static_files_["/node.js"] = {"text/javascript; charset=utf-8", read_file(page + "/node.js")};
   static_files_["/dashboard.css"] = {"text/css; charset=utf-8", read_file(page + "/dashboard.css")};
   try {
     static_files_["/vendor/uPlot.iife.min.js"] = {"text/javascript; charset=utf-8", read_file(uplot + "uPlot.iife.min.js")};
@@ -116,11 +133,17 @@ DashboardServer::DashboardServer(DashboardSettings settings)
     throw std::runtime_error(std::string(error.what()) +
                              ": uPlot is installed by host-tools/setup-debian.sh (npm ci in host-tools/dashboard)");
   }
+  if (!settings_.node_interface.empty()) {
+    CanArguments arguments;
+    arguments.interface = settings_.node_interface;
+    node_.watch(resolve_can_options(arguments));
+  }
   add_routes();
 }
 
 DashboardServer::~DashboardServer() {
   stop();
+  node_.stop();
   std::lock_guard<std::mutex> lock(run_mutex_);
   run_.reset();
 }
@@ -295,10 +318,13 @@ void DashboardServer::add_routes() {
   });
 
   // Files of the run's end: only the ones it wrote, by name, never a path from the request.
+  // A request naming its run (`?run=N`, as the page's report links do) is refused with 410 once
+  // another run has replaced it: a plot of the wrong run is never shown as this one's.
   const auto run_file = [this](const Request& request, Response& response, const std::string& name, const char* type) {
-    (void)request;
     const std::shared_ptr<DashboardRun> run = current_run();
     if (!run) return refuse(response, 409, "no run is loaded");
+    if (request.has_param("run") && request.get_param_value("run") != std::to_string(run->id()))
+      return refuse(response, 410, "run " + request.get_param_value("run") + " is no longer the current run");
     if (!run->outputs_done()) return refuse(response, 409, "the run has not ended yet");
     try {
       response.set_content(read_file(run->out_directory() + "/" + name), type);
@@ -323,6 +349,41 @@ void DashboardServer::add_routes() {
     run_file(request, response, name, "image/png");
   });
 
+  // The calibration node over CAN (node_watcher.hpp): watch one, stop, and its newest state.
+  server.Post("/api/node/watch", [this](const Request& request, Response& response) {
+    nlohmann::json body;
+    if (!json_body(request, response, body)) return;
+    const auto refused = [&response](const char* page_field, const std::string& message) {
+      reply(response, 422, {{"ok", false}, {"errors", {{{"page_field", page_field}, {"field", page_field}, {"message", message}}}}});
+    };
+    if (!body.is_object() || !body.contains("iface") || !body["iface"].is_string())
+      return refused("node-iface", "iface: a CAN interface name is required (e.g. can0 or vcan0)");
+    const std::string iface = body["iface"];
+    // A Linux interface name: 1 to 15 characters (IFNAMSIZ), no '/' or spaces.
+    const bool name_ok = !iface.empty() && iface.size() <= 15 &&
+                         iface.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-") ==
+                             std::string::npos;
+    if (!name_ok) return refused("node-iface", "iface '" + iface + "': not an interface name (1 to 15 of A-Z a-z 0-9 _ . -)");
+    CanArguments arguments;
+    arguments.interface = iface;
+    for (const char* key : {"command_id", "response_id"}) {
+      if (!body.contains(key)) continue;
+      if (!body[key].is_string()) return refused("node-iface", std::string(key) + ": must be a string such as \"0x7F0\"");
+      (std::string(key) == "command_id" ? arguments.command_id : arguments.response_id) = body[key];
+    }
+    try {
+      node_.watch(resolve_can_options(arguments));
+    } catch (const std::invalid_argument& error) {
+      return refused("node-iface", error.what());
+    }
+    reply(response, 202, node_.state());
+  });
+  server.Post("/api/node/stop", [this](const Request&, Response& response) {
+    node_.stop();
+    reply(response, 202, node_.state());
+  });
+  server.Get("/api/node/status", [this](const Request&, Response& response) { reply(response, 200, node_.state()); });
+
   server.Get("/api/run/stream", [this](const Request& request, Response& response) {
     const std::shared_ptr<DashboardRun> run = current_run();
     if (!run) return refuse(response, 409, "no run is loaded");
@@ -339,6 +400,16 @@ void DashboardServer::add_routes() {
         [this, run, cursor](std::size_t, httplib::DataSink& sink) {
           if (stopping_) return false;
           std::string out;
+          // A run replaced by a newer one (POST /api/run) streams no more: its page has moved
+          // on to the new run's stream, or has gone. The stream ends, which releases its slot,
+          // its worker and the old run (whose thread this shared_ptr keeps alive).
+          if (current_run() != run) {
+            out = "event: replaced\ndata: {}\n\n";
+            cursor->ended = true;
+            sink.write(out.data(), out.size());
+            sink.done();
+            return true;
+          }
           if (!cursor->greeted) {
             out += "retry: 1000\n\n";
             cursor->greeted = true;
@@ -363,7 +434,11 @@ void DashboardServer::add_routes() {
             out += "event: end\ndata: {}\n\n";
             cursor->ended = true;
           }
-          if (!out.empty() && !sink.write(out.data(), out.size())) return false;
+          if (out.empty() && now - cursor->last_write >= kHeartbeatInterval) out = ": still here\n\n";
+          if (!out.empty()) {
+            if (!sink.write(out.data(), out.size())) return false;
+            cursor->last_write = now;
+          }
           if (cursor->ended) sink.done();
           return true;
         },

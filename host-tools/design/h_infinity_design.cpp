@@ -213,7 +213,7 @@ HInfinityDesign design_steps(const HInfinityDesignParameters& parameters) {
   image.d[1] = -c.d(0, 0);
   image.filter_sections = static_cast<std::uint16_t>(d.filter.sections.size());
   for (std::size_t s = 0; s < d.filter.sections.size(); ++s) image.feedback_filter[s] = d.filter.sections[s];
-  scale_for_fixed_point(image);
+  scale_for_fixed_point(image, p.fixed_point_displacement_range);
   seal_coefficient_image(image);
   const Status status = check_coefficient_image(image, image.sample_rate_hz);
   if (status != Status::ok) throw std::runtime_error(std::string("the designed controller fails the image check: ") + describe(status));

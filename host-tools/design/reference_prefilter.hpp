@@ -3,8 +3,8 @@
 #include <vector>
 
 #include "firmware/coefficients/coefficient_image.hpp"
-#include "host-tools/design/balanced_truncation.hpp"
-#include "host-tools/design/linear_system.hpp"
+#include "host-tools/control_math/balanced_truncation.hpp"
+#include "host-tools/control_math/linear_system.hpp"
 // The reference path (issue 14): a prefilter P(z) on the desired displacement, ahead of the
 // H-infinity controller, x_c = C(z) (P(z) x_d - F(z) x_m). The feedback C F is not touched, so
 // every margin of the loop that runs is the same; only the tracking transfer function changes,

@@ -3,7 +3,7 @@
 
 #include "firmware/coefficients/coefficient_image.hpp"
 #include "host-tools/config/thesis_table1.hpp"
-#include "host-tools/design/linear_system.hpp"
+#include "host-tools/control_math/linear_system.hpp"
 // The normalised RMS RTHS error predicted without the emulation (issue 14): the tick-exact
 // linear loop (rths_loop_model.hpp, which holds the tracking transfer function T P of the
 // image with the plant's ZOH model) driven by the test's own ground-acceleration record, against

@@ -23,25 +23,6 @@ namespace {
 
 using namespace rths::xcp;
 
-std::string hex32(std::uint32_t value) {
-  char text[16];
-  std::snprintf(text, sizeof(text), "0x%08X", value);
-  return text;
-}
-
-// The raw bytes of an image file, only its size checked: for --no-local-check, which sends a
-// damaged image on purpose so that the node's own checks can be seen refusing it.
-CoefficientImage read_image_bytes(const std::string& path) {
-  std::ifstream stream(path, std::ios::binary);
-  if (!stream) throw std::runtime_error(path + ": cannot open the coefficient image");
-  CoefficientImage image{};
-  stream.read(reinterpret_cast<char*>(&image), sizeof(image));
-  if (stream.gcount() != static_cast<std::streamsize>(sizeof(image)))
-    throw std::runtime_error(path + ": coefficient image is " + std::to_string(stream.gcount()) + " bytes, expected " +
-                             std::to_string(sizeof(image)));
-  return image;
-}
-
 // The checksum step. CRC-32 over a sealed image's data, its own CRC field and the zero tail is
 // one constant for every sealed image (the CRC residue), so a whole-page checksum cannot tell
 // the image sent from another valid one. Instead: XCP_CRC_32 over the bytes the image's CRC
@@ -93,16 +74,6 @@ void report_other_activation(std::ostream& errors, const NodeStatus& status, con
          << (status.block.active_crc32 == image.crc32 ? " (the same image, activated again)" : ", not this image") << "\n";
 }
 
-XcpMasterOptions master_options_for(const CanOptions& options) {
-  XcpMasterOptions master_options;
-  master_options.identifiers = options.identifiers;
-  master_options.format = options.format;
-  master_options.timeout_ms = options.timeout_ms;
-  master_options.retries = options.retries;
-  master_options.total_timeout_s = options.total_timeout_s;
-  return master_options;
-}
-
 struct UploadArguments {
   CanArguments can;
   std::string path;
@@ -112,7 +83,8 @@ struct UploadArguments {
 int upload(const UploadArguments& arguments) {
   const CanOptions options = resolve_can_options(arguments.can);
   const std::string& path = arguments.path;
-  const CoefficientImage image = arguments.no_local_check ? read_image_bytes(path) : read_coefficient_image(path);
+  const CoefficientImage image = arguments.no_local_check ? read_coefficient_image_bytes(path) : read_coefficient_image(path);
+  if (!arguments.quiet) std::cerr << "image: " << path << ", made by " << image_producer(image) << "\n";
   auto port = open_socketcan_port(options.interface, options.identifiers.response_id, options.identifiers.extended,
                                   options.format.fd);
   return upload_image(*port, master_options_for(options), image, options.secret, arguments.quiet ? nullptr : &std::cerr, std::cout,
@@ -303,40 +275,15 @@ namespace {
 
 int status(const StatusArguments& arguments) {
   const CanOptions options = resolve_can_options(arguments.can);
-  auto port = open_socketcan_port(options.interface, options.identifiers.response_id, options.identifiers.extended,
-                                  options.format.fd);
-  const XcpMasterOptions master_options = master_options_for(options);
-  XcpMaster master(*port, master_options);
   try {
-    const XcpConnection connection = master.connect();
-    const std::string name = master.get_id(kIdAsciiText);
-    const std::string a2l = master.get_id(kIdAsamMc2FileName);
-    const NodeStatus status = read_node_status(master);
-    master.disconnect();
+    const NodeState state = read_node_state(options);
     if (arguments.json) {
-      const xcp::NodeStatusBlock& b = status.block;
-      std::cout << nlohmann::json{{"node", name},
-                                  {"a2l", a2l},
-                                  {"interface", options.interface},
-                                  {"calibration_locked", (connection.protection & kResourceCalibrationPaging) != 0},
-                                  {"active_crc32", hex32(b.active_crc32)},
-                                  {"active_design_id", hex32(b.active_design_id)},
-                                  {"active_strategy", strategy_name(static_cast<TrackingStrategy>(b.active_strategy))},
-                                  {"active_layout_version", b.active_layout_version},
-                                  {"active_flags", b.active_flags},
-                                  {"activations", b.activations},
-                                  {"test_running", b.test_running != 0},
-                                  {"activation_pending", b.activation_pending != 0},
-                                  {"last_activation_status", describe(static_cast<Status>(b.last_activation_status))},
-                                  {"boot_source", b.boot_source ? "stored set" : "inner-loop-only default"},
-                                  {"staged_crc32", hex32(b.staged_crc32)}}
-                       .dump(2)
-                << "\n";
+      std::cout << node_state_json(state).dump(2) << "\n";
       return 0;
     }
-    std::cout << "node: " << name << " (A2L " << a2l << ") on " << options.interface << "\n";
-    std::cout << "calibration: " << ((connection.protection & kResourceCalibrationPaging) ? "locked" : "unlocked") << "\n";
-    print_node_status(std::cout, status);
+    std::cout << "node: " << state.name << " (A2L " << state.a2l << ") on " << state.interface << "\n";
+    std::cout << "calibration: " << (state.calibration_locked ? "locked" : "unlocked") << "\n";
+    print_node_status(std::cout, state.status);
     return 0;
   } catch (const XcpFailure& failure) {
     std::cerr << "rths status: " << failure.what() << "\n";

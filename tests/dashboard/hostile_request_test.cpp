@@ -314,3 +314,158 @@ TEST_F(DashboardServerTest, ARunStreamsEveryTickAndEndsWithTheReportFiles) {
   EXPECT_EQ(body_of(summary)["history_checksum"], checksum);
   EXPECT_EQ(body_of(summary)["ticks_run"], outcome.emulation.ticks_run);
 }
+
+// A page that goes away sends nothing; the server finds out by writing. The stream of a run
+// that has nothing to send (loaded, never started) used to hold its slot for ever, and after a
+// few reloads every new stream was refused (docs/dashboard.md: the stream stopped after four runs).
+TEST_F(DashboardServerTest, AStreamWhosePageWentAwayFreesItsSlot) {
+  auto loaded = post("/api/run", thesis_choice());
+  ASSERT_TRUE(loaded);
+  ASSERT_EQ(loaded->status, 200) << loaded->body;
+  // Both slots (max_streams = 2 here) taken by readers that hang up after the first bytes.
+  for (int i = 0; i < 2; ++i) {
+    httplib::Client reader("127.0.0.1", port_);
+    int status = 0;
+    reader.Get("/api/run/stream", [&status](const httplib::Response& response) {
+      status = response.status;
+      return true;
+    }, [](const char*, std::size_t) { return false; });  // hang up
+    ASSERT_EQ(status, 200);
+  }
+  // A new stream is accepted once the server has written to the closed ones (a heartbeat a
+  // second; the wait gives a loaded machine ten).
+  int status = 0;
+  for (int attempt = 0; attempt < 100 && status != 200; ++attempt) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    httplib::Client reader("127.0.0.1", port_);
+    reader.Get("/api/run/stream", [&status](const httplib::Response& response) {
+      status = response.status;
+      return response.status == 200;
+    }, [](const char*, std::size_t) { return false; });
+  }
+  EXPECT_EQ(status, 200) << "the slots of the closed streams were never freed";
+}
+
+// Loading a new run ends the streams of the one it replaces (whose page has moved on), with an
+// event that says so; before, such a stream stayed open and kept the old run alive.
+TEST_F(DashboardServerTest, AReplacedRunsStreamEndsAndSaysSo) {
+  auto first = post("/api/run", thesis_choice());
+  ASSERT_TRUE(first);
+  ASSERT_EQ(first->status, 200) << first->body;
+  std::string stream;
+  std::atomic<bool> opened{false}, returned{false};
+  std::thread reader_thread([this, &stream, &opened, &returned] {
+    httplib::Client reader("127.0.0.1", port_);
+    reader.set_read_timeout(30);
+    reader.Get("/api/run/stream", [&stream, &opened](const char* data, std::size_t length) {
+      stream.append(data, length);
+      opened = true;
+      return true;
+    });
+    returned = true;
+  });
+  for (int wait = 0; wait < 1000 && !opened; ++wait) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(opened.load());
+  auto second = post("/api/run", thesis_choice());
+  ASSERT_TRUE(second);
+  ASSERT_EQ(second->status, 200) << second->body;
+  for (int wait = 0; wait < 1000 && !returned; ++wait) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const bool ended = returned.load();
+  if (!ended) server_->stop();  // so that the reader returns and the test can report
+  reader_thread.join();
+  EXPECT_TRUE(ended) << "the replaced run's stream stayed open";
+  EXPECT_NE(stream.find("event: replaced"), std::string::npos) << stream;
+}
+
+// The report's files name their run (?run=N, as the page's links do): once another run is
+// loaded, a request for the old run's plot or CSV is refused (410), never answered with the
+// new run's file; an unnamed request still gets the current run's.
+TEST_F(DashboardServerTest, AReportFileOfAReplacedRunIsRefused) {
+  auto first = post("/api/run", thesis_choice());
+  ASSERT_TRUE(first);
+  ASSERT_EQ(first->status, 200) << first->body;
+  const std::string run = std::to_string(body_of(first)["run"].get<std::uint64_t>());
+  ASSERT_EQ(post("/api/run/speed", {{"speed", 0}})->status, 202);
+  ASSERT_EQ(client_->Post("/api/run/start", "", "application/json")->status, 202);
+  bool done = false;
+  for (int wait = 0; wait < 1200 && !done; ++wait) {
+    const auto status = client_->Get("/api/run/status");
+    done = status && status->status == 200 && json::parse(status->body).contains("outputs");
+    if (!done) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_TRUE(done) << "the run did not end within 120 s";
+  EXPECT_EQ(client_->Get("/api/run/plot/displacement.png?run=" + run)->status, 200);
+  EXPECT_EQ(client_->Get("/api/run/history.csv?run=" + run)->status, 200);
+  auto second = post("/api/run", thesis_choice());
+  ASSERT_TRUE(second);
+  ASSERT_EQ(second->status, 200) << second->body;
+  const std::string next = std::to_string(body_of(second)["run"].get<std::uint64_t>());
+  ASSERT_NE(next, run);
+  for (const std::string path : {"/api/run/plot/displacement.png", "/api/run/history.csv", "/api/run/summary.json"}) {
+    const auto old = client_->Get(path + "?run=" + run);
+    ASSERT_TRUE(old);
+    EXPECT_EQ(old->status, 410) << path << ": " << old->body;
+    EXPECT_NE(old->body.find("no longer the current run"), std::string::npos) << old->body;
+    // The new run has not run: its files are not there yet.
+    EXPECT_EQ(client_->Get(path + "?run=" + next)->status, 409) << path;
+  }
+}
+
+// Watching a calibration node: a bad interface name or identifier is refused with the field
+// named and nothing watched; an interface that does not exist is watched and its error shown
+// (the CAN part itself runs in the UML session, scenario dashboard_node).
+TEST_F(DashboardServerTest, NodeWatchRefusesBadInterfacesAndShowsWhyItCannotRead) {
+  for (const json& bad : {json{{"iface", ""}}, json{{"iface", "../../etc"}}, json{{"iface", "can0; reboot"}},
+                          json{{"iface", std::string(16, 'a')}}, json{{"iface", 7}}, json::object(),
+                          json{{"iface", "vcan0"}, {"command_id", "0x800"}}, json{{"iface", "vcan0"}, {"response_id", 5}}}) {
+    const auto result = post("/api/node/watch", bad);
+    ASSERT_TRUE(result);
+    EXPECT_EQ(result->status, 422) << bad.dump() << " -> " << result->body;
+    const json answer = body_of(result);
+    ASSERT_TRUE(answer.contains("errors")) << result->body;
+    EXPECT_EQ(answer["errors"][0]["page_field"], "node-iface");
+    const std::string message = answer["errors"][0]["message"];
+    EXPECT_TRUE(message.find("iface") != std::string::npos || message.find("command-id") != std::string::npos ||
+                message.find("response_id") != std::string::npos)
+        << message;
+    EXPECT_FALSE(body_of(client_->Get("/api/node/status"))["watching"].get<bool>()) << "nothing is watched after " << bad.dump();
+  }
+  const auto watched = post("/api/node/watch", {{"iface", "rthsnone0"}});
+  ASSERT_TRUE(watched);
+  ASSERT_EQ(watched->status, 202) << watched->body;
+  json state;
+  for (int wait = 0; wait < 100; ++wait) {
+    state = body_of(client_->Get("/api/node/status"));
+    if (state["failures"].get<int>() > 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_TRUE(state["watching"].get<bool>());
+  EXPECT_FALSE(state["ok"].get<bool>());
+  EXPECT_GE(state["failures"].get<int>(), 1);
+  EXPECT_NE(state["error"].get<std::string>().find("rthsnone0"), std::string::npos) << state.dump();
+  EXPECT_TRUE(state["node"].is_null());
+  const auto stopped = post("/api/node/stop", json::object());
+  ASSERT_TRUE(stopped);
+  EXPECT_EQ(stopped->status, 202);
+  EXPECT_FALSE(body_of(stopped)["watching"].get<bool>());
+}
+
+// Two pages (or a page and a script) asking to watch at once: one watcher at a time, never a
+// second thread started over a running one (that would end the server with std::terminate).
+TEST_F(DashboardServerTest, WatchRequestsAtOnceLeaveOneWatcher) {
+  std::vector<std::thread> pages;
+  std::atomic<int> accepted{0};
+  for (int i = 0; i < 8; ++i)
+    pages.emplace_back([this, &accepted, i] {
+      httplib::Client page("127.0.0.1", port_);
+      const std::string iface = "rthsnone" + std::to_string(i);
+      const auto result = page.Post("/api/node/watch", json{{"iface", iface}}.dump(), "application/json");
+      if (result && result->status == 202) ++accepted;
+      page.Post("/api/node/stop", "{}", "application/json");
+    });
+  for (std::thread& page : pages) page.join();
+  EXPECT_EQ(accepted.load(), 8);
+  const auto status = client_->Get("/api/node/status");
+  ASSERT_TRUE(status) << "the server is gone";
+  EXPECT_EQ(status->status, 200);
+}

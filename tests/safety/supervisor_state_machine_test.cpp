@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "firmware/safety/safety_supervisor.hpp"
+#include "firmware/tick/rig_configuration.hpp"  // kThesisTickRateHz
 
 namespace rths {
 namespace {

@@ -34,6 +34,11 @@ add_test(NAME target_timer_driven
          COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR} 100)
 set_tests_properties(target_timer_driven PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run)
 
+add_test(NAME target_image_names_its_build
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_image_identity.sh $<TARGET_FILE:rths>
+                 ${RTHS_TARGET_BUILD_DIR}/bsp/mps2-an386/rths-mps2-an386.bin)
+set_tests_properties(target_image_names_its_build PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image)
+
 add_test(NAME target_no_heap_and_size
          COMMAND ${RTHS_TARGET_SCRIPTS}/check_image_symbols.sh ${RTHS_TARGET_IMAGE})
 set_tests_properties(target_no_heap_and_size PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image)
@@ -189,7 +194,7 @@ gtest_discover_tests(target_unit_tests TEST_PREFIX "target." PROPERTIES LABELS t
 add_test(NAME target_checks_can_fail
          COMMAND ${RTHS_TARGET_SCRIPTS}/checker_self_test.sh ${RTHS_TARGET_SCRIPTS} ${RTHS_TARGET_RUN_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/checker-self-test ${RTHS_TARGET_IMAGE}
-                 ${RTHS_TARGET_BUILD_DIR}/firmware/CMakeFiles/rths_firmware.dir
+                 ${RTHS_TARGET_BUILD_DIR}/firmware/CMakeFiles
                  ${RTHS_TARGET_BUILD_DIR}/bsp/specimen/CMakeFiles/rths_specimen.dir
                  ${RTHS_TARGET_IMAGE_DIR}/CMakeFiles/rths_mps2_an386.dir)
 set_tests_properties(target_checks_can_fail PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run)
@@ -203,7 +208,7 @@ set_tests_properties(target_fault_handler PROPERTIES LABELS target FIXTURES_REQU
 # depths the runs measured.
 add_test(NAME target_static_stack_depth
          COMMAND ${RTHS_TARGET_SCRIPTS}/static_stack_depth.sh ${RTHS_TARGET_IMAGE} ${RTHS_TARGET_RUN_DIR}
-                 ${RTHS_TARGET_BUILD_DIR}/firmware/CMakeFiles/rths_firmware.dir
+                 ${RTHS_TARGET_BUILD_DIR}/firmware/CMakeFiles
                  ${RTHS_TARGET_BUILD_DIR}/bsp/specimen/CMakeFiles/rths_specimen.dir
                  ${RTHS_TARGET_IMAGE_DIR}/CMakeFiles/rths_mps2_an386.dir)
 set_tests_properties(target_static_stack_depth PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_run)

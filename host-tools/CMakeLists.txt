@@ -28,10 +28,11 @@ rths_module(rths_host_models DIRECTORIES host-tools/config host-tools/design hos
             EXCLUDE ${RTHS_COMMAND_FILES}
             LINKS rths_host_command_line rths_host_control_math rths_host_report rths_host_ground_motion rths_specimen rths_tick rths_signal
                   rths_substructure rths_core nlohmann_json::nlohmann_json Eigen3::Eigen)
-# `rths run`'s engine: one test in host emulation, its reference solution, metrics and verdict.
+# `rths run`'s engine: one test in host emulation, its reference solution, metrics and verdict,
+# and the RTHS error predicted from the loop's transfer functions (control_math's linear systems).
 rths_module(rths_host_run DIRECTORIES host-tools/run NO_HEADER_CHECK EXCLUDE ${RTHS_COMMAND_FILES}
-            LINKS rths_host_command_line rths_host_models rths_host_report rths_host_emu rths_specimen rths_tick
-                  rths_substructure rths_core)
+            LINKS rths_host_command_line rths_host_models rths_host_control_math rths_host_report rths_host_emu
+                  rths_specimen rths_tick rths_substructure rths_core)
 # Matrices of tests and Monte Carlo studies.
 rths_module(rths_host_sweep DIRECTORIES host-tools/sweep NO_HEADER_CHECK EXCLUDE ${RTHS_COMMAND_FILES}
             LINKS rths_host_run rths_host_models rths_host_report)

@@ -217,6 +217,15 @@ HInfinityDesign design_steps(const HInfinityDesignParameters& parameters) {
   seal_coefficient_image(image);
   const Status status = check_coefficient_image(image, image.sample_rate_hz);
   if (status != Status::ok) throw std::runtime_error(std::string("the designed controller fails the image check: ") + describe(status));
+  if (p.reference_path.enabled) {
+    // Two degrees of freedom: the feedback C F above is final (its margins do not change);
+    // the reference path P is designed on the tick's tracking loop with this very image.
+    d.reference_prefilter = design_reference_prefilter(d.plant, image, p.requirements.io_latency_ticks, p.reference_path);
+    image = with_reference_prefilter(image, d.reference_prefilter.used);
+    const Status merged = check_coefficient_image(image, image.sample_rate_hz);
+    if (merged != Status::ok)
+      throw std::runtime_error(std::string("the controller with its reference path fails the image check: ") + describe(merged));
+  }
   d.image = image;
   d.real_loop = assess_real_loop(d.plant, d.image, p.requirements.io_latency_ticks);
   d.violations = real_loop_violations(d.real_loop, p.requirements, d.plant);

@@ -270,7 +270,7 @@ TEST(Images, UnknownFlagsAreRefusedByRunAndArithmetic) {
 std::string unsealed_image(std::size_t size) {
   std::string bytes(size, '\0');
   for (std::size_t i = 0; i < size; ++i) bytes[i] = static_cast<char>((i * 131u) & 0xFF);
-  target::ImageHeader header{target::kImageHeaderMagic, target::kImageHeaderVersion, sizeof(target::ImageHeader), 0, 0};
+  target::ImageHeader header{target::kImageHeaderMagic, target::kImageHeaderVersion, sizeof(target::ImageHeader), 0, 0, {}, {}};
   std::memcpy(&bytes[target::kImageHeaderOffset], &header, sizeof header);
   return bytes;
 }

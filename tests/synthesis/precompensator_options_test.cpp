@@ -24,15 +24,6 @@ HInfinityDesignParameters integrating_target() {
   return p;
 }
 
-HInfinityDesignParameters thesis_with_mode(double hz, double damping) {
-  HInfinityDesignParameters p = read_design_file(kThesisDesign);
-  const double w = 2 * M_PI * hz;
-  p.plant_numerator = scale(p.plant_numerator, w * w);
-  p.plant_denominator = multiply(p.plant_denominator, {1, 2 * damping * w, w * w});
-  p.roll_off_poles = -1;
-  return p;
-}
-
 double smallest_pole_magnitude(const StateSpace& s) { return poles(s).cwiseAbs().minCoeff(); }
 
 // Static gain x_m/x_d of the tick-exact loop (z = 1).

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "host-tools/analysis/rths_loop_model.hpp"
 #include "host-tools/design/butterworth_filter.hpp"
 #include "host-tools/design/fixed_point_scaling.hpp"
 
@@ -16,23 +17,6 @@ using Complex = std::complex<double>;
 
 [[noreturn]] void bad(const std::string& field, const std::string& what) {
   throw std::invalid_argument("reference_path." + field + ": " + what);
-}
-
-StateSpace controller_of(const CoefficientImage& image) {
-  const int n = image.controller_order;
-  StateSpace s;
-  s.a = Eigen::MatrixXd(n, n);
-  s.b = Eigen::MatrixXd(n, 2);
-  s.c = Eigen::MatrixXd(1, n);
-  s.d = Eigen::MatrixXd(1, 2);
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) s.a(i, j) = image.a[i][j];
-    s.b(i, 0) = image.b[i][0];
-    s.b(i, 1) = image.b[i][1];
-    s.c(0, i) = image.c[i];
-  }
-  s.d << image.d[0], image.d[1];
-  return s;
 }
 
 // Real factors of a root list (conjugate pairs kept together): quadratics z^2 - 2 Re z + |r|^2
@@ -93,7 +77,7 @@ StateSpace tracking_transfer(const StateSpace& plant_continuous, const Coefficie
   const double period = 1.0 / image.sample_rate_hz;
   const StateSpace plant = zero_order_hold(plant_continuous, period);
   const StateSpace filter = biquad_cascade_system(image.feedback_filter, image.filter_sections);
-  const StateSpace controller = controller_of(image);
+  const StateSpace controller = image_controller(image);
   const int np = plant.states(), nf = filter.states(), nc = controller.states();
   const int lp = 0, lf = np, lc = np + nf, ll = np + nf + nc, n = ll + latency, input = n;
   const auto zero = [&] { return Row::Zero(n + 1); };
@@ -241,7 +225,7 @@ ReferencePrefilter design_reference_prefilter(const StateSpace& plant_continuous
 }
 
 CoefficientImage with_reference_prefilter(const CoefficientImage& image, const StateSpace& prefilter) {
-  const StateSpace c = controller_of(image);
+  const StateSpace c = image_controller(image);
   const int np = prefilter.states(), nc = c.states(), n = np + nc;
   if (n > kMaxControllerOrder)
     throw std::invalid_argument("reference_path.order: prefilter and controller have " + std::to_string(n) +

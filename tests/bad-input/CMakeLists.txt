@@ -17,8 +17,11 @@ include(GoogleTest)
 # The generated sweeps (NumericFieldSweep.*) run some 400 full tests each: they run in the plain
 # build only (label "plain", tests/CMakeLists.txt), the rest under ASan as well. 600 s: a hang
 # still fails, it only fails later on a loaded 2-core machine.
-gtest_discover_tests(rths_bad_input_tests TEST_FILTER "NumericFieldSweep.*"
-                     PROPERTIES LABELS "bad_input;plain" TIMEOUT 600 DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(rths_bad_input_tests TEST_FILTER "NumericFieldSweep.*" TEST_LIST rths_numeric_field_sweep_tests
+                     PROPERTIES LABELS bad_input TIMEOUT 600 DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(rths_bad_input_tests TEST_FILTER "-NumericFieldSweep.*"
                      PROPERTIES LABELS bad_input TIMEOUT 600 DISCOVERY_TIMEOUT 60)
+# The second label goes on after discovery: gtest_discover_tests writes a list-valued property
+# as separate words (LABELS bad_input plain sets only bad_input).
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/numeric_field_sweep_is_plain.cmake)
 rths_plain_suite_programs(rths_bad_input_tests)

@@ -21,6 +21,15 @@ asan_runs=$(ctest --preset asan -N | names)
 plain_in_asan_build=$(ctest --test-dir "$asan_build" -N -L '^plain$' | names)
 [ -n "$plain_runs" ] || { echo "every_test_runs_once: the plain preset runs no test" >&2; exit 1; }
 [ -n "$asan_runs" ] || { echo "every_test_runs_once: the asan preset runs no test" >&2; exit 1; }
+# What must not run under a sanitizer (QEMU, UML, benchmarks, the sweeps), by name or label: a
+# test that has lost its "plain" label shows here.
+wrong=$( (ctest --preset asan -N -L '^(target|bench|fuzz|slicot)$' | names
+          echo "$asan_runs" | grep -E '^(can_uml|can_a53|NumericFieldSweep[.])' || true) | sort -u | sed '/^$/d')
+if [ -n "$wrong" ]; then
+  echo "every_test_runs_once: these tests need the plain build but are not labelled \"plain\":" >&2
+  echo "$wrong" >&2
+  exit 1
+fi
 missing=$(comm -23 <(echo "$plain_in_asan_build") <(echo "$plain_runs"))
 if [ -n "$missing" ]; then
   echo "every_test_runs_once: these \"plain\" tests would run nowhere (add their program to rths_plain_suite):" >&2

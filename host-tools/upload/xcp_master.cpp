@@ -163,13 +163,20 @@ bool XcpMaster::synch() {
     // ERR_CMD_SYNCH is the normal answer; any other answer still shows the node is there.
     answered = failure.kind != XcpFailure::Kind::no_response;
   }
+  drain_late_frames();
+  return answered;
+}
+
+void XcpMaster::drain_late_frames() {
   // Let late frames of the abandoned command arrive and discard them, so that the repeat is
-  // not answered by its predecessor's response (XCP on CAN has no sequence numbers).
+  // not answered by its predecessor's response (XCP on CAN has no sequence numbers). They may
+  // also be the node's answers to another master's commands still in flight: that master's
+  // block goes on arriving after our CONNECT took the node over, and each of its frames is
+  // answered with an error that looks like ours. Wait for the bus to go quiet.
   const int quiet_ms = std::max(1, options_.timeout_ms / 4);
   CanFrame late;
   for (int frames = 0; frames < 1000 && port_.receive(late, quiet_ms); ++frames) note_event(late);
   if (session_lost_) session_lost();
-  return answered;
 }
 
 void XcpMaster::restore_session() {
@@ -230,7 +237,11 @@ bool XcpMaster::recover(const XcpFailure& failure, RefusalPolicy policy) {
   ++retries_used_;
   if (failure.kind == XcpFailure::Kind::refused && failure.error_code == ERR_CMD_BUSY)
     std::this_thread::sleep_for(std::chrono::milliseconds(options_.timeout_ms));
-  // Resynchronise; a node that does not answer SYNCH may have dropped the session.
+  // Resynchronise; a node that does not answer SYNCH may have dropped the session. A refusal
+  // may be an answer to someone else's frame (can_uml_two_masters: master A's DOWNLOAD_NEXT
+  // frames, delayed by a relay, were refused as locked while master B waited for its own
+  // answers, and B's eleven quick reconnects all fell inside A's tail): drain before restoring.
+  if (transient) drain_late_frames();
   if (transient || !synch()) restore_session();
   return true;
 }

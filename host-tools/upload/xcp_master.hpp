@@ -101,6 +101,7 @@ class XcpMaster {
   void note_event(const CanFrame& frame);
   [[noreturn]] void session_lost();
   bool synch();  // true when the node answered
+  void drain_late_frames();  // until the bus is quiet for a quarter of the timeout
   void set_mta(std::uint32_t address);
   [[noreturn]] void refused(const std::vector<std::uint8_t>& command, const xcp::XcpPacket& packet);
 

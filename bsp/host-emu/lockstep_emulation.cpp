@@ -30,8 +30,6 @@ class LockstepEmulation::Engine {
 
 namespace {
 
-constexpr std::uint64_t kNanosecondsPerSecond = 1000000000;
-
 // When each tick starts and ends, for the board's tick watchdog. Lockstep: virtual nanoseconds,
 // tick k due at floor(k * 1e9 / rate) (shifted by any injected timer stall), a tick's work
 // taking no time unless a long tick is injected: without injected faults the watchdog's inputs

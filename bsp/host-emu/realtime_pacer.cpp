@@ -12,8 +12,6 @@
 namespace rths {
 namespace {
 
-constexpr std::int64_t kNanosecondsPerSecond = 1000000000;
-
 std::int64_t monotonic_now_ns() {
   timespec now{};
   clock_gettime(CLOCK_MONOTONIC, &now);

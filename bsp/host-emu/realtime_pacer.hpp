@@ -23,6 +23,9 @@
 //    as min / mean / max and a histogram; overrun ticks are included with their lateness.
 namespace rths {
 
+// Shared by the pacer's deadlines and the lockstep board's virtual clock.
+inline constexpr std::int64_t kNanosecondsPerSecond = 1000000000;
+
 struct RealtimePacingSettings {
   std::uint32_t tick_rate_hz = 0;    // the rig's (TestSetup::rate_hz()); start() refuses 0
   int fifo_priority = 80;            // 1..99 for SCHED_FIFO; 0 leaves the scheduling policy alone

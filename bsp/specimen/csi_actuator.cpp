@@ -1,15 +1,13 @@
 #include "bsp/specimen/csi_actuator.hpp"
 
+#include "firmware/core/value_checks.hpp"
+
 #include "bsp/specimen/matrix_exponential.hpp"
 
 namespace rths {
 namespace {
 
 constexpr int kAugmented = kCsiMaxStates + 1;
-
-bool positive(double v) { return v > 0 && v - v == 0; }
-bool non_negative(double v) { return v >= 0 && v - v == 0; }
-double magnitude(double v) { return v < 0 ? -v : v; }
 
 // Radix-2 balancing (Parlett and Reinsch): scale[i] such that M'_ij = M_ij scale[j] / scale[i]
 // has comparable row and column norms. Powers of two: the scaling itself is exact.
@@ -51,13 +49,13 @@ void balance(double (&m)[N][N], int n, double (&scale)[N]) {
 }  // namespace
 
 Status CsiActuator::configure(const CsiActuatorParameters& p, const SpecimenProperties& specimen, double period) {
-  if (!positive(period) || !positive(p.proportional_gain) || !positive(p.valve_flow_gain) || !positive(p.piston_area) ||
-      !positive(p.oil_bulk_modulus) || !positive(p.chamber_volume) || !non_negative(p.leakage_coefficient) ||
-      !non_negative(p.piston_mass) || !non_negative(specimen.mass) || !non_negative(specimen.damping) ||
-      !non_negative(specimen.stiffness) || !positive(specimen.mass + p.piston_mass))
+  if (!is_positive(period) || !is_positive(p.proportional_gain) || !is_positive(p.valve_flow_gain) || !is_positive(p.piston_area) ||
+      !is_positive(p.oil_bulk_modulus) || !is_positive(p.chamber_volume) || !is_non_negative(p.leakage_coefficient) ||
+      !is_non_negative(p.piston_mass) || !is_non_negative(specimen.mass) || !is_non_negative(specimen.damping) ||
+      !is_non_negative(specimen.stiffness) || !is_positive(specimen.mass + p.piston_mass))
     return Status::bad_structure;
-  if (!(p.valve_order == 1 && positive(p.valve_time_constant)) &&
-      !(p.valve_order == 2 && positive(p.valve_frequency_hz) && positive(p.valve_damping_ratio)))
+  if (!(p.valve_order == 1 && is_positive(p.valve_time_constant)) &&
+      !(p.valve_order == 2 && is_positive(p.valve_frequency_hz) && is_positive(p.valve_damping_ratio)))
     return Status::bad_structure;
   const int n = p.valve_order == 1 ? 4 : 5;
   double a[kCsiMaxStates][kCsiMaxStates] = {};

@@ -1,5 +1,7 @@
 #include "bsp/specimen/servo_hydraulic_actuator.hpp"
 
+#include "firmware/core/value_checks.hpp"
+
 #include <cmath>
 
 #include "bsp/specimen/orifice_flow.hpp"
@@ -7,9 +9,6 @@
 namespace rths {
 namespace {
 
-bool finite(double value) { return value - value == 0.0; }
-bool positive(double value) { return finite(value) && value > 0.0; }
-bool non_negative(double value) { return finite(value) && value >= 0.0; }
 
 // 2 pi to double precision, written out: no libm constant or function is used in the model.
 constexpr double kTwoPi = 6.283185307179586;
@@ -19,15 +18,15 @@ constexpr double kTwoPi = 6.283185307179586;
 Status ServoHydraulicActuator::configure(const ServoHydraulicParameters& p, const SpecimenProperties& specimen,
                                          double period) {
   const bool valid =
-      positive(p.proportional_gain) && non_negative(p.integral_gain) && non_negative(p.derivative_gain) &&
-      positive(p.inner_loop_units_per_volt) && positive(p.valve_full_scale_volts) &&
-      positive(p.valve_natural_frequency_hz) && positive(p.valve_damping_ratio) && positive(p.valve_rated_flow) &&
-      positive(p.valve_rated_pressure_drop) && finite(p.supply_pressure) && finite(p.return_pressure) &&
-      p.supply_pressure > p.return_pressure && positive(p.bulk_modulus) && positive(p.piston_area) &&
-      positive(p.stroke) && positive(p.dead_volume) && non_negative(p.leakage_coefficient) &&
-      positive(p.piston_mass) && non_negative(p.friction) && p.substeps >= 1 &&
-      p.substeps <= kMaxServoHydraulicSubsteps && non_negative(specimen.mass) && non_negative(specimen.damping) &&
-      non_negative(specimen.stiffness) && positive(period);
+      is_positive(p.proportional_gain) && is_non_negative(p.integral_gain) && is_non_negative(p.derivative_gain) &&
+      is_positive(p.inner_loop_units_per_volt) && is_positive(p.valve_full_scale_volts) &&
+      is_positive(p.valve_natural_frequency_hz) && is_positive(p.valve_damping_ratio) && is_positive(p.valve_rated_flow) &&
+      is_positive(p.valve_rated_pressure_drop) && is_finite(p.supply_pressure) && is_finite(p.return_pressure) &&
+      p.supply_pressure > p.return_pressure && is_positive(p.bulk_modulus) && is_positive(p.piston_area) &&
+      is_positive(p.stroke) && is_positive(p.dead_volume) && is_non_negative(p.leakage_coefficient) &&
+      is_positive(p.piston_mass) && is_non_negative(p.friction) && p.substeps >= 1 &&
+      p.substeps <= kMaxServoHydraulicSubsteps && is_non_negative(specimen.mass) && is_non_negative(specimen.damping) &&
+      is_non_negative(specimen.stiffness) && is_positive(period);
   if (!valid) return Status::bad_limit;
 
   proportional_gain_ = p.proportional_gain;

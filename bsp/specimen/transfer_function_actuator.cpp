@@ -1,11 +1,12 @@
 #include "bsp/specimen/transfer_function_actuator.hpp"
 
+#include "firmware/core/value_checks.hpp"
+
 #include "bsp/specimen/matrix_exponential.hpp"
 
 namespace rths {
 namespace {
 
-bool finite(double value) { return value - value == 0.0; }
 
 // A power of two near a0^(1/n), found without libm so that every board computes the same one;
 // 0 when a0 is not finite. A finite double lies within 2^-1074 .. 2^1024, so the halvings and
@@ -14,7 +15,7 @@ bool finite(double value) { return value - value == 0.0; }
 constexpr int kMostBinaryExponentSteps = 1100;
 
 double power_of_two_scale(double a0, int n) {
-  if (!finite(a0)) return 0.0;
+  if (!is_finite(a0)) return 0.0;
   double magnitude = a0 < 0 ? -a0 : a0;
   if (magnitude == 0.0) return 1.0;
   int exponent = 0;  // magnitude ~ 2^exponent
@@ -41,11 +42,11 @@ Status TransferFunctionActuator::configure(const TransferFunction& plant, double
   const int m = plant.numerator_degree;
   if (n < 1 || n > kMaxPlantOrder || m < 0 || n - m < 3 || !(period > 0)) return Status::bad_dimension;
   const double lead = plant.denominator[0];
-  if (!finite(lead) || lead == 0.0) return Status::bad_structure;
+  if (!is_finite(lead) || lead == 0.0) return Status::bad_structure;
   for (int i = 0; i <= n; ++i)
-    if (!finite(plant.denominator[i])) return Status::not_finite;
+    if (!is_finite(plant.denominator[i])) return Status::not_finite;
   for (int i = 0; i <= m; ++i)
-    if (!finite(plant.numerator[i])) return Status::not_finite;
+    if (!is_finite(plant.numerator[i])) return Status::not_finite;
 
   // Monic denominator s^n + a[n-1] s^(n-1) + ... + a[0]; numerator b[j] multiplies s^j.
   double a[kMaxPlantOrder], b[kMaxPlantOrder]{};
@@ -53,7 +54,7 @@ Status TransferFunctionActuator::configure(const TransferFunction& plant, double
   for (int j = 0; j <= m; ++j) b[j] = plant.numerator[m - j] / lead;
   // Each coefficient is finite, but a tiny leading one can overflow their quotients.
   for (int j = 0; j < n; ++j)
-    if (!finite(a[j]) || !finite(b[j])) return Status::not_finite;
+    if (!is_finite(a[j]) || !is_finite(b[j])) return Status::not_finite;
   const double w0 = power_of_two_scale(a[0], n);
   if (w0 == 0.0) return Status::not_finite;
 
@@ -90,7 +91,7 @@ Status TransferFunctionActuator::configure(const TransferFunction& plant, double
   // The discretised plant must be finite too: an enormous a[j] w0^k would make it infinite.
   for (int i = 0; i <= n; ++i)
     for (int j = 0; j <= n; ++j)
-      if (!finite(exponential[i][j])) return Status::not_finite;
+      if (!is_finite(exponential[i][j])) return Status::not_finite;
   order_ = n;
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) transition_[i][j] = exponential[i][j];

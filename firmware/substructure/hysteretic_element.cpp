@@ -1,9 +1,10 @@
 #include "firmware/substructure/hysteretic_element.hpp"
 
+#include "firmware/core/value_checks.hpp"
+
 namespace rths {
 namespace {
 
-bool finite(double value) { return value - value == 0.0; }
 
 // An elastic-perfectly-plastic component: elastic trial from the committed force, then the
 // yield surface |f| <= capacity. Exact for any increment.
@@ -61,7 +62,7 @@ Status make_element_parameters(const ElementConfiguration& c, int dofs, ElementP
                             c.break_deformation[1], c.post_yield_ratio, c.bouc_wen_a, c.bouc_wen_beta,
                             c.bouc_wen_gamma, c.gravity_load, c.height};
   for (double value : numbers) {
-    if (!finite(value)) {
+    if (!is_finite(value)) {
       problem = "a parameter is not finite";
       return Status::not_finite;
     }

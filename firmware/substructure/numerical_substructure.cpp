@@ -1,5 +1,7 @@
 #include "firmware/substructure/numerical_substructure.hpp"
 
+#include "firmware/core/value_checks.hpp"
+
 #include "firmware/substructure/small_matrix.hpp"
 
 namespace rths {
@@ -9,8 +11,6 @@ inline constexpr int kDefaultNewtonIterations = 4;
 inline constexpr double kDefaultNewtonTolerance = 1e-10;
 inline constexpr int kMostNewtonIterations = 50;
 
-bool finite(double value) { return value - value == 0.0; }
-double magnitude(double value) { return value < 0 ? -value : value; }
 
 Status fail(StructureProblem& problem, const char* field, int index, const char* text, Status status) {
   problem.field = field;
@@ -23,7 +23,7 @@ Status fail(StructureProblem& problem, const char* field, int index, const char*
 Status check_matrix(int n, const SmallMatrix& a, const char* field, StructureProblem& problem) {
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
-      if (!finite(a[i][j])) return fail(problem, field, i, "entry is not finite", Status::not_finite);
+      if (!is_finite(a[i][j])) return fail(problem, field, i, "entry is not finite", Status::not_finite);
       if (magnitude(a[i][j] - a[j][i]) > 1e-12 * (magnitude(a[i][j]) + magnitude(a[j][i])))
         return fail(problem, field, i, "matrix is not symmetric", Status::bad_structure);
     }
@@ -55,7 +55,7 @@ Status NumericalSubstructure::configure(const StructureConfiguration& configurat
 Status NumericalSubstructure::configure(const StructureConfiguration& c, StructureProblem& problem) {
   const int n = c.dofs;
   if (n < 1 || n > kMaxDofs) return fail(problem, "dofs", -1, "must be 1..kMaxDofs (10)", Status::bad_dimension);
-  if (!finite(c.time_step) || !(c.time_step > 0))
+  if (!is_finite(c.time_step) || !(c.time_step > 0))
     return fail(problem, "time_step", -1, "must be positive and finite", Status::bad_structure);
   if (c.integrator != Integrator::chen_ricles && c.integrator != Integrator::newmark_average)
     return fail(problem, "integrator", -1, "unknown integrator", Status::bad_structure);
@@ -65,11 +65,11 @@ Status NumericalSubstructure::configure(const StructureConfiguration& c, Structu
   if (status != Status::ok) return status;
   for (int i = 0; i < n; ++i) {
     if (!(c.mass[i][i] > 0)) return fail(problem, "mass", i, "diagonal entry must be positive", Status::bad_structure);
-    if (!finite(c.earthquake_mass[i])) return fail(problem, "earthquake_mass", i, "not finite", Status::not_finite);
+    if (!is_finite(c.earthquake_mass[i])) return fail(problem, "earthquake_mass", i, "not finite", Status::not_finite);
   }
-  if (!finite(c.rayleigh_mass_coefficient) || !(c.rayleigh_mass_coefficient >= 0))
+  if (!is_finite(c.rayleigh_mass_coefficient) || !(c.rayleigh_mass_coefficient >= 0))
     return fail(problem, "rayleigh_mass_coefficient", -1, "must be finite and >= 0", Status::bad_structure);
-  if (!finite(c.rayleigh_stiffness_coefficient) || !(c.rayleigh_stiffness_coefficient >= 0))
+  if (!is_finite(c.rayleigh_stiffness_coefficient) || !(c.rayleigh_stiffness_coefficient >= 0))
     return fail(problem, "rayleigh_stiffness_coefficient", -1, "must be finite and >= 0", Status::bad_structure);
   if (c.actuators < 1 || c.actuators > kMaxActuators)
     return fail(problem, "actuators", -1, "must be 1..kMaxActuators", Status::bad_dimension);
@@ -79,14 +79,14 @@ Status NumericalSubstructure::configure(const StructureConfiguration& c, Structu
     for (int b = 0; b < a; ++b)
       if (c.actuator_dof[b] == c.actuator_dof[a])
         return fail(problem, "actuator_dof", a, "two actuators on one DOF", Status::bad_structure);
-    if (!finite(c.physical_damping_estimate[a]) || !finite(c.physical_stiffness_estimate[a]))
+    if (!is_finite(c.physical_damping_estimate[a]) || !is_finite(c.physical_stiffness_estimate[a]))
       return fail(problem, "physical_stiffness_estimate", a, "not finite", Status::not_finite);
   }
   if (c.element_count < 0 || c.element_count > kMaxElements)
     return fail(problem, "element_count", -1, "must be 0..kMaxElements", Status::bad_dimension);
   if (c.newton_max_iterations < 0 || c.newton_max_iterations > kMostNewtonIterations)
     return fail(problem, "newton_max_iterations", -1, "must be 0 (default) .. 50", Status::bad_structure);
-  if (!finite(c.newton_tolerance) || !(c.newton_tolerance >= 0))
+  if (!is_finite(c.newton_tolerance) || !(c.newton_tolerance >= 0))
     return fail(problem, "newton_tolerance", -1, "must be finite and >= 0 (0: default)", Status::bad_structure);
 
   // Elements: parameters, their initial stiffness, the P-Delta (geometric) stiffness.

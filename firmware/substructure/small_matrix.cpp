@@ -1,10 +1,8 @@
 #include "firmware/substructure/small_matrix.hpp"
 
-namespace rths {
-namespace {
-double magnitude(double value) { return value < 0 ? -value : value; }
-}  // namespace
+#include "firmware/core/value_checks.hpp"
 
+namespace rths {
 bool invert_small_matrix(int n, const SmallMatrix& a, SmallMatrix& inverse) {
   double work[kMaxDofs][kMaxDofs];
   double largest = 0;

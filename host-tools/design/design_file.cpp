@@ -8,7 +8,8 @@
 namespace rths::host {
 namespace {
 
-void parse_transfer_function(const JsonFields& f, Polynomial& numerator, Polynomial& denominator) {
+// A plant or target given as a transfer function or (plant only) as state space "a", "b", "c", "d".
+void parse_plant_or_transfer_function(const JsonFields& f, Polynomial& numerator, Polynomial& denominator) {
   if (f.has("a")) {
     f.only({"a", "b", "c", "d"});
     StateSpace s;
@@ -159,10 +160,10 @@ HInfinityDesignParameters parse_design(const JsonFields& fields) {
   HInfinityDesignParameters p;
   // A whole number of hertz (the coefficient image stores it as one: 1024.5 is not rounded).
   p.sample_rate_hz = double(fields.integer_in_or("sample_rate_hz", 1024, 1, 1000000, "Hz"));
-  parse_transfer_function(fields.object("plant"), p.plant_numerator, p.plant_denominator);
+  parse_plant_or_transfer_function(fields.object("plant"), p.plant_numerator, p.plant_denominator);
   const JsonFields target = fields.object("target");
   target.only({"numerator", "denominator"});
-  parse_transfer_function(target, p.target_numerator, p.target_denominator);
+  parse_plant_or_transfer_function(target, p.target_numerator, p.target_denominator);
   if (fields.has("filter")) {
     const JsonFields filter = fields.object("filter");
     filter.only({"type", "order", "cutoff_hz", "in_design_plant"});

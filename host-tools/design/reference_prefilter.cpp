@@ -15,7 +15,7 @@ namespace {
 using Row = Eigen::RowVectorXd;
 using Complex = std::complex<double>;
 
-[[noreturn]] void bad(const std::string& field, const std::string& what) {
+[[noreturn]] void bad_reference_path(const std::string& field, const std::string& what) {
   throw std::invalid_argument("reference_path." + field + ": " + what);
 }
 
@@ -122,9 +122,9 @@ StateSpace tracking_transfer(const StateSpace& plant_continuous, const Coefficie
 
 std::vector<double> phase_matching_fir(const std::vector<Complex>& not_inverted, int taps, double band_hz,
                                        double above_band_weight, double sample_rate_hz) {
-  if (taps < 1 || taps > 16) bad("fir_taps", "must be 1..16, found " + std::to_string(taps));
-  if (!(band_hz > 0 && band_hz < sample_rate_hz / 2)) bad("band_hz", "must be in (0, Nyquist)");
-  if (!(above_band_weight >= 0)) bad("above_band_weight", "must be >= 0");
+  if (taps < 1 || taps > 16) bad_reference_path("fir_taps", "must be 1..16, found " + std::to_string(taps));
+  if (!(band_hz > 0 && band_hz < sample_rate_hz / 2)) bad_reference_path("band_hz", "must be in (0, Nyquist)");
+  if (!(above_band_weight >= 0)) bad_reference_path("above_band_weight", "must be >= 0");
   Complex static_gain = 1.0;
   for (const Complex& zeta : not_inverted) static_gain *= 1.0 - zeta;
   const auto b_u = [&](Complex q) {
@@ -163,8 +163,8 @@ std::vector<double> phase_matching_fir(const std::vector<Complex>& not_inverted,
 
 ReferencePrefilter design_reference_prefilter(const StateSpace& plant_continuous, const CoefficientImage& image,
                                               int latency, const ReferencePathParameters& p) {
-  if (!(p.invertible_radius > 0 && p.invertible_radius <= 1)) bad("invertible_radius", "must be in (0, 1]");
-  if (!(p.minimum_damping >= 0 && p.minimum_damping < 1)) bad("minimum_damping", "must be in [0, 1)");
+  if (!(p.invertible_radius > 0 && p.invertible_radius <= 1)) bad_reference_path("invertible_radius", "must be in (0, 1]");
+  if (!(p.minimum_damping >= 0 && p.minimum_damping < 1)) bad_reference_path("minimum_damping", "must be in [0, 1)");
   const double rate = image.sample_rate_hz, period = 1.0 / rate;
   ReferencePrefilter r;
   r.tracking = tracking_transfer(plant_continuous, image, latency);
@@ -202,13 +202,13 @@ ReferencePrefilter design_reference_prefilter(const StateSpace& plant_continuous
   const int room = kMaxControllerOrder - image.controller_order;
   const int order = p.order > 0 ? p.order : room;
   if (order > room)
-    bad("order", std::to_string(order) + " states do not fit beside the controller's " + std::to_string(image.controller_order) +
+    bad_reference_path("order", std::to_string(order) + " states do not fit beside the controller's " + std::to_string(image.controller_order) +
                      " (the image holds " + std::to_string(kMaxControllerOrder) + ")");
   if (order >= r.exact.states()) {
     r.used = r.exact;
     return r;
   }
-  if (order < 1) bad("order", "no room beside the controller's " + std::to_string(image.controller_order) + " states");
+  if (order < 1) bad_reference_path("order", "no room beside the controller's " + std::to_string(image.controller_order) + " states");
   // Balanced truncation in discrete time through the bilinear map (Hankel singular values and
   // the H-infinity error bound are invariant under it).
   const ReducedModel reduced = balanced_truncation(inverse_tustin(r.exact, period, 0.0), order);

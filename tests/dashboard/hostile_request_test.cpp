@@ -64,8 +64,6 @@ class DashboardServerTest : public ::testing::Test {
   std::unique_ptr<httplib::Client> client_;
 };
 
-}  // namespace
-
 TEST_F(DashboardServerTest, ListensOnLoopbackOnlyByDefault) {
   // /proc/net/tcp lists every listening IPv4 socket with its local address in hex.
   std::ifstream table("/proc/net/tcp");
@@ -469,3 +467,5 @@ TEST_F(DashboardServerTest, WatchRequestsAtOnceLeaveOneWatcher) {
   ASSERT_TRUE(status) << "the server is gone";
   EXPECT_EQ(status->status, 200);
 }
+
+}  // namespace

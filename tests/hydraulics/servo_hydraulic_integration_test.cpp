@@ -9,12 +9,13 @@
 
 #include "bsp/specimen/orifice_flow.hpp"
 #include "bsp/specimen/servo_hydraulic_actuator.hpp"
+#include "tests/hydraulics/thesis_specimen.hpp"
 
 namespace rths {
 namespace {
 
-constexpr double kPeriod = 1.0 / 1024.0;
-constexpr SpecimenProperties kSpecimen{8.55e-2, 5.47, 8.6e3};
+using hydraulics_test::kPeriod;
+using hydraulics_test::kSpecimen;
 
 // A demanding command: a 0.15 in, 5 Hz sine (1.3 kip of spring force, 70 % of the actuator's
 // capacity) on top of a 0.05 in step at tick 0, run for 0.5 s. The valve reverses ten times.

@@ -8,13 +8,13 @@
 #include "bsp/specimen/servo_hydraulic_actuator.hpp"
 #include "linearised_servo_hydraulic.hpp"
 #include "sine_response.hpp"
+#include "tests/hydraulics/thesis_specimen.hpp"
 
 namespace rths {
 namespace {
 
-constexpr double kPeriod = 1.0 / 1024.0;
-// The thesis's specimen (Table 1).
-constexpr SpecimenProperties kSpecimen{8.55e-2, 5.47, 8.6e3};
+using hydraulics_test::kPeriod;
+using hydraulics_test::kSpecimen;
 // The model's response departs from its linearisation in proportion to the amplitude (the
 // orifice law's kink at spool = 0 makes the valve's pressure sensitivity grow with |spool|): at
 // 0.005 in the gain is 0.65 % low at 20 Hz. The small-signal response is therefore taken as the

@@ -214,9 +214,9 @@ INSTANTIATE_TEST_SUITE_P(Safety, EveryReaction,
 
 // The command limits themselves ("indicate" by default: the command is clamped and rate
 // limited, a warning latches, the test goes on).
-class CommandLimits : public ::testing::TestWithParam<int> {};
+class CommandLimiting : public ::testing::TestWithParam<int> {};
 
-TEST_P(CommandLimits, MagnitudeIsClampedAndIndicated) {
+TEST_P(CommandLimiting, MagnitudeIsClampedAndIndicated) {
   HostSetup setup = shared_setup(GetParam());
   setup.scenario.ground_acceleration = setup.ground.data();
   // The nominal run's command peaks at about 0.035 in (rths run). An RTHS whose actuator cannot
@@ -244,7 +244,7 @@ TEST_P(CommandLimits, MagnitudeIsClampedAndIndicated) {
   EXPECT_TRUE(tick.safety().latched(TripCause::command_magnitude));
 }
 
-TEST_P(CommandLimits, RateIsLimitedAndIndicated) {
+TEST_P(CommandLimiting, RateIsLimitedAndIndicated) {
   HostSetup setup = shared_setup(GetParam());
   setup.scenario.ground_acceleration = setup.ground.data();
   // 0.0004 in per tick = 0.41 in/s, below the test's peak rate (~1 in/s). A feedback
@@ -317,7 +317,7 @@ TEST_P(BumplessTransfer, HoldThenResumeOnTheRig) {
               kThesisControllerNames[GetParam()], held, desired_at_resume, invariants.largest_step, rate);
 }
 
-INSTANTIATE_TEST_SUITE_P(Safety, CommandLimits, ::testing::Range(0, kThesisTestFileCount), controller_name);
+INSTANTIATE_TEST_SUITE_P(Safety, CommandLimiting, ::testing::Range(0, kThesisTestFileCount), controller_name);
 INSTANTIATE_TEST_SUITE_P(Safety, BumplessTransfer, ::testing::Range(0, kThesisTestFileCount), controller_name);
 
 }  // namespace

@@ -14,8 +14,6 @@
 namespace rths::test {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 struct Energies {
   double input = 0, kinetic = 0, strain = 0, damped = 0, element_work = 0, element_stored = 0;
   double hysteretic() const { return element_work - element_stored; }

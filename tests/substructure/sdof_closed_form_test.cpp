@@ -11,8 +11,6 @@
 namespace rths::test {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 struct Oscillator {
   double mass = 2.0;
   double frequency = 2 * kPi * 2.0;  // rad/s

@@ -7,6 +7,8 @@
 // run the integrator without a physical part (measured force zero).
 namespace rths::test {
 
+inline constexpr double kPi = 3.14159265358979323846;
+
 inline StructureConfiguration sdof(double mass, double damping, double stiffness, double time_step,
                                    Integrator integrator) {
   StructureConfiguration c{};

@@ -14,11 +14,12 @@
 #include "host-tools/design/butterworth_filter.hpp"
 #include "host-tools/design/design_command.hpp"
 #include "host-tools/design/design_file.hpp"
+#include "tests/synthesis/thesis_design.hpp"
 
 namespace rths::host {
 namespace {
 
-const std::string kThesisDesign = std::string(RTHS_SOURCE_DIR) + "/examples/designs/thesis-hinf.json";
+using synthesis_test::kThesisDesign;
 
 Eigen::MatrixXd matrix_of(const nlohmann::json& rows) {
   Eigen::MatrixXd m(rows.size(), rows.empty() ? 0 : rows[0].size());

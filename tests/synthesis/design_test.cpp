@@ -11,16 +11,13 @@
 #include "host-tools/config/config_error.hpp"
 #include "host-tools/design/design_command.hpp"
 #include "host-tools/design/design_file.hpp"
+#include "tests/synthesis/thesis_design.hpp"
 
 namespace rths::host {
 namespace {
 
-const std::string kThesisDesign = std::string(RTHS_SOURCE_DIR) + "/examples/designs/thesis-hinf.json";
-
-const HInfinityDesign& thesis_design() {
-  static const HInfinityDesign design = design_h_infinity_from_file(kThesisDesign);
-  return design;
-}
+using synthesis_test::kThesisDesign;
+using synthesis_test::thesis_design;
 
 TEST(ThesisDesign, RiccatiResidualsAreSmallAndSolutionsStabilise) {
   const HInfinityDesign& d = thesis_design();

@@ -11,11 +11,13 @@
 #include "host-tools/design/design_command.hpp"
 #include "host-tools/design/design_file.hpp"
 #include "host-tools/analysis/rths_loop_model.hpp"
+#include "tests/synthesis/thesis_design.hpp"
 
 namespace rths::host {
 namespace {
 
-const std::string kThesisDesign = std::string(RTHS_SOURCE_DIR) + "/examples/designs/thesis-hinf.json";
+using synthesis_test::kThesisDesign;
+using synthesis_test::thesis_design;
 
 nlohmann::json thesis_json() {
   std::ifstream stream(kThesisDesign);
@@ -40,11 +42,6 @@ int run_design(const std::vector<std::string>& arguments, std::string& printed) 
   printed = testing::internal::GetCapturedStdout();
   printed += testing::internal::GetCapturedStderr();
   return status;
-}
-
-const HInfinityDesign& thesis_design() {
-  static const HInfinityDesign design = design_h_infinity_from_file(kThesisDesign);
-  return design;
 }
 
 // G' = r G / (1 - G + r G): the closed P loop at r times the gain, evaluated from G's response

@@ -9,11 +9,12 @@
 #include "host-tools/analysis/rths_analysis.hpp"
 #include "host-tools/config/config_error.hpp"
 #include "host-tools/design/design_file.hpp"
+#include "tests/synthesis/thesis_design.hpp"
 
 namespace rths::host {
 namespace {
 
-const std::string kThesisDesign = std::string(RTHS_SOURCE_DIR) + "/examples/designs/thesis-hinf.json";
+using synthesis_test::kThesisDesign;
 constexpr double kPeriod = 1.0 / 1024;
 
 // The thesis's target without its constant term: 239000 / (s^2 + 628.32 s), an integrator

@@ -13,11 +13,13 @@
 #include "host-tools/config/config_error.hpp"
 #include "host-tools/design/design_command.hpp"
 #include "host-tools/design/design_file.hpp"
+#include "tests/synthesis/thesis_design.hpp"
 
 namespace rths::host {
 namespace {
 
-const std::string kThesisDesign = std::string(RTHS_SOURCE_DIR) + "/examples/designs/thesis-hinf.json";
+using synthesis_test::kThesisDesign;
+using synthesis_test::thesis_design;
 
 // The thesis's plant with one more lightly damped mode (unit DC gain) at `hz`: a servo-valve
 // or a specimen mode that the thesis's 4-pole model does not have.
@@ -28,11 +30,6 @@ HInfinityDesignParameters thesis_with_mode(double hz, double damping) {
   p.plant_denominator = multiply(p.plant_denominator, {1, 2 * damping * w, w * w});
   p.roll_off_poles = -1;  // the minimum that keeps W proper (4 here)
   return p;
-}
-
-const HInfinityDesign& thesis_design() {
-  static const HInfinityDesign design = design_h_infinity_from_file(kThesisDesign);
-  return design;
 }
 
 int run_design(const std::vector<std::string>& arguments, std::string* printed = nullptr) {

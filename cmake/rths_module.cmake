@@ -75,6 +75,9 @@ function(rths_module target)
       list(APPEND checks ${check})
     endforeach()
     add_library(${target}_headers OBJECT ${checks})
+    # Each header in a translation unit of its own, whatever CMAKE_UNITY_BUILD says: merged, a
+    # header missing an include would compile on the one before it.
+    set_target_properties(${target}_headers PROPERTIES UNITY_BUILD OFF)
     target_link_libraries(${target}_headers PRIVATE ${target})
   endif()
 endfunction()

@@ -8,7 +8,7 @@ add_test(NAME can_a53_session
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_session.sh ${RTHS_CAN_A53_SESSION_DIR} $<TARGET_FILE:rths>
                  $<TARGET_FILE_DIR:can_fault_relay> ${PROJECT_SOURCE_DIR} ${RTHS_CAN_A53_IMAGE})
 set_tests_properties(can_a53_session PROPERTIES LABELS can TIMEOUT 600 FIXTURES_SETUP can_a53
-                     FIXTURES_REQUIRED rths_a53_image)
+                     FIXTURES_REQUIRED rths_a53_image COST 220)  # COST: see tests/can/uml/uml_tests.cmake
 foreach(scenario a53_classic_upload a53_fd_upload a53_status a53_relay_faults a53_power_cut a53_tick_jitter)
   add_test(NAME can_${scenario} COMMAND ${PROJECT_SOURCE_DIR}/tests/can/uml/check_result.sh ${RTHS_CAN_A53_SESSION_DIR} ${scenario})
   set_tests_properties(can_${scenario} PROPERTIES LABELS can FIXTURES_REQUIRED can_a53)

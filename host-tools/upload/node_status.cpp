@@ -10,15 +10,32 @@
 namespace rths::host {
 
 NodeStatus read_node_status(XcpMaster& master, int attempts) {
-  NodeStatus status{};
-  for (int attempt = 1;; ++attempt) {
+  // XCP on CAN has no sequence numbers, and a block of 32 bytes comes back in five classic
+  // frames: a gateway or relay that reorders them hands over a block whose magic (in the first
+  // frame) is right and whose later fields are not (an activation count of 0x02000100 was
+  // taken for the node's once). So a block counts only when two reads in a row agree byte for
+  // byte; a node whose status changes between them (an activation taken at that tick) is
+  // simply read again. `attempts` + 1 reads at most.
+  NodeStatus previous{};
+  bool have_previous = false, any_magic = false;
+  for (int read = 0; read <= attempts; ++read) {
     const std::vector<std::uint8_t> bytes = master.upload(xcp::kNodeStatusAddress, sizeof(xcp::NodeStatusBlock));
+    NodeStatus status{};
     std::memcpy(&status.block, bytes.data(), sizeof(status.block));
-    if (status.block.magic == xcp::kNodeStatusMagic) return status;
-    // A damaged answer reads again; a node that is not an rths node keeps failing.
-    if (attempt >= attempts)
-      throw XcpFailure(XcpFailure::Kind::protocol, "the node status block has the wrong magic number (not an rths node?)");
+    if (status.block.magic != xcp::kNodeStatusMagic) {  // damaged, or not an rths node
+      have_previous = false;
+      continue;
+    }
+    any_magic = true;
+    if (have_previous && std::memcmp(&previous.block, &status.block, sizeof(status.block)) == 0) return status;
+    previous = status;
+    have_previous = true;
   }
+  if (!any_magic)
+    throw XcpFailure(XcpFailure::Kind::protocol, "the node status block has the wrong magic number (not an rths node?)");
+  throw XcpFailure(XcpFailure::Kind::protocol,
+                   "the node status block read differently " + std::to_string(attempts + 1) +
+                       " times (frames reordered or damaged on the way?)");
 }
 
 std::string hex32(std::uint32_t value) {

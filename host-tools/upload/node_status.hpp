@@ -13,6 +13,7 @@ struct NodeStatus {
   xcp::NodeStatusBlock block;
 };
 
+// The node's status block, taken only when two reads in a row agree (at most attempts + 1 reads).
 NodeStatus read_node_status(XcpMaster& master, int attempts = 3);
 // A CRC or design_id as the commands print it: "0x0000ABCD".
 std::string hex32(std::uint32_t value);

@@ -46,6 +46,9 @@ class SimulatedBus final : public host::CanPort {
   // Called with every command frame before the node sees it (another master acting between two
   // frames of this one, for instance).
   std::function<void(SimulatedBus&, const CanFrame&)> before_delivery;
+  // Called with every command frame once the node's answers to it are queued (a gateway that
+  // reorders them, for instance).
+  std::function<void(const CanFrame& command, std::deque<CanFrame>& answers)> after_answer;
 
   // A frame from another master on the same identifiers: the node answers it, and its answers
   // reach this master too (same response identifier).
@@ -95,6 +98,7 @@ class SimulatedBus final : public host::CanPort {
       if (chance(faults_.reorder) && queue_.size() >= 2) std::swap(queue_[queue_.size() - 1], queue_[queue_.size() - 2]);
       if (chance(faults_.duplicate)) queue_.push_back(response);
     }
+    if (after_answer) after_answer(command, queue_);
   }
 
   xcp::XcpSlave& slave_;
@@ -120,7 +124,8 @@ class UploadFlow : public ::testing::Test {
 
   Outcome upload(const CoefficientImage& image, const Faults& faults = {}, unsigned seed = 1, bool running = false,
                  const std::uint8_t* secret = xcp::kDefaultSeedKeySecret,
-                 const std::function<void(SimulatedBus&, const CanFrame&)>& before_delivery = {}) {
+                 const std::function<void(SimulatedBus&, const CanFrame&)>& before_delivery = {},
+                 const std::function<void(const CanFrame&, std::deque<CanFrame>&)>& after_answer = {}) {
     xcp::XcpSlaveConfiguration configuration;
     configuration.tick_rate_hz = kThesisTickRateHz;
     configuration.store = &store;
@@ -129,6 +134,7 @@ class UploadFlow : public ::testing::Test {
     slave.set_test_running(running);
     SimulatedBus bus(slave, pages, faults, seed);
     bus.before_delivery = before_delivery;
+    bus.after_answer = after_answer;
     host::XcpMasterOptions options;
     options.timeout_ms = 1;
     options.retries = 5;
@@ -297,6 +303,37 @@ TEST_F(UploadFlow, AnotherActivationAfterTheReadBackIsReported) {
   EXPECT_EQ(outcome.exit_status, host::kExitAnotherMaster) << outcome.errors;
   EXPECT_NE(outcome.errors.find("another master activated a set after this one"), std::string::npos) << outcome.errors;
   EXPECT_TRUE(active_is(other));
+}
+
+// XCP on CAN has no sequence numbers: a gateway that swaps two of the five frames answering one
+// status-block UPLOAD hands the tool a block whose magic (first frame) is right and whose
+// activation count is not (seen in the UML relay scenario: "activation 0x02000100"). The count
+// read right after activating is what the final check compares against, so a shuffled read
+// there made a clean upload report another master. A block is taken only when two reads agree.
+TEST_F(UploadFlow, AStatusBlockShuffledOnTheWayIsReadAgain) {
+  const CoefficientImage image = test::linear_inverse(15.0, 0x5A);
+  bool activated = false, shuffled = false;
+  std::uint32_t mta = 0;
+  const auto watch = [&](SimulatedBus&, const CanFrame& command) {
+    if (command.length >= 2 && command.data[0] == xcp::SET_CAL_PAGE && (command.data[1] & xcp::kPageModeEcu)) activated = true;
+    if (command.length == 8 && command.data[0] == xcp::SET_MTA)
+      mta = command.data[4] | (command.data[5] << 8) | (command.data[6] << 16) | (std::uint32_t(command.data[7]) << 24);
+  };
+  const auto swap_two_frames = [&](const CanFrame& command, std::deque<CanFrame>& answers) {
+    const std::size_t frames = (sizeof(xcp::NodeStatusBlock) + 6) / 7;  // 7 data bytes a classic frame
+    if (activated && !shuffled && command.data[0] == xcp::UPLOAD && mta == xcp::kNodeStatusAddress &&
+        answers.size() >= frames) {
+      // Frames 3 and 4 carry bytes 14..27; the activation count is bytes 20..23.
+      std::swap(answers[answers.size() - 3], answers[answers.size() - 2]);
+      shuffled = true;
+    }
+  };
+  const Outcome outcome = upload(image, {}, 1, false, xcp::kDefaultSeedKeySecret, watch, swap_two_frames);
+  ASSERT_TRUE(shuffled);
+  EXPECT_EQ(outcome.exit_status, 0) << outcome.errors;
+  EXPECT_NE(outcome.progress.find("verify: the active set is the one sent (crc"), std::string::npos) << outcome.progress;
+  EXPECT_NE(outcome.progress.find("activation 1 since the node started"), std::string::npos) << outcome.progress;
+  EXPECT_TRUE(active_is(image));
 }
 
 TEST_F(UploadFlow, CleanUploadEndsByCheckingTheActiveSetIsItsOwn) {

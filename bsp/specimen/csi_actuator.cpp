@@ -1,8 +1,7 @@
 #include "bsp/specimen/csi_actuator.hpp"
 
-#include "firmware/core/value_checks.hpp"
-
 #include "bsp/specimen/matrix_exponential.hpp"
+#include "firmware/core/value_checks.hpp"
 
 namespace rths {
 namespace {

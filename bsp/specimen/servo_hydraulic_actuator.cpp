@@ -1,14 +1,12 @@
 #include "bsp/specimen/servo_hydraulic_actuator.hpp"
 
-#include "firmware/core/value_checks.hpp"
-
 #include <cmath>
 
 #include "bsp/specimen/orifice_flow.hpp"
+#include "firmware/core/value_checks.hpp"
 
 namespace rths {
 namespace {
-
 
 // 2 pi to double precision, written out: no libm constant or function is used in the model.
 constexpr double kTwoPi = 6.283185307179586;

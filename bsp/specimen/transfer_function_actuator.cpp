@@ -1,12 +1,10 @@
 #include "bsp/specimen/transfer_function_actuator.hpp"
 
-#include "firmware/core/value_checks.hpp"
-
 #include "bsp/specimen/matrix_exponential.hpp"
+#include "firmware/core/value_checks.hpp"
 
 namespace rths {
 namespace {
-
 
 // A power of two near a0^(1/n), found without libm so that every board computes the same one;
 // 0 when a0 is not finite. A finite double lies within 2^-1074 .. 2^1024, so the halvings and
@@ -16,17 +14,17 @@ constexpr int kMostBinaryExponentSteps = 1100;
 
 double power_of_two_scale(double a0, int n) {
   if (!is_finite(a0)) return 0.0;
-  double magnitude = a0 < 0 ? -a0 : a0;
-  if (magnitude == 0.0) return 1.0;
-  int exponent = 0;  // magnitude ~ 2^exponent
-  for (int step = 0; magnitude >= 2.0; ++step) {
+  double mantissa = magnitude(a0);
+  if (mantissa == 0.0) return 1.0;
+  int exponent = 0;  // mantissa ~ 2^exponent
+  for (int step = 0; mantissa >= 2.0; ++step) {
     if (step == kMostBinaryExponentSteps) return 0.0;
-    magnitude *= 0.5;
+    mantissa *= 0.5;
     ++exponent;
   }
-  for (int step = 0; magnitude < 1.0; ++step) {
+  for (int step = 0; mantissa < 1.0; ++step) {
     if (step == kMostBinaryExponentSteps) return 0.0;
-    magnitude *= 2.0;
+    mantissa *= 2.0;
     --exponent;
   }
   const int root = exponent >= 0 ? (exponent + n / 2) / n : -((-exponent + n / 2) / n);

@@ -5,7 +5,6 @@
 namespace rths {
 namespace {
 
-
 // An elastic-perfectly-plastic component: elastic trial from the committed force, then the
 // yield surface |f| <= capacity. Exact for any increment.
 real plastic_component(real committed_force, real stiffness, real capacity, real increment) {

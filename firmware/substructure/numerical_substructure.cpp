@@ -1,7 +1,6 @@
 #include "firmware/substructure/numerical_substructure.hpp"
 
 #include "firmware/core/value_checks.hpp"
-
 #include "firmware/substructure/small_matrix.hpp"
 
 namespace rths {

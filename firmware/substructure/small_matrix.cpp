@@ -3,6 +3,7 @@
 #include "firmware/core/value_checks.hpp"
 
 namespace rths {
+
 bool invert_small_matrix(int n, const SmallMatrix& a, SmallMatrix& inverse) {
   double work[kMaxDofs][kMaxDofs];
   double largest = 0;

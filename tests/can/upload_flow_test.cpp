@@ -110,6 +110,16 @@ class SimulatedBus final : public host::CanPort {
   bool in_hook_ = false;
 };
 
+// What the tests below watch the master's commands for: SET_CAL_PAGE of the ECU page (the
+// activation), and the address a SET_MTA points the next UPLOAD at.
+bool asks_activation(const CanFrame& command) {
+  return command.length >= 2 && command.data[0] == xcp::SET_CAL_PAGE && (command.data[1] & xcp::kPageModeEcu);
+}
+void note_mta(const CanFrame& command, std::uint32_t& mta) {
+  if (command.length == 8 && command.data[0] == xcp::SET_MTA)
+    mta = command.data[4] | (command.data[5] << 8) | (command.data[6] << 16) | (std::uint32_t(command.data[7]) << 24);
+}
+
 struct Outcome {
   int exit_status;
   std::string out, errors, progress;
@@ -253,9 +263,8 @@ TEST_F(UploadFlow, AnotherActivationBeforeTheEndIsReported) {
   bool activated = false, intervened = false;
   std::uint32_t mta = 0;
   const Outcome outcome = upload(image, {}, 1, false, xcp::kDefaultSeedKeySecret, [&](SimulatedBus&, const CanFrame& command) {
-    if (command.length >= 2 && command.data[0] == xcp::SET_CAL_PAGE && (command.data[1] & xcp::kPageModeEcu)) activated = true;
-    if (command.length == 8 && command.data[0] == xcp::SET_MTA)
-      mta = command.data[4] | (command.data[5] << 8) | (command.data[6] << 16) | (std::uint32_t(command.data[7]) << 24);
+    if (asks_activation(command)) activated = true;
+    note_mta(command, mta);
     // The read-back's first UPLOAD of the active page.
     if (activated && !intervened && command.length >= 1 && command.data[0] == xcp::UPLOAD &&
         mta == xcp::kCalibrationSegmentAddress && active_is(image)) {
@@ -282,9 +291,8 @@ TEST_F(UploadFlow, AnotherActivationAfterTheReadBackIsReported) {
   bool activated = false, read_back = false, intervened = false;
   std::uint32_t mta = 0;
   const Outcome outcome = upload(image, {}, 1, false, xcp::kDefaultSeedKeySecret, [&](SimulatedBus&, const CanFrame& command) {
-    if (command.length >= 2 && command.data[0] == xcp::SET_CAL_PAGE && (command.data[1] & xcp::kPageModeEcu)) activated = true;
-    if (command.length == 8 && command.data[0] == xcp::SET_MTA)
-      mta = command.data[4] | (command.data[5] << 8) | (command.data[6] << 16) | (std::uint32_t(command.data[7]) << 24);
+    if (asks_activation(command)) activated = true;
+    note_mta(command, mta);
     if (activated && command.length >= 1 && command.data[0] == xcp::UPLOAD && mta == xcp::kCalibrationSegmentAddress)
       read_back = true;
     // The final status read: its SET_MTA to the status block, once the read-back is under way.
@@ -315,9 +323,8 @@ TEST_F(UploadFlow, AStatusBlockShuffledOnTheWayIsReadAgain) {
   bool activated = false, shuffled = false;
   std::uint32_t mta = 0;
   const auto watch = [&](SimulatedBus&, const CanFrame& command) {
-    if (command.length >= 2 && command.data[0] == xcp::SET_CAL_PAGE && (command.data[1] & xcp::kPageModeEcu)) activated = true;
-    if (command.length == 8 && command.data[0] == xcp::SET_MTA)
-      mta = command.data[4] | (command.data[5] << 8) | (command.data[6] << 16) | (std::uint32_t(command.data[7]) << 24);
+    if (asks_activation(command)) activated = true;
+    note_mta(command, mta);
   };
   const auto swap_two_frames = [&](const CanFrame& command, std::deque<CanFrame>& answers) {
     const std::size_t frames = (sizeof(xcp::NodeStatusBlock) + 6) / 7;  // 7 data bytes a classic frame

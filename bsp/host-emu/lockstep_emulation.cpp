@@ -2,6 +2,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <memory>
 
 #include "bsp/host-emu/realtime_pacer.hpp"
@@ -109,6 +110,7 @@ class EngineFor final : public LockstepEmulation::Engine {
       board_.true_displacement.reserve(inputs.ticks);
     }
     storey_history_.clear();
+    adaptation_ = AdaptationOutcome{};
     if (inputs.keep_storey_history) storey_history_.reserve(std::size_t(inputs.ticks) * std::size_t(inputs.structure.dofs));
     board_.watchdog.configure(kNanosecondsPerSecond, inputs.rig.tick_rate_hz);
     clock_.configure(inputs.timing_faults, inputs.pacer, inputs.rig.tick_rate_hz);
@@ -126,6 +128,7 @@ class EngineFor final : public LockstepEmulation::Engine {
       const std::uint32_t k = next_tick_;
       board_.watchdog.tick_started(clock_.start(k));  // waits for the tick when paced
       tick_->run_once();
+      note_adaptation();
       if (inputs_.keep_storey_history)
         for (int dof = 0; dof < inputs_.structure.dofs; ++dof)
           storey_history_.push_back(float(tick_->substructure().displacement(dof)));
@@ -191,10 +194,27 @@ class EngineFor final : public LockstepEmulation::Engine {
     result.latched_causes = tick_->safety().latched_causes();
     result.watchdog_overruns = board_.watchdog.overruns();
     result.watchdog_missed_ticks = board_.watchdog.missed_total();
+    const AdaptiveTracking& stage = tick_->adaptation();
+    adaptation_.enabled = stage.enabled();
+    adaptation_.fallen_back = stage.fallen_back();
+    adaptation_.amplitude = stage.amplitude();
+    adaptation_.lead_ticks = stage.lead_ticks();
+    adaptation_.bound_hits = stage.bound_hits();
+    result.adaptation = adaptation_;
     return result;
   }
 
  private:
+  void note_adaptation() {
+    const AdaptiveTracking& stage = tick_->adaptation();
+    if (!stage.enabled()) return;
+    adaptation_.min_amplitude = std::min(adaptation_.min_amplitude, double(stage.amplitude()));
+    adaptation_.max_amplitude = std::max(adaptation_.max_amplitude, double(stage.amplitude()));
+    adaptation_.min_lead_ticks = std::min(adaptation_.min_lead_ticks, double(stage.lead_ticks()));
+    adaptation_.max_lead_ticks = std::max(adaptation_.max_lead_ticks, double(stage.lead_ticks()));
+  }
+
+  AdaptationOutcome adaptation_;
   EmulationInputs inputs_{};
   EmulatedRig rig_;
   HostBoard board_;

@@ -56,6 +56,16 @@ struct EmulationInputs {
   TimingFaults timing_faults;
 };
 
+// The adaptive tracking stage over the run (firmware/signal/adaptive_tracking.hpp): its last
+// values, and the extremes it reached (a check that it stayed inside its bounds on every tick).
+struct AdaptationOutcome {
+  bool enabled = false;
+  bool fallen_back = false;
+  double amplitude = 1, lead_ticks = 0;
+  double min_amplitude = 1, max_amplitude = 1, min_lead_ticks = 0, max_lead_ticks = 0;
+  std::uint32_t bound_hits = 0;
+};
+
 struct EmulationResult {
   Status status = Status::ok;  // configuration refused -> nothing ran
   RunSummary summary;
@@ -72,6 +82,7 @@ struct EmulationResult {
   // The first tick after which the simulated plant's state was not finite (-1: never). The run
   // stops a few ticks later: what follows is the supervisor reacting to the broken sensors.
   std::int64_t plant_diverged_tick = -1;
+  AdaptationOutcome adaptation;
 };
 
 // The same run, steppable: configure once, then run() ticks in as many pieces as the caller

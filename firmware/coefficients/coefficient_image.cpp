@@ -72,6 +72,18 @@ bool fixed_point_scaling_usable(const CoefficientImage& image) {
   return true;
 }
 
+// Off: all four bytes zero (as every set before the stage). On: each parameter in its range.
+bool adaptation_usable(const CoefficientImage& image) {
+  const TrackingAdaptation& p = image.adaptation;
+  if ((image.flags & kFlagAdaptiveTracking) == 0)
+    return p.gain_exponent == 0 && p.memory_exponent == 0 && p.amplitude_bound_percent == 0 &&
+           p.lead_bound_sixteenths == 0;
+  return p.gain_exponent >= kMinAdaptationGainExponent && p.gain_exponent <= kMaxAdaptationGainExponent &&
+         p.memory_exponent >= kMinAdaptationMemoryExponent && p.memory_exponent <= kMaxAdaptationMemoryExponent &&
+         p.amplitude_bound_percent >= 1 && p.amplitude_bound_percent <= kMaxAdaptationAmplitudePercent &&
+         p.lead_bound_sixteenths >= 1 && p.lead_bound_sixteenths <= kMaxAdaptationLeadSixteenths;
+}
+
 }  // namespace
 
 std::uint32_t coefficient_image_crc(const CoefficientImage& image) {
@@ -105,6 +117,7 @@ Status check_coefficient_image(const CoefficientImage& image, std::uint32_t tick
       return Status::unstable_controller;
   }
   if (!spectral_radius_below_one(image, scratch)) return Status::unstable_controller;
+  if (!adaptation_usable(image)) return Status::bad_adaptation;
   const bool scaled = (image.flags & kFlagFixedPointScaled) != 0;
   if ((kControllerIsQ31 && !scaled) || (scaled && !fixed_point_scaling_usable(image)))
     return Status::bad_fixed_point_scaling;

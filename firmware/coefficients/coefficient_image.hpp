@@ -40,9 +40,26 @@ inline constexpr std::uint32_t kFlagBumpless = 1u << 0;  // may be activated whi
 // make_inner_loop_only_image for its trivial system). The fixed-point build refuses a set
 // without it; every build refuses a set that has it but whose scaling is out of range.
 inline constexpr std::uint32_t kFlagFixedPointScaled = 1u << 1;
+// The reference is corrected by the adaptive amplitude and lead stage
+// (firmware/signal/adaptive_tracking.hpp) with the parameters in CoefficientImage::adaptation.
+inline constexpr std::uint32_t kFlagAdaptiveTracking = 1u << 2;
 // Flags this firmware understands (a new flag goes here too); a set that asks for anything else
 // was made for a newer firmware and is refused at activation rather than half-honoured.
-inline constexpr std::uint32_t kKnownCoefficientFlags = kFlagBumpless | kFlagFixedPointScaled;
+inline constexpr std::uint32_t kKnownCoefficientFlags = kFlagBumpless | kFlagFixedPointScaled | kFlagAdaptiveTracking;
+
+// The adaptive stage's parameters, in the four bytes layout 2 had reserved (zero in every set
+// made before it, and required to be zero in a set without kFlagAdaptiveTracking). Powers of two
+// and small integers, so that a Q-format stage needs no other scaling.
+struct TrackingAdaptation {
+  std::uint8_t gain_exponent;            // step per tick 2^-n of the parameter error: 7..20
+                                         // (2^-6 diverged on a two-tone test: tests/unit)
+  std::uint8_t memory_exponent;          // running powers forget with 2^-n per tick: 2..16
+  std::uint8_t amplitude_bound_percent;  // amplitude within 1 +- n / 100: 1..50
+  std::uint8_t lead_bound_sixteenths;    // lead within +- n / 16 tick: 1..64
+};
+inline constexpr int kMinAdaptationGainExponent = 7, kMaxAdaptationGainExponent = 20;
+inline constexpr int kMinAdaptationMemoryExponent = 2, kMaxAdaptationMemoryExponent = 16;
+inline constexpr int kMaxAdaptationAmplitudePercent = 50, kMaxAdaptationLeadSixteenths = 64;
 
 struct BiquadCoefficients {
   // y = b0 x + b1 x1 + b2 x2 - a1 y1 - a2 y2 (a0 normalised to 1)
@@ -73,7 +90,7 @@ struct CoefficientImage {
   std::int8_t input_exponent[kControllerInputs];
   std::int8_t output_exponent;
   std::int8_t filter_exponent;
-  std::uint8_t reserved[4];
+  TrackingAdaptation adaptation;  // with kFlagAdaptiveTracking; zero otherwise
 
   // Which rths made this set (layout 2): the host tool's version and git commit as NUL-
   // terminated text ("0.1.0"; "0123456789ab", "-dirty" appended when its tree had changes).

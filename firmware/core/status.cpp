@@ -25,6 +25,8 @@ const char* describe(Status status) {
     case Status::bad_actuator_count: return "structure's actuator count differs from the tick's channels (1)";
     case Status::bad_dac_bits: return "DAC resolution must be 16 or 18 bits";
     case Status::bad_calibration: return "calibration gain zero or not finite, or offset not finite";
+    case Status::bad_adaptation:
+      return "adaptive tracking parameters out of range (gain 2^-7..2^-20, memory 2^-2..2^-16, amplitude 1..50 %, lead 1..64/16 tick), or present without their flag";
   }
   return "unknown status";
 }

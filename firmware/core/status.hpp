@@ -26,6 +26,7 @@ enum class Status : std::uint8_t {
   bad_actuator_count,       // the structure drives more or fewer actuators than the tick serves
   bad_dac_bits,             // the rig's DAC resolution is neither 16 nor 18 bits
   bad_calibration,          // a sensor or command gain is zero or not finite, or its offset not finite
+  bad_adaptation,           // adaptive tracking parameters out of range, or set without its flag
 };
 
 // A short English phrase for each status, for consoles and host tools.

@@ -8,6 +8,7 @@
 #include "firmware/io/dac_scaling.hpp"
 #include "firmware/safety/anti_windup.hpp"
 #include "firmware/safety/safety_supervisor.hpp"
+#include "firmware/signal/adaptive_tracking.hpp"
 #include "firmware/signal/tracking_arithmetic.hpp"
 #include "firmware/substructure/ground_motion_buffer.hpp"
 #include "firmware/substructure/numerical_substructure.hpp"
@@ -18,7 +19,8 @@
 //   1. read the ADC (measured displacement x_m and force f_m of the specimen),
 //   2. filter x_m with the feedback filter F,
 //   3. step the numerical substructure with f_m and the ground acceleration -> x_d(k+1),
-//   4. run the tracking controller -> actuator command x_c,
+//   4. correct the reference for the plant present (adaptive amplitude and lead, when the set
+//      asks for it) and run the tracking controller -> actuator command x_c,
 //   5. check interlocks and limits (the safety supervisor may replace the command),
 //   6. write the DAC and the interlock outputs.
 //
@@ -69,8 +71,11 @@ class ControlTick {
     command_scaling_.configure(rig.command_output, rig.dac_bits);
     filter_.configure(coefficients);
     controller_.configure(coefficients);
+    safety_limits_max_displacement_ = rig.limits.max_displacement;
+    adaptation_.configure(coefficients, real(rig.limits.max_displacement));
     desired_feedthrough_ = real(coefficients.d[0]);
     safety_.configure(rig.limits, rig.tick_rate_hz);
+    command_altered_ = false;
     tick_ = 0;
     return Status::ok;
   }
@@ -94,13 +99,17 @@ class ControlTick {
     substructure_.step(forces, ground_acceleration, ground_motion_.at(tick_ + 1), desired);
     const real desired_displacement = desired[0];
 
-    const real requested_command = controller_.output(desired_displacement, filtered_displacement);
+    // The adaptive stage learns only from ticks whose command reached the DAC unaltered.
+    const bool may_adapt = !command_altered_ && safety_.state() == SafetyState::running;
+    const real reference = adaptation_.reference(desired_displacement, measured_displacement, may_adapt);
+    const real requested_command = controller_.output(reference, filtered_displacement);
     bool saturated = false;
     const SafetyInputs safety_inputs{interlocks,           adc,
                                      measured_displacement, measured_force,
                                      desired_displacement,  requested_command};
     const real command = safety_.supervise(safety_inputs, saturated);
-    commit_controller(desired_displacement, filtered_displacement, requested_command, command, saturated);
+    commit_controller(reference, filtered_displacement, requested_command, command, saturated);
+    command_altered_ = saturated || command != requested_command;
 
     const std::int32_t dac_counts = command_scaling_.to_counts(command);
     board_.write_interlock_outputs(safety_.outputs());
@@ -117,6 +126,7 @@ class ControlTick {
     record.dac_counts = dac_counts;
     record.safety_state = safety_.state();
     board_.record(record);
+    // The raw x_d: a newly activated set's adaptive stage restarts at (1, 0), so that is its input.
     last_inputs_ = {command, desired_displacement, filtered_displacement, measured_displacement};
     ++tick_;
   }
@@ -131,6 +141,7 @@ class ControlTick {
   std::uint32_t tick() const { return tick_; }
   const NumericalSubstructure& substructure() const { return substructure_; }
   const SafetySupervisor& safety() const { return safety_; }
+  const AdaptiveTracking& adaptation() const { return adaptation_; }
 
  private:
   // A set published by the calibration pages replaces the filter and controller coefficients
@@ -145,6 +156,7 @@ class ControlTick {
     if (!arithmetic_can_run(*image)) return;
     filter_.configure(*image);
     controller_.configure(*image);
+    adaptation_.configure(*image, real(safety_limits_max_displacement_));
     desired_feedthrough_ = real(image->d[0]);
     if (image->flags & kFlagBumpless) {
       filter_.preset_steady_state(last_inputs_.measured_displacement);
@@ -172,6 +184,9 @@ class ControlTick {
   NumericalSubstructure substructure_;
   typename Arithmetic::TrackingController controller_;
   SafetySupervisor safety_;
+  AdaptiveTracking adaptation_;
+  bool command_altered_ = false;  // the last tick's command was limited, held or replaced
+  double safety_limits_max_displacement_ = 0;  // the rig's, for the adaptive stage's floor
   real desired_feedthrough_ = 0;  // d[0] of the controller: x_c per unit x_d this tick
   GroundMotionBuffer& ground_motion_;
   std::uint32_t tick_ = 0;

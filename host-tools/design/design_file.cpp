@@ -151,12 +151,40 @@ nlohmann::json reference_path_json(const HInfinityDesign& d) {
           {"tracking", tracking}};
 }
 
+// The adaptive stage's parameters, each in the range the firmware's image check accepts
+// (firmware/coefficients/coefficient_image.hpp), so a file the design takes is a set the node takes.
+TrackingAdaptation parse_adaptation(const JsonFields& fields) {
+  fields.only({"comment", "gain_exponent", "memory_exponent", "amplitude_bound", "lead_bound_ticks"});
+  auto integer_in = [&](const char* name, long low, long high, long fallback) {
+    const long value = fields.integer_or(name, fallback);
+    if (value < low || value > high)
+      fields.fail(fields.field_path(name), "must be " + std::to_string(low) + ".." + std::to_string(high) + ", found " +
+                                               std::to_string(value));
+    return static_cast<std::uint8_t>(value);
+  };
+  TrackingAdaptation a{};
+  a.gain_exponent = integer_in("gain_exponent", kMinAdaptationGainExponent, kMaxAdaptationGainExponent, 8);
+  a.memory_exponent = integer_in("memory_exponent", kMinAdaptationMemoryExponent, kMaxAdaptationMemoryExponent, 8);
+  const double amplitude = fields.number_or("amplitude_bound", 0.2);
+  const double percent = amplitude * 100;
+  if (!(percent >= 1 && percent <= kMaxAdaptationAmplitudePercent) || std::fabs(percent - std::round(percent)) > 1e-9)
+    fields.fail(fields.field_path("amplitude_bound"), "must be 0.01..0.5 in steps of 0.01 (a fraction of the amplitude), found " +
+                                                          std::to_string(amplitude));
+  a.amplitude_bound_percent = static_cast<std::uint8_t>(std::lround(percent));
+  const double lead = fields.number_or("lead_bound_ticks", 2.0);
+  const double sixteenths = lead * 16;
+  if (!(sixteenths >= 1 && sixteenths <= kMaxAdaptationLeadSixteenths) || std::fabs(sixteenths - std::round(sixteenths)) > 1e-9)
+    fields.fail(fields.field_path("lead_bound_ticks"), "must be 1/16..4 ticks in steps of 1/16, found " + std::to_string(lead));
+  a.lead_bound_sixteenths = static_cast<std::uint8_t>(std::lround(sixteenths));
+  return a;
+}
+
 }  // namespace
 
 HInfinityDesignParameters parse_design(const JsonFields& fields) {
   fields.only({"name", "comment", "sample_rate_hz", "plant", "target", "filter", "precompensator", "gamma_factor",
                "discretisation", "reduced_order", "real_loop", "plant_set", "units", "reference_path",
-               "fixed_point_displacement_range"});
+               "adaptation", "fixed_point_displacement_range"});
   HInfinityDesignParameters p;
   // A whole number of hertz (the coefficient image stores it as one: 1024.5 is not rounded).
   p.sample_rate_hz = double(fields.integer_in_or("sample_rate_hz", 1024, 1, 1000000, "Hz"));
@@ -256,6 +284,7 @@ HInfinityDesignParameters parse_design(const JsonFields& fields) {
       path.fail(path.field_path("order"), "must be 0.." + std::to_string(kMaxControllerOrder) + " (0: all the image has room for)");
     r.order = static_cast<int>(order);
   }
+  if (fields.has("adaptation")) p.adaptation = parse_adaptation(fields.object("adaptation"));
   if (fields.has("fixed_point_displacement_range")) {
     const double range = fields.positive("fixed_point_displacement_range");
     if (range > std::ldexp(1.0, 30))
@@ -343,6 +372,11 @@ nlohmann::json design_report(const HInfinityDesign& d) {
   r["second_mode"] = {{"frequency_hz", d.second_mode.frequency_hz}, {"damping_ratio", d.second_mode.damping_ratio}};
   r["real_loop"] = real_loop_json(d);
   if (p.reference_path.enabled) r["reference_path"] = reference_path_json(d);
+  if (p.adaptation.gain_exponent != 0)
+    r["adaptation"] = {{"gain", std::ldexp(1.0, -p.adaptation.gain_exponent)},
+                       {"memory_ticks", std::ldexp(1.0, p.adaptation.memory_exponent)},
+                       {"amplitude_bound", p.adaptation.amplitude_bound_percent / 100.0},
+                       {"lead_bound_ticks", p.adaptation.lead_bound_sixteenths / 16.0}};
   // Loop, S and T, continuous and discrete, on a log grid.
   const double period = 1.0 / p.sample_rate_hz;
   const StateSpace plant_zoh = zero_order_hold(d.plant, period);

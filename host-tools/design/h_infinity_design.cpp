@@ -226,6 +226,16 @@ HInfinityDesign design_steps(const HInfinityDesignParameters& parameters) {
     if (merged != Status::ok)
       throw std::runtime_error(std::string("the controller with its reference path fails the image check: ") + describe(merged));
   }
+  if (p.adaptation.gain_exponent != 0) {
+    // The stage corrects the reference only: the feedback and its margins are the linear
+    // design's, and the image check refuses parameters out of their ranges.
+    image.flags |= kFlagAdaptiveTracking;
+    image.adaptation = p.adaptation;
+    seal_coefficient_image(image);
+    const Status adaptive = check_coefficient_image(image, image.sample_rate_hz);
+    if (adaptive != Status::ok)
+      throw std::runtime_error(std::string("the controller with its adaptive stage fails the image check: ") + describe(adaptive));
+  }
   d.image = image;
   d.real_loop = assess_real_loop(d.plant, d.image, p.requirements.io_latency_ticks);
   d.violations = real_loop_violations(d.real_loop, p.requirements, d.plant);

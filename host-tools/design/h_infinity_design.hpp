@@ -48,6 +48,9 @@ struct HInfinityDesignParameters {
   double integrator_leak_s = 600; // a target integrator is realised in W as 1/(s + 1/leak)
   RealLoopRequirements requirements;  // what the loop that runs must meet (real_loop.hpp)
   ReferencePathParameters reference_path;  // the tracking prefilter P (issue 14; off by default)
+  // The adaptive amplitude and lead stage (firmware/signal/adaptive_tracking.hpp; issue 14):
+  // off unless the design file has "adaptation"; all zero when off (the image check requires it).
+  TrackingAdaptation adaptation{};
   std::string displacement_unit = "the plant's displacement unit";  // for exports ("units" field)
   // The Q31 inputs' displacement range ("fixed_point_displacement_range", in the plant's
   // displacement unit); a test run scales the set again for its own rig's range.

@@ -302,6 +302,12 @@ nlohmann::json summary_json(const TestSetup& setup, const TestOutcome& outcome) 
                              {"delay_s", q.delay_s},
                              {"cross_spectrum_delay_s", q.cross_spectrum_delay_s}};
   }
+  const AdaptationOutcome& a = outcome.emulation.adaptation;
+  if (a.enabled)
+    summary["adaptation"] = {{"amplitude", a.amplitude},         {"lead_ticks", a.lead_ticks},
+                             {"min_amplitude", a.min_amplitude}, {"max_amplitude", a.max_amplitude},
+                             {"min_lead_ticks", a.min_lead_ticks}, {"max_lead_ticks", a.max_lead_ticks},
+                             {"bound_hits", a.bound_hits},       {"fallen_back", a.fallen_back}};
   if (outcome.has_floor)
     summary["one_tick_floor"] = {{"normalised_rms_rths_error", outcome.floor_normalised_rms_rths_error},
                                  {"what", "a perfect actuator reaching x_d(k+1) exactly one tick later (same test)"}};
@@ -362,6 +368,15 @@ std::string summary_text(const TestSetup& setup, const TestOutcome& outcome) {
                   outcome.floor_normalised_rms_rths_error,
                   outcome.has_noise_free ? outcome.noise_free_metrics.normalised_rms_rths_error : m.normalised_rms_rths_error,
                   outcome.has_noise_free ? " without noise" : "");
+    result += text;
+  }
+  const AdaptationOutcome& a = outcome.emulation.adaptation;
+  if (a.enabled) {
+    std::snprintf(text, sizeof text,
+                  "adaptive tracking: amplitude %.4f, lead %.3f ticks at the end (ranges %.4f..%.4f, %.3f..%.3f ticks; "
+                  "%u steps clamped at a bound)%s\n",
+                  a.amplitude, a.lead_ticks, a.min_amplitude, a.max_amplitude, a.min_lead_ticks, a.max_lead_ticks,
+                  a.bound_hits, a.fallen_back ? "; FELL BACK to the linear design (one-tick error above half the signal)" : "");
     result += text;
   }
   return result;

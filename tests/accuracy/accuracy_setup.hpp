@@ -17,15 +17,8 @@ namespace rths::accuracy {
 
 inline std::string source(const std::string& relative) { return std::string(RTHS_SOURCE_DIR) + "/" + relative; }
 
-inline host::TestSetup thesis_setup(const std::string& design, double frequency_hz, bool noise,
-                                    const std::string& arithmetic = "floating_point") {
-  const std::string base = source("examples/tests/thesis-worst-case-5hz.json");
-  std::ifstream stream(base);
-  nlohmann::json test = nlohmann::json::parse(stream);
-  test["structure"]["frequency_hz"] = frequency_hz;
-  test["controller"] = {{"design", "../designs/" + design}};
-  if (arithmetic != "floating_point") test["controller_arithmetic"] = arithmetic;
-  host::TestSetup setup = host::parse_test(test, base);
+// The test matrix's scaling and the noise switch, on a parsed test.
+inline host::TestSetup scaled_like_the_test_matrix(host::TestSetup setup, bool noise) {
   const std::vector<double> reference =
       host::reference_displacement(setup.partition, setup.ground_acceleration, 1.0 / setup.rate_hz(), setup.ticks);
   double peak = 0;
@@ -38,6 +31,33 @@ inline host::TestSetup thesis_setup(const std::string& design, double frequency_
     setup.rig.emulated.sensors.force_noise_rms = 0;
   }
   return setup;
+}
+
+inline host::TestSetup thesis_setup(const std::string& design, double frequency_hz, bool noise,
+                                    const std::string& arithmetic = "floating_point") {
+  const std::string base = source("examples/tests/thesis-worst-case-5hz.json");
+  std::ifstream stream(base);
+  nlohmann::json test = nlohmann::json::parse(stream);
+  test["structure"]["frequency_hz"] = frequency_hz;
+  test["controller"] = {{"design", "../designs/" + design}};
+  if (arithmetic != "floating_point") test["controller_arithmetic"] = arithmetic;
+  return scaled_like_the_test_matrix(host::parse_test(test, base), noise);
+}
+
+// The physical rig model (examples/rigs/thesis-rig-physical.json: servo-valve, oil column, the
+// SC6000's PID) with the inner-loop P gain set, as examples/sweeps/robustness-p-gain-*.json do.
+inline host::TestSetup physical_setup(const std::string& design, double frequency_hz, double proportional_gain,
+                                      bool noise = false) {
+  const std::string base = source("examples/tests/thesis-physical-6hz.json");
+  std::ifstream stream(base);
+  nlohmann::json test = nlohmann::json::parse(stream);
+  std::ifstream rig_stream(source("examples/rigs/thesis-rig-physical.json"));
+  nlohmann::json rig = nlohmann::json::parse(rig_stream);
+  rig["actuator"]["proportional_gain"] = proportional_gain;
+  test["rig"] = rig;
+  test["structure"]["frequency_hz"] = frequency_hz;
+  test["controller"] = {{"design", "../designs/" + design}};
+  return scaled_like_the_test_matrix(host::parse_test(test, base), noise);
 }
 
 }  // namespace rths::accuracy

@@ -37,7 +37,7 @@ struct Member {
 #define RTHS_STATUS_MEMBER(a2l_name, name) \
   { a2l_name, Member{offsetof(xcp::NodeStatusBlock, name), sizeof(xcp::NodeStatusBlock::name)} }
 
-// Every member of the image a tool may see; `reserved` and `reserved_tail` are the only bytes
+// Every member of the image a tool may see; `reserved_tail` holds the only bytes
 // the A2L leaves out (checked below: the rest is covered exactly).
 const std::map<std::string, Member> kImageMembers = {
     RTHS_IMAGE_MEMBER(magic),           RTHS_IMAGE_MEMBER(layout_version),  RTHS_IMAGE_MEMBER(strategy),
@@ -45,10 +45,10 @@ const std::map<std::string, Member> kImageMembers = {
     RTHS_IMAGE_MEMBER(flags),           RTHS_IMAGE_MEMBER(design_id),       RTHS_IMAGE_MEMBER(feedback_filter),
     RTHS_IMAGE_MEMBER(a),               RTHS_IMAGE_MEMBER(b),               RTHS_IMAGE_MEMBER(c),
     RTHS_IMAGE_MEMBER(d),               RTHS_IMAGE_MEMBER(state_exponent),  RTHS_IMAGE_MEMBER(input_exponent),
-    RTHS_IMAGE_MEMBER(output_exponent), RTHS_IMAGE_MEMBER(filter_exponent), RTHS_IMAGE_MEMBER(rths_version),
-    RTHS_IMAGE_MEMBER(rths_commit),     RTHS_IMAGE_MEMBER(crc32),
+    RTHS_IMAGE_MEMBER(output_exponent), RTHS_IMAGE_MEMBER(filter_exponent), RTHS_IMAGE_MEMBER(adaptation),
+    RTHS_IMAGE_MEMBER(rths_version),    RTHS_IMAGE_MEMBER(rths_commit),     RTHS_IMAGE_MEMBER(crc32),
 };
-const std::map<std::string, Member> kImageReserved = {RTHS_IMAGE_MEMBER(reserved), RTHS_IMAGE_MEMBER(reserved_tail)};
+const std::map<std::string, Member> kImageReserved = {RTHS_IMAGE_MEMBER(reserved_tail)};
 
 const std::map<std::string, Member> kStatusMembers = {
     RTHS_STATUS_MEMBER("status_magic", magic),

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "firmware/calibration/activation_check.hpp"
 #include "host-tools/design/linear_inverse_compensation.hpp"
@@ -99,4 +100,32 @@ TEST(CoefficientImage, ActivationTakesTheKnownFlagsAndRefusesAnUnknownOne) {
   image.flags |= 1u << 7;
   rths::seal_coefficient_image(image);
   EXPECT_EQ(rths::check_activation(image, 1024), rths::Status::bad_dimension);
+}
+
+// The adaptive stage's four bytes (issue 14): meaningful only with kFlagAdaptiveTracking, each
+// in its range; zero otherwise, so a stray value cannot hide in a set that looks linear.
+TEST(CoefficientImage, AdaptationParametersAreCheckedWithTheirFlag) {
+  auto with = [](std::uint32_t flag, rths::TrackingAdaptation adaptation) {
+    rths::CoefficientImage image = rths::make_inner_loop_only_image(1024);
+    image.flags |= flag;
+    image.adaptation = adaptation;
+    rths::seal_coefficient_image(image);
+    return rths::check_coefficient_image(image, 1024);
+  };
+  const std::uint32_t on = rths::kFlagAdaptiveTracking;
+  EXPECT_EQ(with(on, {8, 8, 20, 32}), rths::Status::ok);
+  EXPECT_EQ(with(on, {7, 2, 1, 1}), rths::Status::ok) << "lower ends";
+  EXPECT_EQ(with(on, {20, 16, 50, 64}), rths::Status::ok) << "upper ends";
+  EXPECT_EQ(with(on, {0, 0, 0, 0}), rths::Status::bad_adaptation) << "flag without parameters";
+  EXPECT_EQ(with(0, {8, 8, 20, 32}), rths::Status::bad_adaptation) << "parameters without the flag";
+  EXPECT_EQ(with(0, {0, 0, 0, 1}), rths::Status::bad_adaptation);
+  EXPECT_EQ(with(on, {6, 8, 20, 32}), rths::Status::bad_adaptation) << "step 2^-6 too fast";
+  EXPECT_EQ(with(on, {21, 8, 20, 32}), rths::Status::bad_adaptation);
+  EXPECT_EQ(with(on, {8, 1, 20, 32}), rths::Status::bad_adaptation);
+  EXPECT_EQ(with(on, {8, 17, 20, 32}), rths::Status::bad_adaptation);
+  EXPECT_EQ(with(on, {8, 8, 51, 32}), rths::Status::bad_adaptation) << "amplitude bound above 50 %";
+  EXPECT_EQ(with(on, {8, 8, 0, 32}), rths::Status::bad_adaptation);
+  EXPECT_EQ(with(on, {8, 8, 20, 65}), rths::Status::bad_adaptation) << "lead bound above 4 ticks";
+  EXPECT_EQ(with(on, {8, 8, 20, 0}), rths::Status::bad_adaptation);
+  EXPECT_NE(std::string(rths::describe(rths::Status::bad_adaptation)), "unknown status");
 }

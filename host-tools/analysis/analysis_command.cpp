@@ -11,6 +11,8 @@
 #include <stdexcept>
 
 #include "host-tools/analysis/mdof_analysis_report.hpp"
+#include "host-tools/design/reference_prefilter.hpp"
+#include "host-tools/run/reference_solution.hpp"
 #include "host-tools/run/rths_error_prediction.hpp"
 #include "host-tools/command_line/build_identity.hpp"
 #include "host-tools/command_line/out_directory.hpp"
@@ -186,9 +188,34 @@ std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup) {
   for (const auto& strategy : setup.strategies) {
     StrategySweep sweep;
     sweep.name = strategy.model.name;
+    sweep.adaptive = (strategy.model.image.flags & kFlagAdaptiveTracking) != 0;
+    // An adaptive set: at each w the linear loop its stage settles to, fitted on the signal the
+    // stage sees there (the accuracy test's reference displacement, else a free vibration at w).
+    const StateSpace tracking =
+        sweep.adaptive ? tracking_transfer(setup.plant, strategy.model.image, settings.io_latency_ticks) : StateSpace{};
+    const auto equilibrium_at = [&](double hz) {
+      const PartitionedStructure structure = setup.structure_at(hz);
+      std::vector<double> desired;
+      if (!setup.accuracy_test_file.empty()) {
+        desired = reference_displacement(structure, setup.accuracy_ground_acceleration, settings.period, setup.accuracy_ticks + 1);
+        desired.erase(desired.begin());  // x_d(k+1), given at tick k
+      } else {
+        desired = sinusoid(structure.reference_frequency_hz, setup.sample_rate_hz, 8192);
+      }
+      return adaptive_equilibrium(tracking, desired, strategy.model.image.adaptation);
+    };
+    const auto model_at = [&](double hz) {
+      if (!sweep.adaptive) return strategy.model;
+      const AdaptiveEquilibrium e = equilibrium_at(hz);
+      StrategyModel frozen = strategy.model;
+      frozen.image = with_frozen_adaptation(strategy.model.image, e.amplitude, e.lead_ticks);
+      return frozen;
+    };
     std::vector<bool> discrete_stable, continuous_stable;
     for (double hz : setup.sweep_hz) {
-      sweep.points.push_back(analyse_point(setup.structure_at(hz), setup.plant, strategy.model, settings));
+      const StrategyModel model = model_at(hz);
+      if (sweep.adaptive) sweep.equilibria.push_back(equilibrium_at(hz));
+      sweep.points.push_back(analyse_point(setup.structure_at(hz), setup.plant, model, settings));
       AnalysisPoint& point = sweep.points.back();
       if (!setup.accuracy_test_file.empty()) {
         const PartitionedStructure structure = setup.structure_at(hz);
@@ -196,7 +223,7 @@ std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup) {
             one_tick_floor_error(structure, setup.accuracy_ground_acceleration, settings.period, setup.accuracy_ticks);
         if (point.stable_discrete)
           point.predicted_normalised_rms_rths_error =
-              predict_rths_error(structure, setup.plant, strategy.model.image, settings.io_latency_ticks,
+              predict_rths_error(structure, setup.plant, model.image, settings.io_latency_ticks,
                                  setup.accuracy_ground_acceleration, setup.accuracy_ticks)
                   .normalised_rms_rths_error;
       }
@@ -205,14 +232,14 @@ std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup) {
     }
     if (setup.sweep) {
       sweep.discrete_limit = stability_limit(setup.sweep_hz, discrete_stable, [&](double hz) {
-        return spectral_radius(discrete_rths_loop(setup.structure_at(hz), setup.plant, strategy.model.image, settings.period,
+        return spectral_radius(discrete_rths_loop(setup.structure_at(hz), setup.plant, model_at(hz).image, settings.period,
                                                   settings.io_latency_ticks).a) < 1;
       });
       // The pole that leaves the unit circle: the loop's largest eigenvalue a little beyond the
       // refined limit (on the unstable side of the bisection), else at the first unstable point.
       if (!sweep.discrete_limit.stable_everywhere) {
         const auto largest = [&](double hz) {
-          const Eigen::VectorXcd p = discrete_rths_loop(setup.structure_at(hz), setup.plant, strategy.model.image,
+          const Eigen::VectorXcd p = discrete_rths_loop(setup.structure_at(hz), setup.plant, model_at(hz).image,
                                                         settings.period, settings.io_latency_ticks).a.eigenvalues();
           Eigen::Index worst = 0;
           p.cwiseAbs().maxCoeff(&worst);
@@ -358,6 +385,24 @@ int analyze(const AnalyzeArguments& arguments) {
       std::fprintf(text, "%-26s w = %.3f Hz: discrete %s (radius %.6f), continuous %s; Es %.4f\n", sweep.name.c_str(), p.frequency_hz,
                   p.stable_discrete ? "stable" : "UNSTABLE", p.spectral_radius, p.stable_continuous ? "stable" : "UNSTABLE",
                   p.es_discrete);
+    }
+    if (sweep.adaptive) {
+      // Where the stage settles at each w (the loop analysed there); a clamped point is marked.
+      std::fprintf(text, "%-26s adaptive stage at its equilibrium (amplitude, lead in ticks; * at a bound):", sweep.name.c_str());
+      nlohmann::json rows = nlohmann::json::array();
+      for (std::size_t i = 0; i < sweep.points.size(); ++i) {
+        const AdaptiveEquilibrium& e = sweep.equilibria[i];
+        std::fprintf(text, "%s %.4g Hz %.4f %+.3f%s", i ? "," : "", sweep.points[i].frequency_hz, e.amplitude, e.lead_ticks,
+                     e.at_bound ? "*" : "");
+        rows.push_back({{"frequency_hz", sweep.points[i].frequency_hz},
+                        {"amplitude", e.amplitude},
+                        {"lead_ticks", e.lead_ticks},
+                        {"model_gain", e.model_gain},
+                        {"model_difference_gain", e.model_difference_gain},
+                        {"at_bound", e.at_bound}});
+      }
+      std::fprintf(text, "\n");
+      entry["adaptive_equilibrium"] = rows;
     }
     if (!setup.accuracy_test_file.empty()) {
       nlohmann::json rows = nlohmann::json::array();

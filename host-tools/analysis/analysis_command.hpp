@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "host-tools/analysis/adaptive_equilibrium.hpp"
 #include "host-tools/analysis/analysis_file.hpp"
 // `rths analyze ANALYSIS.json [--out DIR]`: for each strategy over the sweep: stability
 // (discrete, tick-exact; continuous), Es, tracking amplitude and delay, delay bounds, the
@@ -17,6 +18,10 @@ struct StrategySweep {
   // Which pole ends the discrete range: the tick-exact loop's largest eigenvalue just beyond
   // the limit, its frequency |arg z| / (2 pi T) and its radius (NAN without a limit).
   double escaping_pole_hz = NAN, escaping_pole_radius = NAN;
+  // An adaptive set (kFlagAdaptiveTracking) is analysed at every w as the linear loop its stage
+  // settles to there (adaptive_equilibrium.hpp): the stage's amplitude and lead per point.
+  bool adaptive = false;
+  std::vector<AdaptiveEquilibrium> equilibria;
 };
 
 std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup);

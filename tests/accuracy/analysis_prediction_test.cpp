@@ -36,9 +36,10 @@ const AnalysisPoint& at(const StrategySweep& sweep, double hz) {
 }
 
 TEST(AnalysisPrediction, EmulationConfirmsThePredictedErrorOfEveryStrategy) {
-  const char* designs[] = {"thesis-hinf.json", "thesis-hinf-prefilter.json", "thesis-hinf-prefilter-3tap.json"};
-  ASSERT_EQ(analysed().size(), 3u);
-  for (std::size_t s = 0; s < 3; ++s) {
+  const char* designs[] = {"thesis-hinf.json", "thesis-hinf-prefilter.json", "thesis-hinf-prefilter-3tap.json",
+                           "thesis-hinf-adaptive.json"};
+  ASSERT_EQ(analysed().size(), 4u);
+  for (std::size_t s = 0; s < 4; ++s) {
     for (double hz : {2.0, 5.0, 10.0}) {
       const AnalysisPoint& p = at(analysed()[s], hz);
       ASSERT_TRUE(std::isfinite(p.predicted_normalised_rms_rths_error)) << designs[s] << " " << hz << " Hz";
@@ -51,7 +52,15 @@ TEST(AnalysisPrediction, EmulationConfirmsThePredictedErrorOfEveryStrategy) {
       std::printf("%-34s w %4.1f Hz: predicted %.5f, emulated %.5f, floor %.5f (emulation's %.5f)\n", designs[s], hz,
                   p.predicted_normalised_rms_rths_error, emulated, p.floor_normalised_rms_rths_error,
                   e.floor_normalised_rms_rths_error);
-      EXPECT_NEAR(p.predicted_normalised_rms_rths_error, emulated, std::max(0.2 * emulated, 1e-4)) << designs[s] << " " << hz;
+      if (s < 3) {
+        EXPECT_NEAR(p.predicted_normalised_rms_rths_error, emulated, std::max(0.2 * emulated, 1e-4)) << designs[s] << " " << hz;
+      } else {
+        // The adaptive set is predicted as the loop it settles to; the emulation also holds the
+        // stage's first second, before it has settled (measured: 0.00015 / 0.00092 / 0.0056
+        // predicted, 0.00032 / 0.00078 / 0.0048 emulated at 2 / 5 / 10 Hz).
+        EXPECT_GT(emulated, 0.4 * p.predicted_normalised_rms_rths_error) << designs[s] << " " << hz;
+        EXPECT_LT(emulated, 2.5 * p.predicted_normalised_rms_rths_error) << designs[s] << " " << hz;
+      }
       EXPECT_NEAR(p.floor_normalised_rms_rths_error, e.floor_normalised_rms_rths_error,
                   1e-6 * e.floor_normalised_rms_rths_error)
           << "the floor is linear in the record: its scale does not change it";
@@ -74,6 +83,29 @@ TEST(AnalysisPrediction, EachDiscreteLimitNamesThePoleThatLeavesTheUnitCircle) {
     EXPECT_GT(r.escaping_pole_hz, 250.0) << r.name;
     std::printf("%s: stable to %.2f Hz, pole leaving at %.1f Hz\n", r.name.c_str(), r.discrete_limit.refined_hz, r.escaping_pole_hz);
   }
+}
+
+// The adaptive set is analysed at the equilibrium of its stage: the least-squares fit of the
+// linear T in closed form (adaptive_equilibrium.hpp). The firmware's stage gets there by its own
+// gradient steps in the emulation; the two are independent computations of the same point.
+TEST(AnalysisPrediction, TheAdaptiveEquilibriumIsWhereTheFirmwaresStageSettles) {
+  const StrategySweep& adaptive = analysed()[3];
+  ASSERT_TRUE(adaptive.adaptive);
+  ASSERT_EQ(adaptive.equilibria.size(), adaptive.points.size());
+  for (double hz : {2.0, 5.0, 10.0}) {
+    std::size_t i = 0;
+    while (std::abs(adaptive.points[i].frequency_hz - hz) > 1e-9) ++i;
+    const AdaptiveEquilibrium& predicted = adaptive.equilibria[i];
+    const TestOutcome e = run_test(rths::accuracy::thesis_setup("thesis-hinf-adaptive.json", hz, false));
+    const rths::AdaptationOutcome& settled = e.emulation.adaptation;
+    std::printf("w %4.1f Hz: equilibrium amplitude %.4f lead %.3f ticks; emulation's stage at the end %.4f, %.3f\n", hz,
+                predicted.amplitude, predicted.lead_ticks, settled.amplitude, settled.lead_ticks);
+    EXPECT_FALSE(predicted.at_bound);
+    EXPECT_NEAR(settled.amplitude, predicted.amplitude, 0.01) << hz << " Hz";
+    EXPECT_NEAR(settled.lead_ticks, predicted.lead_ticks, 0.1) << hz << " Hz";
+  }
+  // Analysed at that equilibrium the feedback's own limit is kept (feedback only: 35.86 Hz).
+  EXPECT_GT(adaptive.discrete_limit.refined_hz, 30.0);
 }
 
 TEST(AnalysisPrediction, AMissingAccuracyTestIsRefusedByName) {

@@ -21,6 +21,9 @@ set(RTHS_TARGET_Q31_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-
 set(RTHS_TARGET_4096_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case-5hz-4096.json
     CACHE FILEPATH "The RTHS test compiled into the 4096 Hz image (the tick rate comes from its rig file)")
 
+set(RTHS_TARGET_ADAPTIVE_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-adaptive-5hz.json
+    CACHE FILEPATH "The RTHS test compiled into the adaptive-tracking image (issue 14)")
+
 set(RTHS_TARGET_FRAME_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/frame-3storey-si-4096.json
     CACHE FILEPATH "The example lab test (3-storey SI frame, CSI actuator, 4096 Hz) compiled into its images")
 set(RTHS_TARGET_FRAME10_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/frame-10storey-si-4096.json
@@ -49,6 +52,8 @@ set(RTHS_TARGET_FRAME10_TEST_SOURCE ${RTHS_GENERATED_DIR}/target_test_data_frame
 rths_export_test(${RTHS_TARGET_FRAME10_TEST_FILE} ${RTHS_TARGET_FRAME10_TEST_SOURCE})
 set(RTHS_TARGET_4096_TEST_SOURCE ${RTHS_GENERATED_DIR}/target_test_data_4096.cpp)
 rths_export_test(${RTHS_TARGET_4096_TEST_FILE} ${RTHS_TARGET_4096_TEST_SOURCE})
+set(RTHS_TARGET_ADAPTIVE_TEST_SOURCE ${RTHS_GENERATED_DIR}/target_test_data_adaptive.cpp)
+rths_export_test(${RTHS_TARGET_ADAPTIVE_TEST_FILE} ${RTHS_TARGET_ADAPTIVE_TEST_SOURCE})
 
 set(RTHS_IMAGE_CODE
   ${CMAKE_CURRENT_SOURCE_DIR}/startup.cpp
@@ -107,6 +112,11 @@ rths_finish_image(rths_mps2_an386 rths-mps2-an386)
 add_executable(rths_mps2_an386_4096 ${RTHS_IMAGE_CODE} ${RTHS_TARGET_4096_TEST_SOURCE})
 target_link_libraries(rths_mps2_an386_4096 PRIVATE rths_board_mps2_an386)
 rths_finish_image(rths_mps2_an386_4096 rths-mps2-an386-4096)
+# The thesis's worst case with the adaptive amplitude and lead stage (issue 14): the same image
+# code; the stage runs because the exported coefficient set asks for it.
+add_executable(rths_mps2_an386_adaptive ${RTHS_IMAGE_CODE} ${RTHS_TARGET_ADAPTIVE_TEST_SOURCE})
+target_link_libraries(rths_mps2_an386_adaptive PRIVATE rths_board_mps2_an386)
+rths_finish_image(rths_mps2_an386_adaptive rths-mps2-an386-adaptive)
 # The example lab test (examples/tests/frame-3storey-si-4096.json) on the M4F: bit for bit
 # against the host.
 add_executable(rths_mps2_an386_frame ${RTHS_IMAGE_CODE} ${RTHS_TARGET_FRAME_TEST_SOURCE})

@@ -46,9 +46,17 @@
 //     quarter of the desired signal's (RMS error above half the signal's), the parameters return
 //     to (1, 0), the verified linear design, and stay there until the next configuration. The
 //     safety supervisor's own tracking check is untouched and still trips on a real fault.
-// Written against `real` like the substructure: in the Q31 build the controller and filter are
-// Q31 and this stage feeds the controller's Q31 input (which saturates, never wraps).
+// Arithmetic: single precision on every build (`adaptation_real`), whatever `real` is. The stage
+// computes a correction of a few percent, for which 7 digits are plenty, and the Cortex-M4F has a
+// single-precision FPU but does double in software: in double the stage took the M4F image's
+// worst tick from 91 % to 118 % of the 1024 Hz period (target_adaptive_timer_driven). The
+// correction is added to x_d in `real`, so x_d itself keeps its precision; IEEE single with
+// contraction off gives the same bits on the host and every target. In the Q31 build the
+// controller and filter are Q31 and the reference feeds the controller's Q31 input (which
+// saturates, never wraps).
 namespace rths {
+
+using adaptation_real = float;
 
 class AdaptiveTracking {
  public:
@@ -66,9 +74,14 @@ class AdaptiveTracking {
     const TrackingAdaptation& p = image.adaptation;
     step_ = power_of_two_fraction(p.gain_exponent);
     memory_ = power_of_two_fraction(p.memory_exponent);
-    amplitude_bound_ = real(p.amplitude_bound_percent) / real(100);
-    lead_bound_ = real(p.lead_bound_sixteenths) / real(16);
-    const real floor_amplitude = max_displacement * power_of_two_fraction(kExcitationFloorExponent);
+    const adaptation_real amplitude_bound = adaptation_real(p.amplitude_bound_percent) / adaptation_real(100);
+    lowest_amplitude_ = adaptation_real(1) - amplitude_bound;
+    highest_amplitude_ = adaptation_real(1) + amplitude_bound;
+    lowest_gain_ = adaptation_real(1) / highest_amplitude_;
+    highest_gain_ = adaptation_real(1) / lowest_amplitude_;
+    lead_bound_ = adaptation_real(p.lead_bound_sixteenths) / adaptation_real(16);
+    const adaptation_real floor_amplitude =
+        adaptation_real(max_displacement) * power_of_two_fraction(kExcitationFloorExponent);
     gain_floor_ = floor_amplitude * floor_amplitude;
     // A first difference of a signal in the RTHS band is w T of it (1/8 at 20 Hz and 1024 Hz).
     difference_floor_ = gain_floor_ * power_of_two_fraction(6);
@@ -77,73 +90,76 @@ class AdaptiveTracking {
   // One tick: the reference for the controller from x_d(k+1), after the step x_m(k) allows.
   real reference(real desired_next, real measured, bool may_adapt) {
     if (!enabled_) return desired_next;
+    const adaptation_real desired = adaptation_real(desired_next);
     if (started_) {
-      adapt(measured, may_adapt);
+      adapt(adaptation_real(measured), may_adapt);
     } else {
       // No difference before the first tick: the signals before it were these.
-      previous_desired_ = previous_reference_ = previous_previous_reference_ = desired_next;
-      previous_measured_ = previous_previous_measured_ = measured;
+      previous_desired_ = previous_reference_ = previous_previous_reference_ = desired;
+      previous_measured_ = previous_previous_measured_ = adaptation_real(measured);
       started_ = true;
     }
-    const real reference = amplitude_ * desired_next + lead_ * (desired_next - previous_desired_);
-    previous_desired_ = desired_next;
+    const adaptation_real correction =
+        (amplitude_ - adaptation_real(1)) * desired + lead_ * (desired - previous_desired_);
+    previous_desired_ = desired;
     previous_previous_reference_ = previous_reference_;
-    previous_reference_ = reference;
-    return reference;
+    previous_reference_ = desired + correction;
+    return desired_next + real(correction);
   }
 
   bool enabled() const { return enabled_; }
-  real amplitude() const { return amplitude_; }
-  real lead_ticks() const { return lead_; }
+  adaptation_real amplitude() const { return amplitude_; }
+  adaptation_real lead_ticks() const { return lead_; }
   // The identified model x_m(k) = g0 r(k-1) + g1 (r(k-1) - r(k-2)): g0, and g1, which is about
   // g0 times how many ticks x_m runs ahead of one tick (negative: behind).
-  real model_gain() const { return gain_; }
-  real model_difference_gain() const { return difference_gain_; }
+  adaptation_real model_gain() const { return gain_; }
+  adaptation_real model_difference_gain() const { return difference_gain_; }
   bool fallen_back() const { return fallen_back_; }
   std::uint32_t bound_hits() const { return bound_hits_; }
 
  private:
-  static real power_of_two_fraction(int exponent) {
-    real value = 1;
-    for (int i = 0; i < exponent; ++i) value *= real(0.5);
+  static adaptation_real power_of_two_fraction(int exponent) {
+    adaptation_real value = 1;
+    for (int i = 0; i < exponent; ++i) value *= adaptation_real(0.5);
     return value;
   }
 
-  void adapt(real measured, bool may_adapt) {
+  void adapt(adaptation_real measured, bool may_adapt) {
     // The last tick's reference aimed at x_m(k); the one before gives its difference.
-    const real gain_regressor = previous_reference_;
-    const real difference_regressor = previous_reference_ - previous_previous_reference_;
-    const real tracking_error = previous_desired_ - measured;
+    const adaptation_real gain_regressor = previous_reference_;
+    const adaptation_real difference_regressor = previous_reference_ - previous_previous_reference_;
+    const adaptation_real tracking_error = previous_desired_ - measured;
     gain_power_ += memory_ * (gain_regressor * gain_regressor - gain_power_);
     difference_power_ += memory_ * (difference_regressor * difference_regressor - difference_power_);
     desired_power_ += memory_ * (previous_desired_ * previous_desired_ - desired_power_);
     error_power_ += memory_ * (tracking_error * tracking_error - error_power_);
     // White noise of RMS s gives a second difference of mean square 6 s^2; a signal in the band
     // adds only (w T)^4 of its power.
-    const real second_difference = measured - real(2) * previous_measured_ + previous_previous_measured_;
-    noise_power_ += memory_ * (second_difference * second_difference / real(6) - noise_power_);
+    const adaptation_real second_difference =
+        measured - adaptation_real(2) * previous_measured_ + previous_previous_measured_;
+    noise_power_ += memory_ * (second_difference * second_difference / adaptation_real(6) - noise_power_);
     previous_previous_measured_ = previous_measured_;
     previous_measured_ = measured;
 
     if (fallen_back_) return;
-    if (error_power_ > real(0.25) * (desired_power_ + gain_floor_)) {
+    if (error_power_ > adaptation_real(0.25) * (desired_power_ + gain_floor_)) {
       fallen_back_ = true;
       amplitude_ = 1;
       lead_ = 0;
       return;
     }
-    const real noise_limit = real(1u << kSignalToNoiseExponent) * noise_power_;
+    const adaptation_real noise_limit = adaptation_real(1u << kSignalToNoiseExponent) * noise_power_;
     if (!may_adapt || gain_power_ <= noise_limit) return;
-    const real prediction_error = measured - gain_ * gain_regressor - difference_gain_ * difference_regressor;
+    const adaptation_real prediction_error = measured - gain_ * gain_regressor - difference_gain_ * difference_regressor;
     gain_ += step_ * prediction_error * gain_regressor / (gain_power_ + gain_floor_);
     difference_gain_ += step_ * prediction_error * difference_regressor / (difference_power_ + difference_floor_);
     // The model's gain stays where its inverse is inside the amplitude bound (and far from 0).
-    gain_ = clamp(gain_, real(1) / (real(1) + amplitude_bound_), real(1) / (real(1) - amplitude_bound_));
-    amplitude_ = clamp(real(1) / gain_, real(1) - amplitude_bound_, real(1) + amplitude_bound_);
+    gain_ = clamp(gain_, lowest_gain_, highest_gain_);
+    amplitude_ = clamp(adaptation_real(1) / gain_, lowest_amplitude_, highest_amplitude_);
     lead_ = clamp(-difference_gain_ * amplitude_ * amplitude_, -lead_bound_, lead_bound_);
   }
 
-  real clamp(real value, real low, real high) {
+  adaptation_real clamp(adaptation_real value, adaptation_real low, adaptation_real high) {
     if (value < low) {
       ++bound_hits_;
       return low;
@@ -158,13 +174,14 @@ class AdaptiveTracking {
   bool enabled_ = false;
   bool started_ = false;
   bool fallen_back_ = false;
-  real step_ = 0, memory_ = 0, amplitude_bound_ = 0, lead_bound_ = 0;
-  real gain_floor_ = 0, difference_floor_ = 0;
-  real gain_ = 1, difference_gain_ = 0;        // the identified model
-  real amplitude_ = 1, lead_ = 0;  // its inverse, applied
-  real gain_power_ = 0, difference_power_ = 0, desired_power_ = 0, error_power_ = 0, noise_power_ = 0;
-  real previous_desired_ = 0, previous_reference_ = 0, previous_previous_reference_ = 0;
-  real previous_measured_ = 0, previous_previous_measured_ = 0;
+  adaptation_real step_ = 0, memory_ = 0, lead_bound_ = 0;
+  adaptation_real lowest_amplitude_ = 1, highest_amplitude_ = 1, lowest_gain_ = 1, highest_gain_ = 1;
+  adaptation_real gain_floor_ = 0, difference_floor_ = 0;
+  adaptation_real gain_ = 1, difference_gain_ = 0;  // the identified model
+  adaptation_real amplitude_ = 1, lead_ = 0;        // its inverse, applied
+  adaptation_real gain_power_ = 0, difference_power_ = 0, desired_power_ = 0, error_power_ = 0, noise_power_ = 0;
+  adaptation_real previous_desired_ = 0, previous_reference_ = 0, previous_previous_reference_ = 0;
+  adaptation_real previous_measured_ = 0, previous_previous_measured_ = 0;
   std::uint32_t bound_hits_ = 0;
 };
 

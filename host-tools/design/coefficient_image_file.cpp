@@ -113,19 +113,20 @@ CoefficientImage read_coefficient_image(const std::string& path) {
                               std::to_string(kLayout1ImageBytes) + " (layout 1)");
   if (!terminated(image.rths_version, sizeof image.rths_version) || !terminated(image.rths_commit, sizeof image.rths_commit))
     throw std::runtime_error(path + ": invalid coefficient image: rths_version or rths_commit is not NUL-terminated text");
-  // Checked for the rate it was designed for; the test file checks that it is the rig's.
-  const Status status = image.sample_rate_hz < kMinTickRateHz || image.sample_rate_hz > kMaxTickRateHz
-                            ? Status::bad_tick_rate
-                            : check_coefficient_image(image, image.sample_rate_hz);
-  if (status != Status::ok) throw std::runtime_error(path + ": invalid coefficient image: " + describe(status));
   // As the firmware's activation check: a set asking for a flag this build does not know was
-  // made for another firmware, and running it here would half-honour it.
+  // made for another firmware, and running it here would half-honour it. Said first: the
+  // checks below would judge the set by this build's meaning of those bits.
   if ((image.flags & ~kKnownCoefficientFlags) != 0) {
     char text[96];
     std::snprintf(text, sizeof text, ": coefficient image has unknown flags 0x%08x (known: 0x%08x)",
                   static_cast<unsigned>(image.flags), static_cast<unsigned>(kKnownCoefficientFlags));
     throw std::runtime_error(path + text);
   }
+  // Checked for the rate it was designed for; the test file checks that it is the rig's.
+  const Status status = image.sample_rate_hz < kMinTickRateHz || image.sample_rate_hz > kMaxTickRateHz
+                            ? Status::bad_tick_rate
+                            : check_coefficient_image(image, image.sample_rate_hz);
+  if (status != Status::ok) throw std::runtime_error(path + ": invalid coefficient image: " + describe(status));
   return image;
 }
 

@@ -221,6 +221,13 @@ void print_design(const HInfinityDesign& d, const std::string& design_path, cons
               m.peak_sensitivity_hz);
   print_real_loop(d);
   if (d.parameters.reference_path.enabled) print_reference_path(d);
+  if (d.image.flags & kFlagAdaptiveTracking) {
+    const TrackingAdaptation& a = d.image.adaptation;
+    std::printf("adaptive stage (firmware/signal/adaptive_tracking.hpp): step 2^-%d per tick, running powers over 2^%d ticks, "
+                "amplitude within 1 +- %.2f, lead within +- %.4g ticks; the feedback and its margins above are the linear "
+                "design's (the set falls back to them)\n",
+                a.gain_exponent, a.memory_exponent, a.amplitude_bound_percent / 100.0, a.lead_bound_sixteenths / 16.0);
+  }
   const std::int8_t* states = d.image.state_exponent;
   const int order = d.image.controller_order;
   std::printf("Q31 scaling: inputs 2^%d 2^%d, output 2^%d, filter 2^%d, states 2^%d..2^%d (docs/target.md)\n",

@@ -28,8 +28,8 @@ void expect_stage_inside_its_bounds(const TestOutcome& outcome, double hz) {
   const rths::AdaptationOutcome& a = outcome.emulation.adaptation;
   ASSERT_TRUE(a.enabled) << hz << " Hz";
   EXPECT_FALSE(a.fallen_back) << hz << " Hz";
-  EXPECT_GE(a.min_amplitude, 0.8) << hz << " Hz";
-  EXPECT_LE(a.max_amplitude, 1.2) << hz << " Hz";
+  EXPECT_GE(a.min_amplitude, 0.8 - 1e-6) << hz << " Hz";  // the bounds are held in single precision
+  EXPECT_LE(a.max_amplitude, 1.2 + 1e-6) << hz << " Hz";
   EXPECT_GE(a.min_lead_ticks, -2.0) << hz << " Hz";
   EXPECT_LE(a.max_lead_ticks, 2.0) << hz << " Hz";
 }

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -119,12 +120,17 @@ TEST(NumericFieldSweep, LinearInverseAndQ31Tests) {
 }
 
 // Design and analysis files are read from disk (their paths resolve beside the examples).
+// `only_under`: sweep just the fields under this JSON pointer ("": all).
 template <class Read>
-void sweep_file(const std::string& relative, const std::string& family, Read read) {
+void sweep_file(const std::string& relative, const std::string& family, Read read, const std::string& only_under = "") {
   const std::string source = example(relative);
   const nlohmann::json base = read_json(source);
   std::vector<std::string> fields;
   numeric_fields(base, "", fields);
+  if (!only_under.empty())
+    fields.erase(std::remove_if(fields.begin(), fields.end(),
+                                [&](const std::string& f) { return f.rfind(only_under + "/", 0) != 0; }),
+                 fields.end());
   const std::string path = source + ".rths-bad-input.json";  // beside it: relative paths still resolve
   Tally tally;
   for (const std::string& pointer : fields) {
@@ -179,6 +185,17 @@ TEST(NumericFieldSweep, DesignFile) {
     if (!std::isfinite(design.ncf.gamma) || !std::isfinite(design.discrete_margins.phase_margin_deg))
       throw std::runtime_error("non-finite design result");
   });
+}
+
+// The adaptive stage's four fields (issue 14); the rest of that file is thesis-hinf.json's.
+TEST(NumericFieldSweep, DesignFileAdaptation) {
+  sweep_file("designs/thesis-hinf-adaptive.json", "designs/thesis-hinf-adaptive.json /adaptation",
+             [](const std::string& path) {
+               const host::HInfinityDesign design = host::design_h_infinity_from_file(path);
+               if (check_coefficient_image(design.image, design.image.sample_rate_hz) != Status::ok)
+                 throw std::runtime_error("the designed image fails its own check");
+             },
+             "/adaptation");
 }
 
 TEST(NumericFieldSweep, AnalysisFile) {

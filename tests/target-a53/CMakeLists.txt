@@ -22,3 +22,15 @@ add_test(NAME target_a53_board_bring_up
          COMMAND ${RTHS_A53_SCRIPTS}/check_a53_board.sh ${RTHS_A53_RUN_DIR})
 set_tests_properties(target_a53_agrees_with_host target_a53_board_bring_up PROPERTIES LABELS target
                      FIXTURES_REQUIRED rths_a53_run)
+
+# The adaptive amplitude and lead stage (issue 14) on the A53: bit for bit with the host.
+set(RTHS_A53_ADAPTIVE_IMAGE ${CMAKE_BINARY_DIR}/qemu-virt-a53/bsp/qemu-virt-a53/rths-qemu-virt-a53-adaptive.elf)
+set(RTHS_A53_ADAPTIVE_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-adaptive-5hz.json)
+add_test(NAME target_a53_adaptive_qemu_run
+         COMMAND ${RTHS_A53_SCRIPTS}/run_a53_image.sh ${RTHS_A53_ADAPTIVE_IMAGE} $<TARGET_FILE:rths> ${RTHS_A53_ADAPTIVE_TEST_FILE}
+                 ${RTHS_A53_RUN_DIR}-adaptive)
+set_tests_properties(target_a53_adaptive_qemu_run PROPERTIES LABELS target FIXTURES_REQUIRED rths_a53_image
+                     FIXTURES_SETUP rths_a53_run_adaptive TIMEOUT 180)
+add_test(NAME target_a53_adaptive_agrees_with_host
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/target/check_host_agreement.sh ${RTHS_A53_RUN_DIR}-adaptive)
+set_tests_properties(target_a53_adaptive_agrees_with_host PROPERTIES LABELS target FIXTURES_REQUIRED rths_a53_run_adaptive)

@@ -145,6 +145,22 @@ add_test(NAME target_4096_timer_driven
 set_tests_properties(target_4096_agrees_with_host target_4096_timer_driven PROPERTIES LABELS target
                      FIXTURES_REQUIRED rths_target_run_4096)
 
+# The adaptive amplitude and lead stage (issue 14) on the M4F in software double: the image
+# agrees with the host bit for bit (the stage's steps included), and its worst tick must fit the
+# period (the stage's cost is the difference to target_timer_driven's share: docs/target.md).
+set(RTHS_TARGET_ADAPTIVE_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-adaptive-5hz.json)
+add_test(NAME target_adaptive_qemu_run
+         COMMAND ${RTHS_TARGET_SCRIPTS}/run_target_image.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-adaptive.elf $<TARGET_FILE:rths>
+                 ${RTHS_TARGET_ADAPTIVE_TEST_FILE} ${RTHS_TARGET_RUN_DIR}-adaptive)
+set_tests_properties(target_adaptive_qemu_run PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image
+                     FIXTURES_SETUP rths_target_run_adaptive TIMEOUT 180)
+add_test(NAME target_adaptive_agrees_with_host
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_host_agreement.sh ${RTHS_TARGET_RUN_DIR}-adaptive)
+add_test(NAME target_adaptive_timer_driven
+         COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR}-adaptive 100)
+set_tests_properties(target_adaptive_agrees_with_host target_adaptive_timer_driven PROPERTIES LABELS target
+                     FIXTURES_REQUIRED rths_target_run_adaptive)
+
 # The example lab test (3-storey SI frame, first storey physical, CSI actuator, 4096 Hz): the M4F
 # image agrees with the host bit for bit. The M7 images of it and of the 10-DOF frame give the
 # instructions per tick of the README (the M7 at 216 MHz: check_timer_driven prints the share).

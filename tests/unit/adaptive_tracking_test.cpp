@@ -20,6 +20,7 @@ using rths::CoefficientImage;
 constexpr double kRate = 1024.0;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kMaxDisplacement = 1.8;  // the thesis rig's: sets the excitation floor
+constexpr double kSingle = 1e-6;          // a bound held in single precision (adaptation_real)
 
 CoefficientImage adaptive_image(int gain_exponent = 8, int amplitude_percent = 30, int lead_sixteenths = 48) {
   CoefficientImage image = rths::make_inner_loop_only_image(1024);
@@ -124,9 +125,10 @@ TEST(AdaptiveTracking, OnThePlantItAssumesItStaysAtOneAndZero) {
   stage.configure(adaptive_image(), kMaxDisplacement);
   ModelPlant exact{1.0, 0.0};
   const LoopRun run = close_loop(stage, exact, 20000);
-  EXPECT_NEAR(stage.amplitude(), 1.0, 1e-9);
-  EXPECT_NEAR(stage.lead_ticks(), 0.0, 1e-9);
-  EXPECT_LT(run.final_rms_error, 1e-12);
+  // Single precision (adaptation_real): the model's prediction error is round-off, 1e-7 of it.
+  EXPECT_NEAR(stage.amplitude(), 1.0, 1e-5);
+  EXPECT_NEAR(stage.lead_ticks(), 0.0, 1e-5);
+  EXPECT_LT(run.final_rms_error, 1e-7);
 }
 
 TEST(AdaptiveTracking, AWrongPlantPushesItToItsBoundsNeverPast) {
@@ -136,14 +138,14 @@ TEST(AdaptiveTracking, AWrongPlantPushesItToItsBoundsNeverPast) {
   stage.configure(adaptive_image(8, 20, 16), kMaxDisplacement);
   ModelPlant wrong{0.8, 0.0, 1};
   const LoopRun run = close_loop(stage, wrong, 40000);
-  EXPECT_GE(run.min_amplitude, 0.8);
-  EXPECT_LE(run.max_amplitude, 1.2);
+  EXPECT_GE(run.min_amplitude, 0.8 - kSingle);
+  EXPECT_LE(run.max_amplitude, 1.2 + kSingle);
   EXPECT_GE(run.min_lead, -1.0);
   EXPECT_LE(run.max_lead, 1.0);
   EXPECT_FALSE(stage.fallen_back()) << "the error stays below half the signal: a bound, not the fallback, holds it";
   EXPECT_GT(stage.bound_hits(), 0u);
-  EXPECT_DOUBLE_EQ(double(stage.amplitude()), 1.2) << "held at the bound the plant pushes it to";
-  EXPECT_DOUBLE_EQ(double(stage.lead_ticks()), 1.0);
+  EXPECT_FLOAT_EQ(stage.amplitude(), 1.2f) << "held at the bound the plant pushes it to";
+  EXPECT_FLOAT_EQ(stage.lead_ticks(), 1.0f);
 }
 
 TEST(AdaptiveTracking, APlantFarOutsideItsModelStaysBoundedOrFallsBack) {
@@ -153,8 +155,8 @@ TEST(AdaptiveTracking, APlantFarOutsideItsModelStaysBoundedOrFallsBack) {
   stage.configure(adaptive_image(8, 20, 32), kMaxDisplacement);
   ModelPlant wrong{0.7, 0.0, 3};
   const LoopRun run = close_loop(stage, wrong, 40000);
-  EXPECT_GE(run.min_amplitude, 0.8);
-  EXPECT_LE(run.max_amplitude, 1.2);
+  EXPECT_GE(run.min_amplitude, 0.8 - kSingle);
+  EXPECT_LE(run.max_amplitude, 1.2 + kSingle);
   EXPECT_GE(run.min_lead, -2.0);
   EXPECT_LE(run.max_lead, 2.0);
   EXPECT_TRUE(stage.fallen_back() || stage.bound_hits() > 0);

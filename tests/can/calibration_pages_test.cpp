@@ -77,6 +77,40 @@ TEST(CalibrationPages, RunningTestAcceptsOnlyBumpless) {
   EXPECT_EQ(pages.activate_staged(running), Status::ok);
 }
 
+// An adaptive set (issue 14) activates like any other; one whose adaptation bytes are out of
+// range, or set without their flag, is refused by name and the running set stays.
+TEST(CalibrationPages, AnAdaptiveSetActivatesAndABadOneNeverReachesTheTick) {
+  static CalibrationPages pages;
+  test::MemoryStore store;
+  pages.boot(nullptr, make_inner_loop_only_image(kThesisTickRateHz), kThesisTickRateHz);
+  CoefficientImage adaptive = test::linear_inverse(15.0, 7, kFlagAdaptiveTracking);
+  adaptive.adaptation = {8, 8, 20, 32};
+  seal_coefficient_image(adaptive);
+  pages.staged() = adaptive;
+  ASSERT_EQ(pages.activate_staged(idle_request(&store)), Status::ok);
+  const CoefficientImage* taken = pages.take_pending();
+  ASSERT_NE(taken, nullptr);
+  EXPECT_TRUE(test::same_bytes(*taken, adaptive));
+
+  CoefficientImage too_fast = adaptive;
+  too_fast.design_id = 8;
+  too_fast.adaptation.gain_exponent = 3;  // a step of 2^-3 per tick: refused
+  seal_coefficient_image(too_fast);
+  pages.staged() = too_fast;
+  EXPECT_EQ(pages.activate_staged(idle_request(&store)), Status::bad_adaptation);
+  EXPECT_EQ(pages.last_activation_status(), Status::bad_adaptation);
+  EXPECT_EQ(pages.take_pending(), nullptr) << "nothing published";
+  EXPECT_EQ(pages.active().design_id, 7u) << "the adaptive set stays";
+
+  CoefficientImage without_flag = test::linear_inverse(15.0, 9);
+  without_flag.adaptation = {8, 8, 20, 32};  // bytes that a linear set must leave zero
+  seal_coefficient_image(without_flag);
+  pages.staged() = without_flag;
+  EXPECT_EQ(pages.activate_staged(idle_request(&store)), Status::bad_adaptation);
+  EXPECT_EQ(pages.active().design_id, 7u);
+  EXPECT_EQ(store.saves, 1) << "only the good set was stored";
+}
+
 // The tick (a second thread standing in for the timer interrupt) takes sets while the main loop
 // publishes new ones as fast as it is allowed to; whatever the interleaving, every set the tick
 // gets is whole (its CRC matches) and one of those that were published, in order.

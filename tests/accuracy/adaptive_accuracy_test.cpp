@@ -19,7 +19,7 @@ using rths::accuracy::thesis_setup;
 constexpr const char* kAdaptive = "thesis-hinf-adaptive.json";
 constexpr const char* kLinear = "thesis-hinf.json";
 
-struct Case {
+struct AdaptiveCase {
   double hz;
   double bound;
 };
@@ -38,7 +38,7 @@ void expect_stage_inside_its_bounds(const TestOutcome& outcome, double hz) {
 // and lead"): 0.00032 / 0.00078 / 0.0048 at 2 / 5 / 10 Hz, against 0.119 / 0.081 / 0.047 for the
 // same feedback without the stage, and the floor of the tick 0.00010 / 0.00053 / 0.0015.
 TEST(AdaptiveTrackingAccuracy, DesignPlantTwoFiveTenHzBelowBoundsAndFarBelowTheLinearDesign) {
-  for (const Case& c : {Case{2.0, 0.0006}, Case{5.0, 0.0012}, Case{10.0, 0.007}}) {
+  for (const AdaptiveCase& c : {AdaptiveCase{2.0, 0.0006}, AdaptiveCase{5.0, 0.0012}, AdaptiveCase{10.0, 0.007}}) {
     const TestOutcome adaptive = run_test(thesis_setup(kAdaptive, c.hz, false));
     const TestOutcome linear = run_test(thesis_setup(kLinear, c.hz, false));
     ASSERT_TRUE(adaptive.verdict.stable) << c.hz << " Hz: " << adaptive.verdict.reason;
@@ -59,7 +59,7 @@ TEST(AdaptiveTrackingAccuracy, DesignPlantTwoFiveTenHzBelowBoundsAndFarBelowTheL
 
 // The same in the Q31 controller: the stage feeds the Q31 controller's input.
 TEST(AdaptiveTrackingAccuracy, Q31ControllerKeepsTheBounds) {
-  for (const Case& c : {Case{2.0, 0.0006}, Case{5.0, 0.0012}, Case{10.0, 0.007}}) {
+  for (const AdaptiveCase& c : {AdaptiveCase{2.0, 0.0006}, AdaptiveCase{5.0, 0.0012}, AdaptiveCase{10.0, 0.007}}) {
     const TestOutcome q31 = run_test(thesis_setup(kAdaptive, c.hz, false, "q31"));
     const TestOutcome floating = run_test(thesis_setup(kAdaptive, c.hz, false));
     ASSERT_TRUE(q31.verdict.stable) << c.hz << " Hz: " << q31.verdict.reason;

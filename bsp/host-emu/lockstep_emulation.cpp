@@ -200,6 +200,7 @@ class EngineFor final : public LockstepEmulation::Engine {
     adaptation_.amplitude = stage.amplitude();
     adaptation_.lead_ticks = stage.lead_ticks();
     adaptation_.bound_hits = stage.bound_hits();
+    adaptation_.mode_weighted_hz = stage.mode_weighted() ? inputs_.structure.reference_mode_frequency_hz : 0.0;
     result.adaptation = adaptation_;
     return result;
   }

@@ -64,6 +64,7 @@ struct AdaptationOutcome {
   double amplitude = 1, lead_ticks = 0;
   double min_amplitude = 1, max_amplitude = 1, min_lead_ticks = 0, max_lead_ticks = 0;
   std::uint32_t bound_hits = 0;
+  double mode_weighted_hz = 0;  // the fit's band-pass at the structure's first mode (0: plain fit)
 };
 
 struct EmulationResult {

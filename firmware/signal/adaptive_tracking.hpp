@@ -3,6 +3,7 @@
 
 #include "firmware/coefficients/coefficient_image.hpp"
 #include "firmware/core/real.hpp"
+#include "firmware/signal/mode_weighting.hpp"
 // Adaptive amplitude and lead correction of the reference (issue 14): the part of the tracking
 // path that follows the plant actually present.
 //
@@ -26,10 +27,23 @@
 // first, is a gradient through the whole RTHS loop: near the coupled mode its phase turns past
 // 90 degrees, and at 20 Hz the lead ran the wrong way, to its bound.) Each parameter's step is
 // normalised by its own regressor's running power: a signal and its first difference are nearly
-// orthogonal, so both converge at about 2^-gain_exponent per tick whatever the amplitude. The
-// fit weights frequencies as the signal does; a fit weighted towards the structure's mode (the
-// model differenced and low-passed on both sides) was tried and lost more at 1-5 Hz than it
-// gained at 15-20 Hz, and made the 3-tap reference path unstable at 1-5 Hz.
+// orthogonal, so both converge at about 2^-gain_exponent per tick whatever the amplitude.
+//
+// Where the fit looks: the prediction error it minimises is the plain one plus 2^kModeWeightExponent
+// times the same model's error with both sides through a band-pass at the reference structure's
+// first mode (firmware/signal/mode_weighting.hpp). Fitted over the plain signal alone, the model is
+// right where the signal's power is, the quasi-static response below the mode; but the RTHS loop
+// is most sensitive to a tracking error at the mode, and above 12 Hz T's gain rises (1.27 at 30
+// Hz) so that one amplitude cannot be right both below and at the mode. The band-pass's output is
+// about the signal's part within 5 % of the mode's frequency, so the weight makes the mode decide
+// wherever the signal has some power there, and leaves the quasi-static fit where it has almost
+// none (a high w driven by a record whose power is at 1-5 Hz). Measured with `rths analyze`'s
+// equilibrium on the thesis rig (identified plant, El Centro, noise-free): the largest NRMS over
+// 12-20 Hz goes from 0.037 to 0.0093, over 1-30 Hz from 0.041 to 0.019 (26 Hz). Weights 2^1.6 to
+// 2^8.6 were compared; the mode alone (no plain part) gives 0.029 at 30 Hz, where the plain fit
+// gives 0.006. (Two weightings tried before lost at 1-5 Hz: the model differenced and low-passed
+// on both sides, and a pre-emphasis 1 - 0.9 z^-1.) Without a mode frequency (0 in the structure
+// configuration) the fit is the plain one alone.
 //
 // Bounded and supervised:
 //   - amplitude stays in 1 +- amplitude_bound_percent / 100 and lead in +- lead_bound_sixteenths
@@ -66,11 +80,18 @@ class AdaptiveTracking {
   static constexpr int kExcitationFloorExponent = 12;
   // Steps need a reference power 2^6 = 64 times the noise power (RMS 8 times the noise).
   static constexpr int kSignalToNoiseExponent = 6;
+  // The mode-weighted prediction error counts 2^7 = 128 times the plain one.
+  static constexpr int kModeWeightExponent = 7;
 
-  void configure(const CoefficientImage& image, real max_displacement) {
+  // `weighting`: the band-pass at the reference structure's first mode (mode_weighting()), or
+  // none (the default) for the plain fit alone.
+  void configure(const CoefficientImage& image, real max_displacement, const ModeWeighting& weighting = {}) {
     *this = AdaptiveTracking{};
     enabled_ = (image.flags & kFlagAdaptiveTracking) != 0;
     if (!enabled_) return;
+    reference_weighting_.configure(weighting);
+    measured_weighting_.configure(weighting);
+    mode_weight_ = adaptation_real(1u << kModeWeightExponent);
     const TrackingAdaptation& p = image.adaptation;
     step_ = power_of_two_fraction(p.gain_exponent);
     memory_ = power_of_two_fraction(p.memory_exponent);
@@ -97,6 +118,8 @@ class AdaptiveTracking {
       // No difference before the first tick: the signals before it were these.
       previous_desired_ = previous_reference_ = previous_previous_reference_ = desired;
       previous_measured_ = previous_previous_measured_ = adaptation_real(measured);
+      reference_weighting_.start_at(desired);
+      measured_weighting_.start_at(adaptation_real(measured));
       started_ = true;
     }
     const adaptation_real correction =
@@ -104,6 +127,10 @@ class AdaptiveTracking {
     previous_desired_ = desired;
     previous_previous_reference_ = previous_reference_;
     previous_reference_ = desired + correction;
+    if (reference_weighting_.enabled()) {
+      previous_weighted_reference_ = weighted_reference_;
+      weighted_reference_ = reference_weighting_.step(previous_reference_);
+    }
     return desired_next + real(correction);
   }
 
@@ -115,6 +142,7 @@ class AdaptiveTracking {
   adaptation_real model_gain() const { return gain_; }
   adaptation_real model_difference_gain() const { return difference_gain_; }
   bool fallen_back() const { return fallen_back_; }
+  bool mode_weighted() const { return reference_weighting_.enabled(); }
   std::uint32_t bound_hits() const { return bound_hits_; }
 
  private:
@@ -140,6 +168,17 @@ class AdaptiveTracking {
     noise_power_ += memory_ * (second_difference * second_difference / adaptation_real(6) - noise_power_);
     previous_previous_measured_ = previous_measured_;
     previous_measured_ = measured;
+    // The same model through the band-pass at the mode: W x_m(k) = g0 W r(k-1) + g1 (W r(k-1) - W r(k-2)).
+    const bool weighted = reference_weighting_.enabled();
+    adaptation_real weighted_measured = 0, weighted_gain_regressor = 0, weighted_difference_regressor = 0;
+    if (weighted) {
+      weighted_measured = measured_weighting_.step(measured);
+      weighted_gain_regressor = weighted_reference_;
+      weighted_difference_regressor = weighted_reference_ - previous_weighted_reference_;
+      weighted_gain_power_ += memory_ * (weighted_gain_regressor * weighted_gain_regressor - weighted_gain_power_);
+      weighted_difference_power_ +=
+          memory_ * (weighted_difference_regressor * weighted_difference_regressor - weighted_difference_power_);
+    }
 
     if (fallen_back_) return;
     if (error_power_ > adaptation_real(0.25) * (desired_power_ + gain_floor_)) {
@@ -151,8 +190,20 @@ class AdaptiveTracking {
     const adaptation_real noise_limit = adaptation_real(1u << kSignalToNoiseExponent) * noise_power_;
     if (!may_adapt || gain_power_ <= noise_limit) return;
     const adaptation_real prediction_error = measured - gain_ * gain_regressor - difference_gain_ * difference_regressor;
-    gain_ += step_ * prediction_error * gain_regressor / (gain_power_ + gain_floor_);
-    difference_gain_ += step_ * prediction_error * difference_regressor / (difference_power_ + difference_floor_);
+    if (weighted) {
+      // The gradient of e^2 + 2^kModeWeightExponent e_w^2, each parameter normalised by its two
+      // regressors' powers weighted the same way.
+      const adaptation_real weighted_error =
+          weighted_measured - gain_ * weighted_gain_regressor - difference_gain_ * weighted_difference_regressor;
+      gain_ += step_ * (prediction_error * gain_regressor + mode_weight_ * weighted_error * weighted_gain_regressor) /
+               (gain_power_ + mode_weight_ * weighted_gain_power_ + gain_floor_);
+      difference_gain_ +=
+          step_ * (prediction_error * difference_regressor + mode_weight_ * weighted_error * weighted_difference_regressor) /
+          (difference_power_ + mode_weight_ * weighted_difference_power_ + difference_floor_);
+    } else {
+      gain_ += step_ * prediction_error * gain_regressor / (gain_power_ + gain_floor_);
+      difference_gain_ += step_ * prediction_error * difference_regressor / (difference_power_ + difference_floor_);
+    }
     // The model's gain stays where its inverse is inside the amplitude bound (and far from 0).
     gain_ = clamp(gain_, lowest_gain_, highest_gain_);
     amplitude_ = clamp(adaptation_real(1) / gain_, lowest_amplitude_, highest_amplitude_);
@@ -182,6 +233,11 @@ class AdaptiveTracking {
   adaptation_real gain_power_ = 0, difference_power_ = 0, desired_power_ = 0, error_power_ = 0, noise_power_ = 0;
   adaptation_real previous_desired_ = 0, previous_reference_ = 0, previous_previous_reference_ = 0;
   adaptation_real previous_measured_ = 0, previous_previous_measured_ = 0;
+  // The band-pass at the mode, on the references and on x_m, and what it gives.
+  ModeWeightingFilter<adaptation_real> reference_weighting_, measured_weighting_;
+  adaptation_real mode_weight_ = 0;
+  adaptation_real weighted_reference_ = 0, previous_weighted_reference_ = 0;
+  adaptation_real weighted_gain_power_ = 0, weighted_difference_power_ = 0;
   std::uint32_t bound_hits_ = 0;
 };
 

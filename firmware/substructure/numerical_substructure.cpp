@@ -56,6 +56,11 @@ Status NumericalSubstructure::configure(const StructureConfiguration& c, Structu
   if (n < 1 || n > kMaxDofs) return fail(problem, "dofs", -1, "must be 1..kMaxDofs (10)", Status::bad_dimension);
   if (!is_finite(c.time_step) || !(c.time_step > 0))
     return fail(problem, "time_step", -1, "must be positive and finite", Status::bad_structure);
+  // 0: not given. Above half the tick rate a mode cannot be seen in the samples at all.
+  if (!is_finite(c.reference_mode_frequency_hz) || !(c.reference_mode_frequency_hz >= 0) ||
+      !(c.reference_mode_frequency_hz * c.time_step < 0.5))
+    return fail(problem, "reference_mode_frequency_hz", -1, "must be 0 (not given) or positive and below half the tick rate",
+                Status::bad_structure);
   if (c.integrator != Integrator::chen_ricles && c.integrator != Integrator::newmark_average)
     return fail(problem, "integrator", -1, "unknown integrator", Status::bad_structure);
   Status status = check_matrix(n, c.mass, "mass", problem);

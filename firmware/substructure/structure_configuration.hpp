@@ -105,6 +105,12 @@ struct StructureConfiguration {
   // newton_tolerance (0: the default, 1e-10 in the model's length unit).
   int newton_max_iterations;
   double newton_tolerance;
+
+  // The reference structure's first natural frequency (numerical part plus the physical part's
+  // estimates), Hz; 0: not given. The adaptive tracking stage fits the actuator loop at this
+  // frequency, where the RTHS loop is most sensitive to a tracking error
+  // (firmware/signal/adaptive_tracking.hpp).
+  double reference_mode_frequency_hz;
 };
 
 }  // namespace rths

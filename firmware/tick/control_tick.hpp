@@ -72,7 +72,9 @@ class ControlTick {
     filter_.configure(coefficients);
     controller_.configure(coefficients);
     safety_limits_max_displacement_ = rig.limits.max_displacement;
-    adaptation_.configure(coefficients, real(rig.limits.max_displacement));
+    // Computed once here, not at every activation: a set activates between two ticks.
+    mode_weighting_ = mode_weighting(structure.reference_mode_frequency_hz, structure.time_step);
+    adaptation_.configure(coefficients, real(rig.limits.max_displacement), mode_weighting_);
     desired_feedthrough_ = real(coefficients.d[0]);
     safety_.configure(rig.limits, rig.tick_rate_hz);
     command_altered_ = false;
@@ -156,7 +158,7 @@ class ControlTick {
     if (!arithmetic_can_run(*image)) return;
     filter_.configure(*image);
     controller_.configure(*image);
-    adaptation_.configure(*image, real(safety_limits_max_displacement_));
+    adaptation_.configure(*image, real(safety_limits_max_displacement_), mode_weighting_);
     desired_feedthrough_ = real(image->d[0]);
     if (image->flags & kFlagBumpless) {
       filter_.preset_steady_state(last_inputs_.measured_displacement);
@@ -187,6 +189,7 @@ class ControlTick {
   AdaptiveTracking adaptation_;
   bool command_altered_ = false;  // the last tick's command was limited, held or replaced
   double safety_limits_max_displacement_ = 0;  // the rig's, for the adaptive stage's floor
+  ModeWeighting mode_weighting_;  // the adaptive stage's band-pass at the structure's first mode
   real desired_feedthrough_ = 0;  // d[0] of the controller: x_c per unit x_d this tick
   GroundMotionBuffer& ground_motion_;
   std::uint32_t tick_ = 0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "firmware/signal/adaptive_tracking.hpp"
 #include "host-tools/design/reference_prefilter.hpp"
 
 namespace rths::host {
@@ -19,22 +20,50 @@ std::vector<double> respond(const StateSpace& s, const std::vector<double>& inpu
   return out;
 }
 
+std::vector<double> weighted(const ModeWeighting& weighting, const std::vector<double>& signal) {
+  ModeWeightingFilter<double> filter;
+  filter.configure(weighting);
+  std::vector<double> out(signal.size());
+  if (!signal.empty()) filter.start_at(signal.front());
+  for (std::size_t k = 0; k < signal.size(); ++k) out[k] = filter.step(signal[k]);
+  return out;
+}
+
 }  // namespace
 
 AdaptiveEquilibrium adaptive_equilibrium(const StateSpace& tracking, const std::vector<double>& desired,
-                                         const TrackingAdaptation& bounds) {
+                                         const TrackingAdaptation& bounds, const ModeWeighting& weighting) {
   AdaptiveEquilibrium e;
   const std::vector<double> measured = respond(tracking, desired);
-  // Normal equations of x_m(k) = g0 u(k-1) + g1 (u(k-1) - u(k-2)).
+  // Both sides through the stage's weighting W (a linear model filtered on both sides is the
+  // same model).
+  const std::vector<double> weighted_desired = weighted(weighting, desired);
+  const std::vector<double> weighted_measured = weighted(weighting, measured);
+  // Normal equations of W x_m(k) = g0 W u(k-1) + g1 (W u(k-1) - W u(k-2)) (W = 1 without weighting).
   double s00 = 0, s01 = 0, s11 = 0, t0 = 0, t1 = 0;
   for (std::size_t k = 2; k < desired.size(); ++k) {
-    const double gain_regressor = desired[k - 1];
-    const double difference_regressor = desired[k - 1] - desired[k - 2];
+    const double gain_regressor = weighted_desired[k - 1];
+    const double difference_regressor = weighted_desired[k - 1] - weighted_desired[k - 2];
     s00 += gain_regressor * gain_regressor;
     s01 += gain_regressor * difference_regressor;
     s11 += difference_regressor * difference_regressor;
-    t0 += gain_regressor * measured[k];
-    t1 += difference_regressor * measured[k];
+    t0 += gain_regressor * weighted_measured[k];
+    t1 += difference_regressor * weighted_measured[k];
+  }
+  // The stage's cost: the plain model error plus 2^kModeWeightExponent times the weighted one
+  // (the weighted one alone is above; without weighting there is no weighted part).
+  if (weighting.enabled) {
+    const double weight = double(1u << AdaptiveTracking::kModeWeightExponent);
+    s00 *= weight, s01 *= weight, s11 *= weight, t0 *= weight, t1 *= weight;
+    for (std::size_t k = 2; k < desired.size(); ++k) {
+      const double gain_regressor = desired[k - 1];
+      const double difference_regressor = desired[k - 1] - desired[k - 2];
+      s00 += gain_regressor * gain_regressor;
+      s01 += gain_regressor * difference_regressor;
+      s11 += difference_regressor * difference_regressor;
+      t0 += gain_regressor * measured[k];
+      t1 += difference_regressor * measured[k];
+    }
   }
   const double determinant = s00 * s11 - s01 * s01;
   if (!(determinant > 1e-12 * s00 * s11)) return e;  // no excitation: the stage stays at (1, 0)

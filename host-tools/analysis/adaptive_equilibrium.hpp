@@ -2,6 +2,7 @@
 #include <vector>
 
 #include "firmware/coefficients/coefficient_image.hpp"
+#include "firmware/signal/mode_weighting.hpp"
 #include "host-tools/control_math/linear_system.hpp"
 // Where the firmware's adaptive amplitude and lead stage (firmware/signal/adaptive_tracking.hpp)
 // settles on a linear plant, and the loop it then runs, so that `rths analyze` can analyse an
@@ -23,9 +24,10 @@ struct AdaptiveEquilibrium {
 };
 
 // The fit for the desired-displacement sequence `desired` (x_d(k+1) given at tick k) through T
-// (reference_prefilter.hpp's tracking_transfer: x_d(k+1) in tick k -> x_m(k)).
+// (reference_prefilter.hpp's tracking_transfer: x_d(k+1) in tick k -> x_m(k)), both sides
+// weighted as the firmware's stage weights them (mode_weighting.hpp; the default: not at all).
 AdaptiveEquilibrium adaptive_equilibrium(const StateSpace& tracking, const std::vector<double>& desired,
-                                         const TrackingAdaptation& bounds);
+                                         const TrackingAdaptation& bounds, const ModeWeighting& weighting = {});
 
 // A sinusoid at `hz` for `ticks` ticks: the signal of a free vibration at the structure's mode,
 // for an analysis without a ground-motion record.

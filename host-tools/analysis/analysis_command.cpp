@@ -202,7 +202,10 @@ std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup) {
       } else {
         desired = sinusoid(structure.reference_frequency_hz, setup.sample_rate_hz, 8192);
       }
-      return adaptive_equilibrium(tracking, desired, strategy.model.image.adaptation);
+      // The stage weights its fit at the reference structure's first mode (the test file's
+      // structure: its natural frequency, which is w here).
+      return adaptive_equilibrium(tracking, desired, strategy.model.image.adaptation,
+                                  mode_weighting(structure.reference_frequency_hz, settings.period));
     };
     const auto model_at = [&](double hz) {
       if (!sweep.adaptive) return strategy.model;

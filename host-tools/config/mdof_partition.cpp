@@ -197,6 +197,7 @@ MdofPartition scaled_partition(const MdofPartition& p, double frequency_scale, d
     s.structure.earthquake_mass[i] = (s.mass * s.influence)(i);
   }
   s.structure.physical_stiffness_estimate[0] = s.specimen_stiffness;
+  s.structure.reference_mode_frequency_hz = s.mode_frequencies_hz.front();
   return s;
 }
 
@@ -317,6 +318,7 @@ MdofPartition parse_mdof_partition(const JsonFields& fields, std::uint32_t rate_
     for (int j = 0; j < n; ++j) c.damping[i][j] = numerical_damping(i, j);
     c.earthquake_mass[i] = (p.mass * p.influence)(i);
   }
+  c.reference_mode_frequency_hz = p.mode_frequencies_hz.front();
 
   StructureProblem problem;
   NumericalSubstructure check;

@@ -160,6 +160,7 @@ StructureConfiguration one_dof_structure(const PartitionedStructure& s, Integrat
   c.earthquake_mass[0] = s.mass();
   c.physical_damping_estimate[0] = s.physical_damping;
   c.physical_stiffness_estimate[0] = s.physical_stiffness;
+  c.reference_mode_frequency_hz = s.reference_frequency_hz;
   c.actuators = 1;
   c.actuator_dof[0] = 0;
   return c;

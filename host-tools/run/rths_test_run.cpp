@@ -307,7 +307,8 @@ nlohmann::json summary_json(const TestSetup& setup, const TestOutcome& outcome) 
     summary["adaptation"] = {{"amplitude", a.amplitude},         {"lead_ticks", a.lead_ticks},
                              {"min_amplitude", a.min_amplitude}, {"max_amplitude", a.max_amplitude},
                              {"min_lead_ticks", a.min_lead_ticks}, {"max_lead_ticks", a.max_lead_ticks},
-                             {"bound_hits", a.bound_hits},       {"fallen_back", a.fallen_back}};
+                             {"bound_hits", a.bound_hits},       {"fallen_back", a.fallen_back},
+                             {"fit_weighted_at_mode_hz", a.mode_weighted_hz}};
   if (outcome.has_floor)
     summary["one_tick_floor"] = {{"normalised_rms_rths_error", outcome.floor_normalised_rms_rths_error},
                                  {"what", "a perfect actuator reaching x_d(k+1) exactly one tick later (same test)"}};
@@ -372,11 +373,16 @@ std::string summary_text(const TestSetup& setup, const TestOutcome& outcome) {
   }
   const AdaptationOutcome& a = outcome.emulation.adaptation;
   if (a.enabled) {
+    char mode_text[64];
+    if (a.mode_weighted_hz > 0)
+      std::snprintf(mode_text, sizeof mode_text, "fit weighted at the structure's mode, %.3g Hz", a.mode_weighted_hz);
+    else
+      std::snprintf(mode_text, sizeof mode_text, "plain fit: no mode frequency given");
     std::snprintf(text, sizeof text,
                   "adaptive tracking: amplitude %.4f, lead %.3f ticks at the end (ranges %.4f..%.4f, %.3f..%.3f ticks; "
-                  "%u steps clamped at a bound)%s\n",
+                  "%u steps clamped at a bound; %s)%s\n",
                   a.amplitude, a.lead_ticks, a.min_amplitude, a.max_amplitude, a.min_lead_ticks, a.max_lead_ticks,
-                  a.bound_hits, a.fallen_back ? "; FELL BACK to the linear design (one-tick error above half the signal)" : "");
+                  a.bound_hits, mode_text, a.fallen_back ? "; FELL BACK to the linear design (one-tick error above half the signal)" : "");
     result += text;
   }
   return result;

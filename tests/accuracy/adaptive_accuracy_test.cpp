@@ -35,10 +35,11 @@ void expect_stage_inside_its_bounds(const TestOutcome& outcome, double hz) {
 }
 
 // Identified plant (the design's), noise off. Measured (docs/synthesis.md, "Adaptive amplitude
-// and lead"): 0.00032 / 0.00078 / 0.0048 at 2 / 5 / 10 Hz, against 0.119 / 0.081 / 0.047 for the
-// same feedback without the stage, and the floor of the tick 0.00010 / 0.00053 / 0.0015.
+// and lead"): 0.00031 / 0.00092 / 0.00177 at 2 / 5 / 10 Hz, against 0.119 / 0.081 / 0.047 for the
+// same feedback without the stage, and the floor of the tick 0.00010 / 0.00053 / 0.0015. (The
+// plain fit, before the weighting at the mode: 0.00032 / 0.00078 / 0.0048.)
 TEST(AdaptiveTrackingAccuracy, DesignPlantTwoFiveTenHzBelowBoundsAndFarBelowTheLinearDesign) {
-  for (const AdaptiveCase& c : {AdaptiveCase{2.0, 0.0006}, AdaptiveCase{5.0, 0.0012}, AdaptiveCase{10.0, 0.007}}) {
+  for (const AdaptiveCase& c : {AdaptiveCase{2.0, 0.0006}, AdaptiveCase{5.0, 0.0012}, AdaptiveCase{10.0, 0.0025}}) {
     const TestOutcome adaptive = run_test(thesis_setup(kAdaptive, c.hz, false));
     const TestOutcome linear = run_test(thesis_setup(kLinear, c.hz, false));
     ASSERT_TRUE(adaptive.verdict.stable) << c.hz << " Hz: " << adaptive.verdict.reason;
@@ -59,7 +60,7 @@ TEST(AdaptiveTrackingAccuracy, DesignPlantTwoFiveTenHzBelowBoundsAndFarBelowTheL
 
 // The same in the Q31 controller: the stage feeds the Q31 controller's input.
 TEST(AdaptiveTrackingAccuracy, Q31ControllerKeepsTheBounds) {
-  for (const AdaptiveCase& c : {AdaptiveCase{2.0, 0.0006}, AdaptiveCase{5.0, 0.0012}, AdaptiveCase{10.0, 0.007}}) {
+  for (const AdaptiveCase& c : {AdaptiveCase{2.0, 0.0006}, AdaptiveCase{5.0, 0.0012}, AdaptiveCase{10.0, 0.0025}}) {
     const TestOutcome q31 = run_test(thesis_setup(kAdaptive, c.hz, false, "q31"));
     const TestOutcome floating = run_test(thesis_setup(kAdaptive, c.hz, false));
     ASSERT_TRUE(q31.verdict.stable) << c.hz << " Hz: " << q31.verdict.reason;
@@ -69,6 +70,34 @@ TEST(AdaptiveTrackingAccuracy, Q31ControllerKeepsTheBounds) {
     EXPECT_LT(e, c.bound) << c.hz << " Hz";
     EXPECT_NEAR(e, floating.metrics.normalised_rms_rths_error, 0.1 * floating.metrics.normalised_rms_rths_error + 2e-5)
         << c.hz << " Hz";
+  }
+}
+
+// Between the quasi-static band and the mode: the plain fit is right where the signal's power is,
+// below the mode, and T's gain rises towards the mode; weighted at the mode (the structure
+// configuration's reference_mode_frequency_hz, firmware/signal/mode_weighting.hpp) it is right
+// where the RTHS loop is sensitive. Identified plant, noise off; the same stage without a mode
+// frequency (the plain fit) beside it.
+TEST(AdaptiveTrackingAccuracy, TheFitWeightedAtTheModeMakesTwelveToTwentyHzAccurate) {
+  for (const AdaptiveCase& c : {AdaptiveCase{12.0, 0.004}, AdaptiveCase{15.0, 0.007}, AdaptiveCase{18.0, 0.010},
+                                AdaptiveCase{20.0, 0.013}}) {
+    const TestOutcome weighted = run_test(thesis_setup(kAdaptive, c.hz, false));
+    TestSetup plain_setup = thesis_setup(kAdaptive, c.hz, false);
+    plain_setup.structure.reference_mode_frequency_hz = 0;
+    const TestOutcome plain = run_test(plain_setup);
+    ASSERT_TRUE(weighted.verdict.stable) << c.hz << " Hz: " << weighted.verdict.reason;
+    ASSERT_TRUE(plain.verdict.stable) << c.hz << " Hz: " << plain.verdict.reason;
+    EXPECT_EQ(weighted.emulation.adaptation.mode_weighted_hz, c.hz);
+    EXPECT_EQ(plain.emulation.adaptation.mode_weighted_hz, 0.0);
+    const double e = weighted.metrics.normalised_rms_rths_error;
+    std::printf("w %.0f Hz: weighted at the mode %.5f (bound %.4f), plain fit %.5f, floor %.5f; amplitude %.4f / %.4f, "
+                "lead %.3f / %.3f ticks\n",
+                c.hz, e, c.bound, plain.metrics.normalised_rms_rths_error, weighted.floor_normalised_rms_rths_error,
+                weighted.emulation.adaptation.amplitude, plain.emulation.adaptation.amplitude,
+                weighted.emulation.adaptation.lead_ticks, plain.emulation.adaptation.lead_ticks);
+    EXPECT_LT(e, c.bound) << c.hz << " Hz";
+    EXPECT_LT(e, plain.metrics.normalised_rms_rths_error / 2) << c.hz << " Hz";
+    expect_stage_inside_its_bounds(weighted, c.hz);
   }
 }
 

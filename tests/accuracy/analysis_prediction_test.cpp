@@ -86,8 +86,9 @@ TEST(AnalysisPrediction, EachDiscreteLimitNamesThePoleThatLeavesTheUnitCircle) {
 }
 
 // The adaptive set is analysed at the equilibrium of its stage: the least-squares fit of the
-// linear T in closed form (adaptive_equilibrium.hpp). The firmware's stage gets there by its own
-// gradient steps in the emulation; the two are independent computations of the same point.
+// linear T in closed form (adaptive_equilibrium.hpp), weighted at the structure's mode as the
+// stage weights it. The firmware's stage gets there by its own gradient steps in the emulation;
+// the two are independent computations of the same point.
 TEST(AnalysisPrediction, TheAdaptiveEquilibriumIsWhereTheFirmwaresStageSettles) {
   const StrategySweep& adaptive = analysed()[3];
   ASSERT_TRUE(adaptive.adaptive);
@@ -102,9 +103,11 @@ TEST(AnalysisPrediction, TheAdaptiveEquilibriumIsWhereTheFirmwaresStageSettles) 
                 predicted.amplitude, predicted.lead_ticks, settled.amplitude, settled.lead_ticks);
     EXPECT_FALSE(predicted.at_bound);
     // The stage forgets over 2^8 ticks and ends on the record's last seconds (the free vibration
-    // at w), the fit is over the whole record: at 10 Hz the two differ by 0.0101 in amplitude.
-    EXPECT_NEAR(settled.amplitude, predicted.amplitude, 0.015) << hz << " Hz";
-    EXPECT_NEAR(settled.lead_ticks, predicted.lead_ticks, 0.1) << hz << " Hz";
+    // at w), the fit is over the whole record. Weighted at the mode, both are mostly the fit at w
+    // (measured: within 0.0005 in amplitude and 0.011 tick in lead; the plain fit, before the
+    // weighting, differed by 0.0101 in amplitude at 10 Hz).
+    EXPECT_NEAR(settled.amplitude, predicted.amplitude, 0.002) << hz << " Hz";
+    EXPECT_NEAR(settled.lead_ticks, predicted.lead_ticks, 0.025) << hz << " Hz";
   }
   // Analysed at that equilibrium the feedback's own limit is kept (feedback only: 35.86 Hz).
   EXPECT_GT(adaptive.discrete_limit.refined_hz, 30.0);

@@ -56,6 +56,12 @@ const BadCase kBadCases[] = {
      Status::bad_dimension},
     {"negative iterations", [](StructureConfiguration& c) { c.newton_max_iterations = -1; }, "newton_max_iterations",
      Status::bad_structure},
+    {"negative mode frequency", [](StructureConfiguration& c) { c.reference_mode_frequency_hz = -1; },
+     "reference_mode_frequency_hz", Status::bad_structure},
+    {"NaN mode frequency", [](StructureConfiguration& c) { c.reference_mode_frequency_hz = std::nan(""); },
+     "reference_mode_frequency_hz", Status::bad_structure},
+    {"mode at half the tick rate", [](StructureConfiguration& c) { c.reference_mode_frequency_hz = 512; },
+     "reference_mode_frequency_hz", Status::bad_structure},
 };
 
 TEST(Configuration, RefusesBadInputNamingTheFieldAndKeepsTheOldModel) {

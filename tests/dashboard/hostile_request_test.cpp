@@ -46,9 +46,11 @@ class DashboardServerTest : public ::testing::Test {
     client_ = std::make_unique<httplib::Client>("127.0.0.1", port_);
     client_->set_read_timeout(20);
   }
+  // SetUp may have thrown before the server or its thread existed (the npm packages missing:
+  // the server refuses to start, naming them); the test has failed then, and must not crash here.
   void TearDown() override {
-    server_->stop();
-    thread_.join();
+    if (server_) server_->stop();
+    if (thread_.joinable()) thread_.join();
   }
 
   static json body_of(const httplib::Result& result) { return json::parse(result->body, nullptr, false); }

@@ -29,42 +29,38 @@ std::vector<double> weighted(const ModeWeighting& weighting, const std::vector<d
   return out;
 }
 
+// The sums of the normal equations of x_m(k) = g0 u(k-1) + g1 (u(k-1) - u(k-2)), each term
+// times `weight` (a power of two: the scaling is exact).
+struct NormalEquations {
+  double s00 = 0, s01 = 0, s11 = 0, t0 = 0, t1 = 0;
+  void add(const std::vector<double>& input, const std::vector<double>& output, double weight) {
+    for (std::size_t k = 2; k < input.size(); ++k) {
+      const double gain_regressor = input[k - 1];
+      const double difference_regressor = input[k - 1] - input[k - 2];
+      s00 += weight * gain_regressor * gain_regressor;
+      s01 += weight * gain_regressor * difference_regressor;
+      s11 += weight * difference_regressor * difference_regressor;
+      t0 += weight * gain_regressor * output[k];
+      t1 += weight * difference_regressor * output[k];
+    }
+  }
+};
+
 }  // namespace
 
 AdaptiveEquilibrium adaptive_equilibrium(const StateSpace& tracking, const std::vector<double>& desired,
                                          const TrackingAdaptation& bounds, const ModeWeighting& weighting) {
   AdaptiveEquilibrium e;
   const std::vector<double> measured = respond(tracking, desired);
-  // Both sides through the stage's weighting W (a linear model filtered on both sides is the
-  // same model).
-  const std::vector<double> weighted_desired = weighted(weighting, desired);
-  const std::vector<double> weighted_measured = weighted(weighting, measured);
-  // Normal equations of W x_m(k) = g0 W u(k-1) + g1 (W u(k-1) - W u(k-2)) (W = 1 without weighting).
-  double s00 = 0, s01 = 0, s11 = 0, t0 = 0, t1 = 0;
-  for (std::size_t k = 2; k < desired.size(); ++k) {
-    const double gain_regressor = weighted_desired[k - 1];
-    const double difference_regressor = weighted_desired[k - 1] - weighted_desired[k - 2];
-    s00 += gain_regressor * gain_regressor;
-    s01 += gain_regressor * difference_regressor;
-    s11 += difference_regressor * difference_regressor;
-    t0 += gain_regressor * weighted_measured[k];
-    t1 += difference_regressor * weighted_measured[k];
-  }
-  // The stage's cost: the plain model error plus 2^kModeWeightExponent times the weighted one
-  // (the weighted one alone is above; without weighting there is no weighted part).
-  if (weighting.enabled) {
-    const double weight = double(1u << AdaptiveTracking::kModeWeightExponent);
-    s00 *= weight, s01 *= weight, s11 *= weight, t0 *= weight, t1 *= weight;
-    for (std::size_t k = 2; k < desired.size(); ++k) {
-      const double gain_regressor = desired[k - 1];
-      const double difference_regressor = desired[k - 1] - desired[k - 2];
-      s00 += gain_regressor * gain_regressor;
-      s01 += gain_regressor * difference_regressor;
-      s11 += difference_regressor * difference_regressor;
-      t0 += gain_regressor * measured[k];
-      t1 += difference_regressor * measured[k];
-    }
-  }
+  // The stage's cost: the plain model error plus 2^kModeWeightExponent times the same model's
+  // error with both sides through the stage's weighting W (a linear model filtered on both sides
+  // is the same model).
+  NormalEquations normal;
+  if (weighting.enabled)
+    normal.add(weighted(weighting, desired), weighted(weighting, measured),
+               double(1u << AdaptiveTracking::kModeWeightExponent));
+  normal.add(desired, measured, 1);
+  const double s00 = normal.s00, s01 = normal.s01, s11 = normal.s11, t0 = normal.t0, t1 = normal.t1;
   const double determinant = s00 * s11 - s01 * s01;
   if (!(determinant > 1e-12 * s00 * s11)) return e;  // no excitation: the stage stays at (1, 0)
   e.model_gain = (t0 * s11 - t1 * s01) / determinant;

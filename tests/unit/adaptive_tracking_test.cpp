@@ -57,6 +57,15 @@ struct LoopRun {
   double min_amplitude = 1, max_amplitude = 1, min_lead = 0, max_lead = 0;
 };
 
+// Every tick of the run inside amplitude 1 +- amplitude_bound and lead +- lead_bound ticks
+// (the amplitude bound held in single precision).
+void expect_inside(const LoopRun& run, double amplitude_bound, double lead_bound) {
+  EXPECT_GE(run.min_amplitude, 1 - amplitude_bound - kSingle);
+  EXPECT_LE(run.max_amplitude, 1 + amplitude_bound + kSingle);
+  EXPECT_GE(run.min_lead, -lead_bound);
+  EXPECT_LE(run.max_lead, lead_bound);
+}
+
 // Closes the stage around `plant` for `ticks`, desired from desired_at(), measurement noise of
 // RMS `noise` (seeded), `may_adapt` on every tick.
 LoopRun close_loop(AdaptiveTracking& stage, ModelPlant& plant, std::uint32_t ticks, double noise = 0, bool may_adapt = true,
@@ -138,10 +147,7 @@ TEST(AdaptiveTracking, AWrongPlantPushesItToItsBoundsNeverPast) {
   stage.configure(adaptive_image(8, 20, 16), kMaxDisplacement);
   ModelPlant wrong{0.8, 0.0, 1};
   const LoopRun run = close_loop(stage, wrong, 40000);
-  EXPECT_GE(run.min_amplitude, 0.8 - kSingle);
-  EXPECT_LE(run.max_amplitude, 1.2 + kSingle);
-  EXPECT_GE(run.min_lead, -1.0);
-  EXPECT_LE(run.max_lead, 1.0);
+  expect_inside(run, 0.2, 1.0);
   EXPECT_FALSE(stage.fallen_back()) << "the error stays below half the signal: a bound, not the fallback, holds it";
   EXPECT_GT(stage.bound_hits(), 0u);
   EXPECT_FLOAT_EQ(stage.amplitude(), 1.2f) << "held at the bound the plant pushes it to";
@@ -155,10 +161,7 @@ TEST(AdaptiveTracking, APlantFarOutsideItsModelStaysBoundedOrFallsBack) {
   stage.configure(adaptive_image(8, 20, 32), kMaxDisplacement);
   ModelPlant wrong{0.7, 0.0, 3};
   const LoopRun run = close_loop(stage, wrong, 40000);
-  EXPECT_GE(run.min_amplitude, 0.8 - kSingle);
-  EXPECT_LE(run.max_amplitude, 1.2 + kSingle);
-  EXPECT_GE(run.min_lead, -2.0);
-  EXPECT_LE(run.max_lead, 2.0);
+  expect_inside(run, 0.2, 2.0);
   EXPECT_TRUE(stage.fallen_back() || stage.bound_hits() > 0);
 }
 

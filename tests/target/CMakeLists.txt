@@ -65,17 +65,26 @@ set(RTHS_TARGET_IMAGE_DIR ${RTHS_TARGET_BUILD_DIR}/bsp/mps2-an386)
 # 0.036 in peak command), rms 1e-3, peak tracking error 3e-2 (3.5e-5 in of a 0.0012 in error, a
 # third of the emulated LVDT's 1e-4 in rms noise).
 set(RTHS_TOLERANCES 5e-3 1e-3 3e-2)
-add_test(NAME target_an500_qemu_run
-         COMMAND ${RTHS_TARGET_SCRIPTS}/run_target_image.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an500.elf $<TARGET_FILE:rths>
-                 ${RTHS_TARGET_TEST_FILE} ${RTHS_TARGET_RUN_DIR}-an500 mps2-an500)
-set_tests_properties(target_an500_qemu_run PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image
-                     FIXTURES_SETUP rths_target_run_an500 TIMEOUT 180)
-add_test(NAME target_an500_agrees_with_host
-         COMMAND ${RTHS_TARGET_SCRIPTS}/check_host_agreement.sh ${RTHS_TARGET_RUN_DIR}-an500)
-add_test(NAME target_an500_timer_driven
-         COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR}-an500 15)
-set_tests_properties(target_an500_agrees_with_host target_an500_timer_driven PROPERTIES LABELS target
-                     FIXTURES_REQUIRED rths_target_run_an500)
+# One exported test run on an image and the checks that read it: target_<case>_qemu_run runs the
+# image under QEMU (`machine`, or the script's default mps2-an386 when empty) and `rths run` on
+# the host; target_<case>_agrees_with_host compares them bit for bit; target_<case>_timer_driven
+# checks the ticks' grid and the worst tick against `budget` percent of the period ("none": the
+# grid only).
+function(rths_target_run case image test_file machine budget)
+  add_test(NAME target_${case}_qemu_run
+           COMMAND ${RTHS_TARGET_SCRIPTS}/run_target_image.sh ${RTHS_TARGET_IMAGE_DIR}/${image} $<TARGET_FILE:rths>
+                   ${test_file} ${RTHS_TARGET_RUN_DIR}-${case} ${machine})
+  set_tests_properties(target_${case}_qemu_run PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image
+                       FIXTURES_SETUP rths_target_run_${case} TIMEOUT 180)
+  add_test(NAME target_${case}_agrees_with_host
+           COMMAND ${RTHS_TARGET_SCRIPTS}/check_host_agreement.sh ${RTHS_TARGET_RUN_DIR}-${case})
+  add_test(NAME target_${case}_timer_driven
+           COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR}-${case} ${budget})
+  set_tests_properties(target_${case}_agrees_with_host target_${case}_timer_driven PROPERTIES LABELS target
+                       FIXTURES_REQUIRED rths_target_run_${case})
+endfunction()
+
+rths_target_run(an500 rths-mps2-an500.elf ${RTHS_TARGET_TEST_FILE} mps2-an500 15)
 
 add_test(NAME target_float_qemu_run
          COMMAND ${RTHS_TARGET_SCRIPTS}/run_target_image.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-float.elf $<TARGET_FILE:rths>
@@ -131,35 +140,15 @@ endforeach()
 # the image, whose tick timer takes the rate from the exported configuration, agrees with the
 # host bit for bit, and its ticks start on the 4096 Hz grid.
 set(RTHS_TARGET_4096_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case-5hz-4096.json)
-add_test(NAME target_4096_qemu_run
-         COMMAND ${RTHS_TARGET_SCRIPTS}/run_target_image.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-4096.elf $<TARGET_FILE:rths>
-                 ${RTHS_TARGET_4096_TEST_FILE} ${RTHS_TARGET_RUN_DIR}-4096)
-set_tests_properties(target_4096_qemu_run PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image
-                     FIXTURES_SETUP rths_target_run_4096 TIMEOUT 180)
-add_test(NAME target_4096_agrees_with_host
-         COMMAND ${RTHS_TARGET_SCRIPTS}/check_host_agreement.sh ${RTHS_TARGET_RUN_DIR}-4096)
 # The M4F in software double needs more than a 4096 Hz period at 25 MHz (it is here for the
 # rate, not the budget): the grid and the interrupts are checked, the time budget is not.
-add_test(NAME target_4096_timer_driven
-         COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR}-4096 none)
-set_tests_properties(target_4096_agrees_with_host target_4096_timer_driven PROPERTIES LABELS target
-                     FIXTURES_REQUIRED rths_target_run_4096)
+rths_target_run(4096 rths-mps2-an386-4096.elf ${RTHS_TARGET_4096_TEST_FILE} "" none)
 
 # The adaptive amplitude and lead stage (issue 14) on the M4F in software double: the image
 # agrees with the host bit for bit (the stage's steps included), and its worst tick must fit the
 # period (the stage's cost is the difference to target_timer_driven's share: docs/target.md).
 set(RTHS_TARGET_ADAPTIVE_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-adaptive-5hz.json)
-add_test(NAME target_adaptive_qemu_run
-         COMMAND ${RTHS_TARGET_SCRIPTS}/run_target_image.sh ${RTHS_TARGET_IMAGE_DIR}/rths-mps2-an386-adaptive.elf $<TARGET_FILE:rths>
-                 ${RTHS_TARGET_ADAPTIVE_TEST_FILE} ${RTHS_TARGET_RUN_DIR}-adaptive)
-set_tests_properties(target_adaptive_qemu_run PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image
-                     FIXTURES_SETUP rths_target_run_adaptive TIMEOUT 180)
-add_test(NAME target_adaptive_agrees_with_host
-         COMMAND ${RTHS_TARGET_SCRIPTS}/check_host_agreement.sh ${RTHS_TARGET_RUN_DIR}-adaptive)
-add_test(NAME target_adaptive_timer_driven
-         COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR}-adaptive 100)
-set_tests_properties(target_adaptive_agrees_with_host target_adaptive_timer_driven PROPERTIES LABELS target
-                     FIXTURES_REQUIRED rths_target_run_adaptive)
+rths_target_run(adaptive rths-mps2-an386-adaptive.elf ${RTHS_TARGET_ADAPTIVE_TEST_FILE} "" 100)
 
 # The example lab test (3-storey SI frame, first storey physical, CSI actuator, 4096 Hz): the M4F
 # image agrees with the host bit for bit. The M7 images of it and of the 10-DOF frame give the
@@ -179,15 +168,7 @@ foreach(case frame an500-frame an500-frame10)
       set(test_file ${RTHS_TARGET_FRAME10_TEST_FILE})
     endif()
   endif()
-  add_test(NAME target_${case}_qemu_run
-           COMMAND ${RTHS_TARGET_SCRIPTS}/run_target_image.sh ${RTHS_TARGET_IMAGE_DIR}/${image} $<TARGET_FILE:rths>
-                   ${test_file} ${RTHS_TARGET_RUN_DIR}-${case} ${machine})
-  set_tests_properties(target_${case}_qemu_run PROPERTIES LABELS target FIXTURES_REQUIRED rths_target_image
-                       FIXTURES_SETUP rths_target_run_${case} TIMEOUT 180)
-  add_test(NAME target_${case}_agrees_with_host COMMAND ${RTHS_TARGET_SCRIPTS}/check_host_agreement.sh ${RTHS_TARGET_RUN_DIR}-${case})
-  add_test(NAME target_${case}_timer_driven COMMAND ${RTHS_TARGET_SCRIPTS}/check_timer_driven.sh ${RTHS_TARGET_RUN_DIR}-${case} none)
-  set_tests_properties(target_${case}_agrees_with_host target_${case}_timer_driven PROPERTIES LABELS target
-                       FIXTURES_REQUIRED rths_target_run_${case})
+  rths_target_run(${case} ${image} ${test_file} ${machine} none)
 endforeach()
 
 # The image's portable pieces, on the host: the printf-free decimal formatting that the

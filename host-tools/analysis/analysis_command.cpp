@@ -233,6 +233,15 @@ std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup) {
       discrete_stable.push_back(point.stable_discrete);
       continuous_stable.push_back(point.stable_continuous);
     }
+    const StateSpace plant_zoh = zero_order_hold(setup.plant, settings.period);
+    sweep.tracking_peak_above_50_hz = tracking_peak_above(plant_zoh, strategy.model.image, 50, settings.period);
+    for (std::size_t i = 0; i < sweep.equilibria.size(); ++i) {
+      const AdaptiveEquilibrium& e = sweep.equilibria[i];
+      const TrackingPeak peak =
+          tracking_peak_above(plant_zoh, with_frozen_adaptation(strategy.model.image, e.amplitude, e.lead_ticks), 50, settings.period);
+      if (peak.gain > sweep.tracking_peak_above_50_hz_with_stage.gain)
+        sweep.tracking_peak_above_50_hz_with_stage = peak, sweep.tracking_peak_equilibrium_of_hz = sweep.points[i].frequency_hz;
+    }
     if (setup.sweep) {
       sweep.discrete_limit = stability_limit(setup.sweep_hz, discrete_stable, [&](double hz) {
         return spectral_radius(discrete_rths_loop(setup.structure_at(hz), setup.plant, model_at(hz).image, settings.period,
@@ -305,6 +314,12 @@ int analyze(const AnalyzeArguments& arguments) {
 
   std::fprintf(text, "analysis: %s (%s), %zu sweep points, %g Hz tick, I/O latency %d ticks\n", path.c_str(), setup.name.c_str(),
               setup.sweep_hz.size(), setup.sample_rate_hz, setup.io_latency_ticks);
+  if (!setup.plant_source.empty()) {
+    std::string gain;
+    if (std::isfinite(setup.plant_proportional_gain)) gain = ", P gain " + number(setup.plant_proportional_gain);
+    std::fprintf(text, "plant: the actuator of %s%s (linearised at the centred piston when physical), order %d\n",
+                 setup.plant_source.c_str(), gain.c_str(), degree(setup.plant_denominator));
+  }
   // Each strategy's tracking loop on this file's plant as the tick runs it (real_loop.hpp); a
   // designed strategy is held to its design file's requirements.
   bool refused = false;
@@ -312,17 +327,9 @@ int analyze(const AnalyzeArguments& arguments) {
     const RealLoop loop = assess_real_loop(setup.plant, strategy.model.image, setup.io_latency_ticks);
     std::fprintf(text, "%s real loop: %s\n", strategy.model.name.c_str(), real_loop_summary(loop).c_str());
     {
-      // Noise amplification (issue 14's goal: |x_m/x_d| <= 1.5 above 50 Hz): the tracking
-      // transfer function's peak from 50 Hz to Nyquist on a fine grid.
-      const double period = 1.0 / setup.sample_rate_hz;
-      const StateSpace plant_zoh = zero_order_hold(setup.plant, period);
-      double peak = 0, peak_hz = 0;
-      for (double hz = 50; hz < 0.5 * setup.sample_rate_hz; hz += 0.25) {
-        const double m = std::abs(discrete_tracking(plant_zoh, strategy.model.image, hz, period));
-        if (m > peak) peak = m, peak_hz = hz;
-      }
-      std::fprintf(text, "%s tracking |x_m/x_d| above 50 Hz: at most %.3f (at %.2f Hz)\n", strategy.model.name.c_str(), peak,
-                   peak_hz);
+      const TrackingPeak& peak = sweeps[std::size_t(&strategy - &setup.strategies[0])].tracking_peak_above_50_hz;
+      std::fprintf(text, "%s tracking |x_m/x_d| above 50 Hz: at most %.3f (at %.2f Hz)%s\n", strategy.model.name.c_str(), peak.gain,
+                   peak.hz, (strategy.model.image.flags & kFlagAdaptiveTracking) ? " (the feedback alone; with the stage: below)" : "");
     }
     if (!strategy.design) continue;
     const HInfinityDesign& d = *strategy.design;
@@ -358,6 +365,7 @@ int analyze(const AnalyzeArguments& arguments) {
           << number(p.second_mode_damping) << "," << number(p.predicted_normalised_rms_rths_error) << ","
           << number(p.floor_normalised_rms_rths_error) << "\n";
     nlohmann::json entry;
+    entry["tracking_peak_above_50_hz"] = {{"gain", sweep.tracking_peak_above_50_hz.gain}, {"hz", sweep.tracking_peak_above_50_hz.hz}};
     const auto limit_json = [](const StabilityLimit& l) {
       return nlohmann::json{{"stable_to_hz", json_number(l.refined_hz)},
                             {"last_stable_sweep_hz", json_number(l.last_stable_hz)},
@@ -406,6 +414,11 @@ int analyze(const AnalyzeArguments& arguments) {
       }
       std::fprintf(text, "\n");
       entry["adaptive_equilibrium"] = rows;
+      const TrackingPeak& worst = sweep.tracking_peak_above_50_hz_with_stage;
+      const double worst_at_w = sweep.tracking_peak_equilibrium_of_hz;
+      std::fprintf(text, "%-26s tracking |x_m/x_d| above 50 Hz with the stage at its equilibrium: at most %.3f (at %.2f Hz, the "
+                   "equilibrium of w = %.4g Hz)\n", sweep.name.c_str(), worst.gain, worst.hz, worst_at_w);
+      entry["tracking_peak_above_50_hz_with_stage"] = {{"gain", worst.gain}, {"hz", worst.hz}, {"equilibrium_of_w_hz", worst_at_w}};
     }
     if (!setup.accuracy_test_file.empty()) {
       nlohmann::json rows = nlohmann::json::array();

@@ -22,6 +22,13 @@ struct StrategySweep {
   // settles to there (adaptive_equilibrium.hpp): the stage's amplitude and lead per point.
   bool adaptive = false;
   std::vector<AdaptiveEquilibrium> equilibria;
+  // |x_m/x_d| above 50 Hz: the image as designed (for an adaptive set, the feedback alone, the
+  // stage at (1, 0)), and for an adaptive set the worst over the stage's equilibria of the
+  // sweep with the w whose equilibrium it is (its own gain |a + L (1 - z^-1)| multiplies the
+  // feedback's: a + 2 L at Nyquist for a positive lead).
+  TrackingPeak tracking_peak_above_50_hz;
+  TrackingPeak tracking_peak_above_50_hz_with_stage;
+  double tracking_peak_equilibrium_of_hz = NAN;
 };
 
 std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup);

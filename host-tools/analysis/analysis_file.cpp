@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "host-tools/config/relative_path.hpp"
+#include "host-tools/analysis/rig_plant.hpp"
 #include "host-tools/config/test_file.hpp"
 #include "host-tools/config/json_fields.hpp"
 #include "host-tools/design/coefficient_image_file.hpp"
@@ -89,7 +90,34 @@ AnalysisSetup read_analysis_file(const std::string& path) {
   setup.name = fields.text_or("name", std::filesystem::path(path).stem().string());
   setup.sample_rate_hz = double(fields.integer_in_or("sample_rate_hz", 1024, 1, 1000000, "Hz"));
   const JsonFields plant = fields.object("plant");
-  parse_transfer_function(plant, setup.plant_numerator, setup.plant_denominator);
+  if (plant.has("rig")) {
+    // The rig's own actuator (rig_plant.hpp): the physical model linearised, optionally with
+    // its SC6000 P gain changed (a robustness study without a rig file per gain).
+    plant.only({"rig", "proportional_gain", "comment"});
+    const std::string rig_file = relative_to(path, plant.text("rig"));
+    Rig rig;
+    try {
+      rig = read_rig_file(rig_file);
+    } catch (const std::exception& e) {
+      plant.fail(plant.field_path("rig"), e.what());
+    }
+    if (plant.has("proportional_gain")) {
+      if (rig.emulated.actuator_model != ActuatorModel::servo_hydraulic)
+        plant.fail(plant.field_path("proportional_gain"), "only for a rig whose actuator model is servo_hydraulic");
+      rig.emulated.servo_hydraulic.proportional_gain = plant.positive("proportional_gain");
+      setup.plant_proportional_gain = rig.emulated.servo_hydraulic.proportional_gain;
+    }
+    try {
+      const PlantPolynomials polynomials = rig_plant(rig, rig_file);
+      setup.plant_numerator = polynomials.numerator;
+      setup.plant_denominator = polynomials.denominator;
+    } catch (const std::runtime_error& e) {
+      plant.fail(plant.field_path("rig"), e.what());
+    }
+    setup.plant_source = rig_file;
+  } else {
+    parse_transfer_function(plant, setup.plant_numerator, setup.plant_denominator);
+  }
   if (degree(setup.plant_denominator) - degree(setup.plant_numerator) < 3)
     plant.fail(plant.field_path("numerator"), "the plant's relative degree must be at least 3 (the specimen force uses x_m'')");
   for (const auto& r : roots(setup.plant_denominator))

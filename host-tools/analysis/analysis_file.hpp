@@ -1,4 +1,5 @@
 #pragma once
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +24,8 @@ struct AnalysisSetup {
   double sample_rate_hz = 1024;
   StateSpace plant;
   Polynomial plant_numerator, plant_denominator;
+  std::string plant_source;  // the rig file when "plant" names one ("rig"), else empty
+  double plant_proportional_gain = NAN;  // "proportional_gain" of such a plant, else NAN
   bool sweep = false;                 // thesis_table1 over sweep_hz, else one explicit structure
   double physical_damping = kThesisPhysicalDamping;
   std::vector<double> sweep_hz;

@@ -118,6 +118,15 @@ std::complex<double> discrete_tracking(const StateSpace& plant_zoh, const Coeffi
   return z * g * k(0, 0) / (1.0 - g * k(0, 1) * f);
 }
 
+TrackingPeak tracking_peak_above(const StateSpace& plant_zoh, const CoefficientImage& image, double from_hz, double period) {
+  TrackingPeak peak;
+  for (double hz = from_hz; hz < 0.5 / period; hz += 0.25) {
+    const double gain = std::abs(discrete_tracking(plant_zoh, image, hz, period));
+    if (gain > peak.gain) peak = {gain, hz};
+  }
+  return peak;
+}
+
 std::complex<double> continuous_tracking(const StateSpace& plant, const StrategyModel& strategy, double hz) {
   const std::complex<double> s(0, 2 * M_PI * hz);
   const Eigen::MatrixXcd k = frequency_response(strategy.continuous_controller, s);

@@ -67,6 +67,13 @@ double linearised_delay_bound(const PartitionedStructure& structure);
 std::complex<double> discrete_tracking(const StateSpace& plant_zoh, const CoefficientImage& image, double hz, double period);
 std::complex<double> continuous_tracking(const StateSpace& plant, const StrategyModel& strategy, double hz);
 
+// Noise amplification (issue 14's goal: |x_m/x_d| <= 1.5 above 50 Hz): the peak of
+// |discrete_tracking| from `from_hz` to Nyquist on a 0.25 Hz grid, and where it is.
+struct TrackingPeak {
+  double gain = 0, hz = NAN;
+};
+TrackingPeak tracking_peak_above(const StateSpace& plant_zoh, const CoefficientImage& image, double from_hz, double period);
+
 // Largest w such that every sweep point up to it is stable, refined by bisection between it and
 // the first unstable point (NAN when the first point is already unstable; the sweep's end when
 // all are stable).

@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <fstream>
 
 #include "host-tools/analysis/analysis_command.hpp"
 #include "host-tools/analysis/analysis_file.hpp"
+#include "host-tools/analysis/rths_analysis.hpp"
 #include "host-tools/run/rths_error_prediction.hpp"
 #include "host-tools/config/config_error.hpp"
 #include "tests/accuracy/accuracy_setup.hpp"
@@ -111,6 +113,44 @@ TEST(AnalysisPrediction, TheAdaptiveEquilibriumIsWhereTheFirmwaresStageSettles) 
   }
   // Analysed at that equilibrium the feedback's own limit is kept (feedback only: 35.86 Hz).
   EXPECT_GT(adaptive.discrete_limit.refined_hz, 30.0);
+}
+
+// |x_m/x_d| above 50 Hz with the stage at its equilibrium (issue 14's noise-amplification goal):
+// the stage merged into the image as a prefilter and the loop evaluated (rths_analysis.cpp),
+// against an independent product: the feedback's own tracking times the stage's analytic gain
+// |a + L (1 - e^-jwT)| (r = a x_d(k+1) + L (x_d(k+1) - x_d(k))).
+TEST(AnalysisPrediction, TheStagesGainAboveTheBandMultipliesTheFeedbacksTracking) {
+  const StrategySweep& adaptive = analysed()[3];
+  const AnalysisSetup setup = read_analysis_file(kAnalysis);
+  const double period = 1.0 / setup.sample_rate_hz;
+  const StateSpace plant_zoh = zero_order_hold(setup.plant, period);
+  const rths::CoefficientImage& image = setup.strategies[3].model.image;
+  const TrackingPeak& with_stage = adaptive.tracking_peak_above_50_hz_with_stage;
+  ASSERT_TRUE(std::isfinite(adaptive.tracking_peak_equilibrium_of_hz));
+  std::size_t i = 0;
+  while (adaptive.points[i].frequency_hz != adaptive.tracking_peak_equilibrium_of_hz) ++i;
+  const AdaptiveEquilibrium& e = adaptive.equilibria[i];
+  double independent_peak = 0;
+  for (double hz = 50; hz < 0.5 * setup.sample_rate_hz; hz += 0.25) {
+    const std::complex<double> stage =
+        e.amplitude + e.lead_ticks * (1.0 - std::polar(1.0, -2 * M_PI * hz * period));
+    independent_peak = std::max(independent_peak, std::abs(discrete_tracking(plant_zoh, image, hz, period) * stage));
+  }
+  std::printf("with the stage at the equilibrium of w = %g Hz (%.4f, %+.3f ticks): at most %.4f at %.2f Hz; product %.4f; "
+              "feedback alone %.4f at %.2f Hz\n", adaptive.tracking_peak_equilibrium_of_hz, e.amplitude, e.lead_ticks,
+              with_stage.gain, with_stage.hz, independent_peak, adaptive.tracking_peak_above_50_hz.gain,
+              adaptive.tracking_peak_above_50_hz.hz);
+  EXPECT_NEAR(with_stage.gain, independent_peak, 1e-6 * independent_peak);
+  // The feedback alone (the image as designed: the stage at (1, 0)) is the thesis design's
+  // 3.14 near 69 Hz; the stage there lags (negative lead) and changes it by under 2 %.
+  EXPECT_NEAR(adaptive.tracking_peak_above_50_hz.gain, analysed()[0].tracking_peak_above_50_hz.gain, 1e-9);
+  EXPECT_NEAR(adaptive.tracking_peak_above_50_hz.gain, 3.14, 0.01);
+  EXPECT_GT(with_stage.gain, 0.98 * adaptive.tracking_peak_above_50_hz.gain);
+  EXPECT_LT(with_stage.gain, 1.02 * adaptive.tracking_peak_above_50_hz.gain);
+  // Every equilibrium's peak is at most the worst one.
+  for (const AdaptiveEquilibrium& other : adaptive.equilibria)
+    EXPECT_LE(tracking_peak_above(plant_zoh, with_frozen_adaptation(image, other.amplitude, other.lead_ticks), 50, period).gain,
+              with_stage.gain);
 }
 
 TEST(AnalysisPrediction, AMissingAccuracyTestIsRefusedByName) {

@@ -56,12 +56,13 @@ TEST(PhysicalPlantAnalysis, LinearisedPolynomialsAreTheHandDerivedResponse) {
 }
 
 // An analysis file on the physical rig with the SC6000 P gain set, the thesis's feedback alone.
-std::string physical_analysis_file(double proportional_gain, const std::string& name) {
+std::string physical_analysis_file(double proportional_gain, const std::string& name,
+                                   const std::string& design = "thesis-hinf.json") {
   nlohmann::json analysis = {
-      {"name", "thesis-hinf.json on the physical rig model"},
+      {"name", design + " on the physical rig model"},
       {"plant", {{"rig", source("examples/rigs/thesis-rig-physical.json")}, {"proportional_gain", proportional_gain}}},
       {"structure", {{"recipe", "thesis_table1"}, {"physical_damping", 5.47}, {"sweep_hz", {{"from", 20}, {"to", 35}, {"points", 16}}}}},
-      {"strategies", {{{"name", "h_infinity"}, {"strategy", "h_infinity"}, {"design", source("examples/designs/thesis-hinf.json")}}}}};
+      {"strategies", {{{"name", "h_infinity"}, {"strategy", "h_infinity"}, {"design", source("examples/designs/" + design)}}}}};
   const std::string path = ::testing::TempDir() + "/" + name;
   std::ofstream(path) << analysis.dump(1);
   return path;
@@ -71,27 +72,31 @@ std::string physical_analysis_file(double proportional_gain, const std::string& 
 // same rig (orifice law, chamber pressures, 16 substeps a tick; noise off, the test matrix's
 // scaling, the rig's default rate limit), which shares no code with it. Measured: analysed
 // 28.80 Hz at P 3.0 (a loop mode at 147.7 Hz leaves the unit circle), 27.66 Hz at P 3.5; the
-// emulation is stable at 28.5 / 27.5 Hz and diverges at 29.0 / 28.0 Hz.
+// emulation is stable at 28.5 / 27.5 Hz and diverges at 29.0 / 28.0 Hz. The design kept robust
+// on the physical model (thesis-hinf-robust.json): 32.80 Hz analysed (158.2 Hz), the emulation
+// stable at 32.5 Hz and diverging at 33 Hz.
 TEST(PhysicalPlantAnalysis, TheAnalysedLimitIsWhereTheEmulationDiverges) {
   struct Case {
+    const char* design;
     double gain, stable_hz, unstable_hz;
   };
-  for (const Case c : {Case{3.0, 28.5, 29.0}, Case{3.5, 27.5, 28.0}}) {
-    AnalysisSetup setup = read_analysis_file(physical_analysis_file(c.gain, "physical-limit.json"));
+  for (const Case c : {Case{"thesis-hinf.json", 3.0, 28.5, 29.0}, Case{"thesis-hinf.json", 3.5, 27.5, 28.0},
+                       Case{"thesis-hinf-robust.json", 3.0, 32.5, 33.0}}) {
+    AnalysisSetup setup = read_analysis_file(physical_analysis_file(c.gain, "physical-limit.json", c.design));
     setup.plots = false;
     const std::vector<StrategySweep> sweeps = run_analysis(setup);
     ASSERT_EQ(sweeps.size(), 1u);
     const StrategySweep& feedback = sweeps[0];
     ASSERT_FALSE(feedback.discrete_limit.stable_everywhere);
-    std::printf("P gain %.1f: analysed limit %.2f Hz (pole leaving at %.1f Hz)\n", c.gain, feedback.discrete_limit.refined_hz,
-                feedback.escaping_pole_hz);
-    EXPECT_GT(feedback.discrete_limit.refined_hz, c.stable_hz) << "P " << c.gain;
-    EXPECT_LT(feedback.discrete_limit.refined_hz, c.unstable_hz) << "P " << c.gain;
+    std::printf("%s, P gain %.1f: analysed limit %.2f Hz (pole leaving at %.1f Hz)\n", c.design, c.gain,
+                feedback.discrete_limit.refined_hz, feedback.escaping_pole_hz);
+    EXPECT_GT(feedback.discrete_limit.refined_hz, c.stable_hz) << c.design << ", P " << c.gain;
+    EXPECT_LT(feedback.discrete_limit.refined_hz, c.unstable_hz) << c.design << ", P " << c.gain;
     EXPECT_GT(feedback.escaping_pole_hz, 100.0) << "a fast loop mode, not the structure's";
-    const TestOutcome stable = run_test(physical_setup("thesis-hinf.json", c.stable_hz, c.gain));
-    const TestOutcome unstable = run_test(physical_setup("thesis-hinf.json", c.unstable_hz, c.gain));
-    EXPECT_TRUE(stable.verdict.stable) << "P " << c.gain << ", " << c.stable_hz << " Hz: " << stable.verdict.reason;
-    EXPECT_FALSE(unstable.verdict.stable) << "P " << c.gain << ", " << c.unstable_hz << " Hz";
+    const TestOutcome stable = run_test(physical_setup(c.design, c.stable_hz, c.gain));
+    const TestOutcome unstable = run_test(physical_setup(c.design, c.unstable_hz, c.gain));
+    EXPECT_TRUE(stable.verdict.stable) << c.design << ", P " << c.gain << ", " << c.stable_hz << " Hz: " << stable.verdict.reason;
+    EXPECT_FALSE(unstable.verdict.stable) << c.design << ", P " << c.gain << ", " << c.unstable_hz << " Hz";
   }
 }
 

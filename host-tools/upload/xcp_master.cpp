@@ -283,6 +283,13 @@ XcpConnection XcpMaster::connect() {
       throw XcpFailure(XcpFailure::Kind::protocol, "the node's MAX_CTO is " + std::to_string(c.max_cto) + ", expected 8..64");
     if (!(c.resources & kResourceCalibrationPaging))
       throw XcpFailure(XcpFailure::Kind::protocol, "the node offers no calibration resource (CAL/PAG)");
+    // Our CONNECT may just have taken the node over from another master whose frames are still
+    // in flight (can_uml_two_masters: master A's DOWNLOAD, 2 ms late through a relay, reached
+    // the node after B's CONNECT and was refused as locked 2 ms after B's CONNECT answer; B
+    // drained before sending GET_COMM_MODE_INFO, but that refusal reached B's socket 0.6 ms
+    // after the drain and was taken for GET_COMM_MODE_INFO's answer). XCP on CAN answers
+    // carry no master or sequence number: wait for the bus to go quiet before the next command.
+    drain_late_frames();
     if (c.comm_mode_basic & kCommModeOptional) {
       const XcpPacket info = exchange({GET_COMM_MODE_INFO}, 1)[0];
       if (info.length >= 6 && (info.data[2] & kCommModeMasterBlockMode)) c.max_block_size = info.data[4];

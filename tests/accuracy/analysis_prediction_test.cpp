@@ -120,11 +120,18 @@ TEST(AnalysisPrediction, TheAdaptiveEquilibriumIsWhereTheFirmwaresStageSettles) 
 // against an independent product: the feedback's own tracking times the stage's analytic gain
 // |a + L (1 - e^-jwT)| (r = a x_d(k+1) + L (x_d(k+1) - x_d(k))).
 TEST(AnalysisPrediction, TheStagesGainAboveTheBandMultipliesTheFeedbacksTracking) {
-  const StrategySweep& adaptive = analysed()[3];
-  const AnalysisSetup setup = read_analysis_file(kAnalysis);
+  // The feedback alone and the adaptive set over a few w, the stage fitted on a free vibration
+  // at each (no accuracy test: the whole analysis takes about a minute under ASan).
+  AnalysisSetup setup = read_analysis_file(kAnalysis);
+  setup.plots = false;
+  setup.accuracy_test_file.clear();
+  setup.sweep_hz = {1, 5, 10, 20, 30};
+  setup.strategies = {setup.strategies[0], setup.strategies[3]};
+  const std::vector<StrategySweep> sweeps = run_analysis(setup);
+  const StrategySweep& adaptive = sweeps[1];
   const double period = 1.0 / setup.sample_rate_hz;
   const StateSpace plant_zoh = zero_order_hold(setup.plant, period);
-  const rths::CoefficientImage& image = setup.strategies[3].model.image;
+  const rths::CoefficientImage& image = setup.strategies[1].model.image;
   const TrackingPeak& with_stage = adaptive.tracking_peak_above_50_hz_with_stage;
   ASSERT_TRUE(std::isfinite(adaptive.tracking_peak_equilibrium_of_hz));
   std::size_t i = 0;
@@ -143,7 +150,7 @@ TEST(AnalysisPrediction, TheStagesGainAboveTheBandMultipliesTheFeedbacksTracking
   EXPECT_NEAR(with_stage.gain, independent_peak, 1e-6 * independent_peak);
   // The feedback alone (the image as designed: the stage at (1, 0)) is the thesis design's
   // 3.14 near 69 Hz; the stage there lags (negative lead) and changes it by under 2 %.
-  EXPECT_NEAR(adaptive.tracking_peak_above_50_hz.gain, analysed()[0].tracking_peak_above_50_hz.gain, 1e-9);
+  EXPECT_NEAR(adaptive.tracking_peak_above_50_hz.gain, sweeps[0].tracking_peak_above_50_hz.gain, 1e-9);
   EXPECT_NEAR(adaptive.tracking_peak_above_50_hz.gain, 3.14, 0.01);
   EXPECT_GT(with_stage.gain, 0.98 * adaptive.tracking_peak_above_50_hz.gain);
   EXPECT_LT(with_stage.gain, 1.02 * adaptive.tracking_peak_above_50_hz.gain);

@@ -56,16 +56,21 @@ TEST(PhysicalPlantAnalysis, LinearisedPolynomialsAreTheHandDerivedResponse) {
 }
 
 // An analysis file on the physical rig with the SC6000 P gain set, the thesis's feedback alone.
-std::string physical_analysis_file(double proportional_gain, const std::string& name,
-                                   const std::string& design = "thesis-hinf.json") {
+std::string analysis_file(const nlohmann::json& plant, const std::string& name, const std::string& design) {
   nlohmann::json analysis = {
-      {"name", design + " on the physical rig model"},
-      {"plant", {{"rig", source("examples/rigs/thesis-rig-physical.json")}, {"proportional_gain", proportional_gain}}},
+      {"name", design + " on " + plant.dump()},
+      {"plant", plant},
       {"structure", {{"recipe", "thesis_table1"}, {"physical_damping", 5.47}, {"sweep_hz", {{"from", 20}, {"to", 35}, {"points", 16}}}}},
       {"strategies", {{{"name", "h_infinity"}, {"strategy", "h_infinity"}, {"design", source("examples/designs/" + design)}}}}};
   const std::string path = ::testing::TempDir() + "/" + name;
   std::ofstream(path) << analysis.dump(1);
   return path;
+}
+
+std::string physical_analysis_file(double proportional_gain, const std::string& name,
+                                   const std::string& design = "thesis-hinf.json") {
+  return analysis_file({{"rig", source("examples/rigs/thesis-rig-physical.json")}, {"proportional_gain", proportional_gain}},
+                       name, design);
 }
 
 // The linear analysis on the linearised physical model against the nonlinear emulation of the
@@ -107,7 +112,8 @@ TEST(PhysicalPlantAnalysis, TheThesisDesignsGainMarginOnThePhysicalModelIsBelowI
   const AnalysisSetup setup = read_analysis_file(physical_analysis_file(3.0, "physical-margin.json"));
   const rths::CoefficientImage& image = setup.strategies[0].model.image;
   const RealLoop physical = assess_real_loop(setup.plant, image, 0);
-  const AnalysisSetup identified = read_analysis_file(source("examples/designs/thesis-analysis-reference-path.json"));
+  const AnalysisSetup identified =
+      read_analysis_file(analysis_file({{"rig", source("examples/rigs/thesis-rig.json")}}, "identified-margin.json", "thesis-hinf.json"));
   const RealLoop on_g = assess_real_loop(identified.plant, identified.strategies[0].model.image, 0);
   std::printf("gain margin: %.2f dB at %.1f Hz on the physical model, %.2f dB at %.1f Hz on G(s)\n",
               physical.margins.gain_margin_db, physical.margins.phase_crossover_hz, on_g.margins.gain_margin_db,

@@ -233,12 +233,14 @@ std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup) {
       discrete_stable.push_back(point.stable_discrete);
       continuous_stable.push_back(point.stable_continuous);
     }
-    const StateSpace plant_zoh = zero_order_hold(setup.plant, settings.period);
-    sweep.tracking_peak_above_50_hz = tracking_peak_above(plant_zoh, strategy.model.image, 50, settings.period);
+    // The image's response above 50 Hz once; each equilibrium's stage multiplies it by its own
+    // gain (the prefilter that with_frozen_adaptation merges into the image for the loop).
+    const std::vector<TrackingSample> response =
+        tracking_response_above(zero_order_hold(setup.plant, settings.period), strategy.model.image, 50, settings.period);
+    sweep.tracking_peak_above_50_hz = tracking_peak(response, settings.period);
     for (std::size_t i = 0; i < sweep.equilibria.size(); ++i) {
       const AdaptiveEquilibrium& e = sweep.equilibria[i];
-      const TrackingPeak peak =
-          tracking_peak_above(plant_zoh, with_frozen_adaptation(strategy.model.image, e.amplitude, e.lead_ticks), 50, settings.period);
+      const TrackingPeak peak = tracking_peak(response, settings.period, e.amplitude, e.lead_ticks);
       if (peak.gain > sweep.tracking_peak_above_50_hz_with_stage.gain)
         sweep.tracking_peak_above_50_hz_with_stage = peak, sweep.tracking_peak_equilibrium_of_hz = sweep.points[i].frequency_hz;
     }
@@ -327,9 +329,10 @@ int analyze(const AnalyzeArguments& arguments) {
     const RealLoop loop = assess_real_loop(setup.plant, strategy.model.image, setup.io_latency_ticks);
     std::fprintf(text, "%s real loop: %s\n", strategy.model.name.c_str(), real_loop_summary(loop).c_str());
     {
-      const TrackingPeak& peak = sweeps[std::size_t(&strategy - &setup.strategies[0])].tracking_peak_above_50_hz;
+      const StrategySweep& sweep = sweeps[std::size_t(&strategy - &setup.strategies[0])];
+      const TrackingPeak& peak = sweep.tracking_peak_above_50_hz;
       std::fprintf(text, "%s tracking |x_m/x_d| above 50 Hz: at most %.3f (at %.2f Hz)%s\n", strategy.model.name.c_str(), peak.gain,
-                   peak.hz, (strategy.model.image.flags & kFlagAdaptiveTracking) ? " (the feedback alone; with the stage: below)" : "");
+                   peak.hz, sweep.adaptive ? " (the feedback alone; with the stage: below)" : "");
     }
     if (!strategy.design) continue;
     const HInfinityDesign& d = *strategy.design;

@@ -118,13 +118,25 @@ std::complex<double> discrete_tracking(const StateSpace& plant_zoh, const Coeffi
   return z * g * k(0, 0) / (1.0 - g * k(0, 1) * f);
 }
 
-TrackingPeak tracking_peak_above(const StateSpace& plant_zoh, const CoefficientImage& image, double from_hz, double period) {
+std::vector<TrackingSample> tracking_response_above(const StateSpace& plant_zoh, const CoefficientImage& image, double from_hz,
+                                                    double period) {
+  std::vector<TrackingSample> response;
+  for (double hz = from_hz; hz < 0.5 / period; hz += 0.25) response.push_back({hz, discrete_tracking(plant_zoh, image, hz, period)});
+  return response;
+}
+
+TrackingPeak tracking_peak(const std::vector<TrackingSample>& response, double period, double amplitude, double lead_ticks) {
   TrackingPeak peak;
-  for (double hz = from_hz; hz < 0.5 / period; hz += 0.25) {
-    const double gain = std::abs(discrete_tracking(plant_zoh, image, hz, period));
-    if (gain > peak.gain) peak = {gain, hz};
+  for (const TrackingSample& sample : response) {
+    const std::complex<double> stage = amplitude + lead_ticks * (1.0 - std::polar(1.0, -2 * M_PI * sample.hz * period));
+    const double gain = std::abs(sample.response * stage);
+    if (gain > peak.gain) peak = {gain, sample.hz};
   }
   return peak;
+}
+
+TrackingPeak tracking_peak_above(const StateSpace& plant_zoh, const CoefficientImage& image, double from_hz, double period) {
+  return tracking_peak(tracking_response_above(plant_zoh, image, from_hz, period), period);
 }
 
 std::complex<double> continuous_tracking(const StateSpace& plant, const StrategyModel& strategy, double hz) {

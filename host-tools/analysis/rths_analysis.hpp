@@ -67,11 +67,21 @@ double linearised_delay_bound(const PartitionedStructure& structure);
 std::complex<double> discrete_tracking(const StateSpace& plant_zoh, const CoefficientImage& image, double hz, double period);
 std::complex<double> continuous_tracking(const StateSpace& plant, const StrategyModel& strategy, double hz);
 
-// Noise amplification (issue 14's goal: |x_m/x_d| <= 1.5 above 50 Hz): the peak of
-// |discrete_tracking| from `from_hz` to Nyquist on a 0.25 Hz grid, and where it is.
+// Noise amplification (issue 14's goal: |x_m/x_d| <= 1.5 above 50 Hz): discrete_tracking from
+// `from_hz` to Nyquist on a 0.25 Hz grid, and the peak of its magnitude and where it is.
+struct TrackingSample {
+  double hz;
+  std::complex<double> response;
+};
+std::vector<TrackingSample> tracking_response_above(const StateSpace& plant_zoh, const CoefficientImage& image, double from_hz,
+                                                    double period);
 struct TrackingPeak {
   double gain = 0, hz = NAN;
 };
+// The peak of a sampled response with an amplitude and lead stage in front of it,
+// r = a x_d(k+1) + L (x_d(k+1) - x_d(k)): the response times a + L (1 - z^-1) (a = 1, L = 0: none).
+TrackingPeak tracking_peak(const std::vector<TrackingSample>& response, double period, double amplitude = 1,
+                           double lead_ticks = 0);
 TrackingPeak tracking_peak_above(const StateSpace& plant_zoh, const CoefficientImage& image, double from_hz, double period);
 
 // Largest w such that every sweep point up to it is stable, refined by bisection between it and

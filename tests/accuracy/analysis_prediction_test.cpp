@@ -116,9 +116,10 @@ TEST(AnalysisPrediction, TheAdaptiveEquilibriumIsWhereTheFirmwaresStageSettles) 
 }
 
 // |x_m/x_d| above 50 Hz with the stage at its equilibrium (issue 14's noise-amplification goal):
-// the stage merged into the image as a prefilter and the loop evaluated (rths_analysis.cpp),
-// against an independent product: the feedback's own tracking times the stage's analytic gain
-// |a + L (1 - e^-jwT)| (r = a x_d(k+1) + L (x_d(k+1) - x_d(k))).
+// the analysis multiplies the feedback's own tracking by the stage's analytic gain
+// |a + L (1 - e^-jwT)| (r = a x_d(k+1) + L (x_d(k+1) - x_d(k)); rths_analysis.cpp), checked
+// against the loop evaluated independently with the stage merged into the image as a prefilter
+// (with_frozen_adaptation: the image the stability analysis runs).
 TEST(AnalysisPrediction, TheStagesGainAboveTheBandMultipliesTheFeedbacksTracking) {
   // The feedback alone and the adaptive set over a few w, the stage fitted on a free vibration
   // at each (no accuracy test: the whole analysis takes about a minute under ASan).
@@ -137,13 +138,9 @@ TEST(AnalysisPrediction, TheStagesGainAboveTheBandMultipliesTheFeedbacksTracking
   std::size_t i = 0;
   while (adaptive.points[i].frequency_hz != adaptive.tracking_peak_equilibrium_of_hz) ++i;
   const AdaptiveEquilibrium& e = adaptive.equilibria[i];
-  double independent_peak = 0;
-  for (double hz = 50; hz < 0.5 * setup.sample_rate_hz; hz += 0.25) {
-    const std::complex<double> stage =
-        e.amplitude + e.lead_ticks * (1.0 - std::polar(1.0, -2 * M_PI * hz * period));
-    independent_peak = std::max(independent_peak, std::abs(discrete_tracking(plant_zoh, image, hz, period) * stage));
-  }
-  std::printf("with the stage at the equilibrium of w = %g Hz (%.4f, %+.3f ticks): at most %.4f at %.2f Hz; product %.4f; "
+  const double independent_peak =
+      tracking_peak_above(plant_zoh, with_frozen_adaptation(image, e.amplitude, e.lead_ticks), 50, period).gain;
+  std::printf("with the stage at the equilibrium of w = %g Hz (%.4f, %+.3f ticks): at most %.4f at %.2f Hz; merged image %.4f; "
               "feedback alone %.4f at %.2f Hz\n", adaptive.tracking_peak_equilibrium_of_hz, e.amplitude, e.lead_ticks,
               with_stage.gain, with_stage.hz, independent_peak, adaptive.tracking_peak_above_50_hz.gain,
               adaptive.tracking_peak_above_50_hz.hz);
@@ -155,9 +152,9 @@ TEST(AnalysisPrediction, TheStagesGainAboveTheBandMultipliesTheFeedbacksTracking
   EXPECT_GT(with_stage.gain, 0.98 * adaptive.tracking_peak_above_50_hz.gain);
   EXPECT_LT(with_stage.gain, 1.02 * adaptive.tracking_peak_above_50_hz.gain);
   // Every equilibrium's peak is at most the worst one.
+  const std::vector<TrackingSample> response = tracking_response_above(plant_zoh, image, 50, period);
   for (const AdaptiveEquilibrium& other : adaptive.equilibria)
-    EXPECT_LE(tracking_peak_above(plant_zoh, with_frozen_adaptation(image, other.amplitude, other.lead_ticks), 50, period).gain,
-              with_stage.gain);
+    EXPECT_LE(tracking_peak(response, period, other.amplitude, other.lead_ticks).gain, with_stage.gain);
 }
 
 TEST(AnalysisPrediction, AMissingAccuracyTestIsRefusedByName) {

@@ -52,10 +52,11 @@ PlantPolynomials rig_plant(const Rig& rig, const std::string& rig_file) {
     }
     case ActuatorModel::servo_hydraulic:
       return linearised_servo_hydraulic(e.servo_hydraulic, e.specimen);
-    default:
-      throw std::runtime_error(rig_file + ": actuator model 'csi' is not linearised for the analysis; give the plant's "
-                               "\"numerator\" and \"denominator\" (e.g. from `rths identify` on a chirp run)");
+    case ActuatorModel::csi:
+      break;
   }
+  throw std::runtime_error(rig_file + ": actuator model 'csi' is not linearised for the analysis; give the plant's "
+                           "\"numerator\" and \"denominator\" (e.g. from `rths identify` on a chirp run)");
 }
 
 }  // namespace rths::host

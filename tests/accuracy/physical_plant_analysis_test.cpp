@@ -126,12 +126,7 @@ TEST(PhysicalPlantAnalysis, TheThesisDesignsGainMarginOnThePhysicalModelIsBelowI
 }
 
 std::string refusal(const nlohmann::json& plant, const std::string& name) {
-  nlohmann::json analysis = {
-      {"plant", plant},
-      {"structure", {{"recipe", "thesis_table1"}, {"sweep_hz", {{"from", 1}, {"to", 30}, {"points", 30}}}}},
-      {"strategies", {{{"name", "h_infinity"}, {"strategy", "h_infinity"}, {"design", source("examples/designs/thesis-hinf.json")}}}}};
-  const std::string path = ::testing::TempDir() + "/" + name;
-  std::ofstream(path) << analysis.dump(1);
+  const std::string path = analysis_file(plant, name, "thesis-hinf.json");
   try {
     read_analysis_file(path);
   } catch (const ConfigError& e) {

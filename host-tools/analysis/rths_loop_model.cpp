@@ -51,15 +51,15 @@ void assemble_blocks(const Layout& l, const StateSpace& plant, const StateSpace&
 
 // The loop as a state-space system from its [A | B] rows, with the outputs structure
 // displacement and measured actuator displacement.
-StateSpace loop_from_rows(const Eigen::MatrixXd& rows, const Row& displacement, const Row& measured) {
+StateSpace loop_from_rows(const Eigen::MatrixXd& rows, const Row& displacement, const Row& measured, int inputs = 1) {
   const auto n = rows.rows();
   StateSpace loop;
   loop.a = rows.leftCols(n);
-  loop.b = rows.rightCols(1);
+  loop.b = rows.rightCols(inputs);
   loop.c = Eigen::MatrixXd::Zero(2, n);
   loop.c.row(0) = displacement.head(n);
   loop.c.row(1) = measured.head(n);
-  loop.d = Eigen::MatrixXd::Zero(2, 1);
+  loop.d = Eigen::MatrixXd::Zero(2, inputs);
   return loop;
 }
 
@@ -97,8 +97,14 @@ StrategyModel strategy_from_image(const std::string& name, const CoefficientImag
   return m;
 }
 
-StateSpace discrete_rths_loop(const PartitionedStructure& s, const StateSpace& plant_continuous, const CoefficientImage& image,
-                              double period, int latency) {
+namespace {
+
+// The 1-DOF tick loop with either the ground acceleration as its one input or, for the
+// converter quantisation (converter_inputs), three: what the DAC adds to the command it
+// writes, what the displacement ADC adds to x_m as the controller reads it, what the force
+// ADC adds to f_m as the integrator reads it.
+StateSpace sdof_discrete_loop(const PartitionedStructure& s, const StateSpace& plant_continuous, const CoefficientImage& image,
+                              double period, int latency, bool converter_inputs) {
   check_plant(plant_continuous);
   if (!(s.numerical_mass > 0)) throw std::invalid_argument("numerical mass must be positive for the explicit integrator");
   if (latency < 0) throw std::invalid_argument("latency must not be negative");
@@ -112,8 +118,8 @@ StateSpace discrete_rths_loop(const PartitionedStructure& s, const StateSpace& p
   l.controller = l.structure + 2;
   l.latency = l.controller + controller.states();
   l.n = l.latency + latency;
-  const int n = l.n, ag = n;
-  const auto zero = [&] { return Row::Zero(n + 1); };
+  const int n = l.n, inputs = converter_inputs ? 3 : 1;
+  const auto zero = [&] { return Row::Zero(n + inputs); };
 
   Row measured = zero();
   measured.segment(l.plant, plant.states()) = plant_continuous.c;
@@ -121,24 +127,29 @@ StateSpace discrete_rths_loop(const PartitionedStructure& s, const StateSpace& p
   force.segment(l.plant, plant.states()) = s.physical_stiffness * plant_continuous.c +
                                            s.physical_damping * plant_continuous.c * plant_continuous.a +
                                            s.physical_mass * plant_continuous.c * plant_continuous.a * plant_continuous.a;
+  Row ground = zero(), read_measured = measured, read_force = force;
+  if (converter_inputs) {
+    read_measured(n + 1) = 1;
+    read_force(n + 2) = 1;
+  } else {
+    ground(n) = 1;
+  }
   // The continuous plant's state and the ZOH plant's state are the same coordinates.
-  Row filtered = filter.d(0, 0) * measured;
+  Row filtered = filter.d(0, 0) * read_measured;
   filtered.segment(l.filter, filter.states()) += filter.c;
   Row displacement = zero(), velocity = zero();
   displacement(l.structure) = 1;
   velocity(l.structure + 1) = 1;
-  Row ground = zero();
-  ground(ag) = 1;
   const double alpha = 4 * s.numerical_mass /
                        (4 * s.numerical_mass + 2 * period * s.damping() + period * period * s.stiffness());
-  const Row acceleration = (-s.mass() * ground - s.numerical_damping * velocity - s.numerical_stiffness * displacement - force) /
-                           s.numerical_mass;
+  const Row acceleration =
+      (-s.mass() * ground - s.numerical_damping * velocity - s.numerical_stiffness * displacement - read_force) / s.numerical_mass;
   const Row next_displacement = displacement + period * velocity + period * period * alpha * acceleration;
   const Row next_velocity = velocity + period * alpha * acceleration;
   Row command = controller.d(0, 0) * next_displacement + controller.d(0, 1) * filtered;
   for (int i = 0; i < controller.states(); ++i) command(l.controller + i) += controller.c(0, i);
 
-  Eigen::MatrixXd next = Eigen::MatrixXd::Zero(n, n + 1);  // [A | B]
+  Eigen::MatrixXd next = Eigen::MatrixXd::Zero(n, n + inputs);  // [A | B]
   Row applied = command;
   if (latency > 0) {
     applied = zero();
@@ -146,10 +157,23 @@ StateSpace discrete_rths_loop(const PartitionedStructure& s, const StateSpace& p
     next.row(l.latency) = command;
     for (int i = 1; i < latency; ++i) next(l.latency + i, l.latency + i - 1) = 1;
   }
-  assemble_blocks(l, plant, filter, controller, applied, measured, next_displacement, filtered, next);
+  if (converter_inputs) applied(n) += 1;  // the DAC's step on the command it writes
+  assemble_blocks(l, plant, filter, controller, applied, read_measured, next_displacement, filtered, next);
   next.row(l.structure) = next_displacement;
   next.row(l.structure + 1) = next_velocity;
-  return loop_from_rows(next, displacement, measured);
+  return loop_from_rows(next, displacement, measured, inputs);
+}
+
+}  // namespace
+
+StateSpace discrete_rths_loop(const PartitionedStructure& s, const StateSpace& plant_continuous, const CoefficientImage& image,
+                              double period, int latency) {
+  return sdof_discrete_loop(s, plant_continuous, image, period, latency, false);
+}
+
+StateSpace discrete_rths_loop_converter_inputs(const PartitionedStructure& s, const StateSpace& plant_continuous,
+                                               const CoefficientImage& image, double period, int latency) {
+  return sdof_discrete_loop(s, plant_continuous, image, period, latency, true);
 }
 
 StateSpace discrete_rths_loop(const MdofPartition& p, const StateSpace& plant_continuous, const CoefficientImage& image,

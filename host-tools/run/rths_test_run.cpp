@@ -10,6 +10,9 @@
 #include <stdexcept>
 #include <unistd.h>
 
+#include "host-tools/analysis/adaptive_equilibrium.hpp"
+#include "host-tools/analysis/rig_plant.hpp"
+#include "host-tools/design/reference_prefilter.hpp"
 #include "host-tools/run/rths_error_prediction.hpp"
 #include "host-tools/report/atomic_file.hpp"
 #include "host-tools/report/gnuplot_plot.hpp"
@@ -178,6 +181,7 @@ TestOutcome SteppableTestRun::finish() {
   if (!setup_.mdof && setup_.structure.integrator == Integrator::chen_ricles && count > 0) {
     outcome.has_floor = true;
     outcome.floor_normalised_rms_rths_error = one_tick_floor_error(setup_.partition, setup_.ground_acceleration, period, count);
+    if (options_.predict_converter_quantisation) predict_quantisation(outcome);
   }
   if (options_.noise_free_companion && (sensors.displacement_noise_rms > 0 || sensors.force_noise_rms > 0)) {
     TestSetup quiet = setup_;
@@ -193,6 +197,39 @@ TestOutcome SteppableTestRun::finish() {
     outcome.noise_free_stable = companion.verdict.stable;
   }
   return outcome;
+}
+
+void SteppableTestRun::predict_quantisation(TestOutcome& outcome) const {
+  if (setup_.rig.emulated.actuator_model == ActuatorModel::csi) return;  // no linear model of it here
+  const SensorModel& sensors = setup_.rig.emulated.sensors;
+  const double period = 1.0 / double(setup_.rate_hz());
+  try {
+    const PlantPolynomials polynomials = rig_plant(setup_.rig, setup_.file);
+    const StateSpace plant = realise(polynomials.numerator, polynomials.denominator);
+    CoefficientImage image = setup_.coefficients;
+    if (image.flags & kFlagAdaptiveTracking) {
+      // The stage at the equilibrium of its fit on this test's reference, as rths analyze takes
+      // it (its final values in the run are those of the record's quiet tail, not of the test).
+      const StateSpace tracking = tracking_transfer(plant, image, sensors.io_latency_ticks);
+      const std::vector<double> desired(outcome.reference.begin() + 1, outcome.reference.end());  // x_d(k+1) at tick k
+      const AdaptiveEquilibrium e = adaptive_equilibrium(tracking, desired, image.adaptation,
+                                                         mode_weighting(setup_.partition.reference_frequency_hz, period));
+      image = with_frozen_adaptation(image, e.amplitude, e.lead_ticks);
+    }
+    QuantisationPrediction q = predict_quantisation_error(setup_.partition, plant, image, sensors.io_latency_ticks,
+                                                          converter_steps(sensors), outcome.metrics.reference_peak);
+    const RthsErrorPrediction linear =
+        predict_rths_error(setup_.partition, plant, image, sensors.io_latency_ticks, setup_.ground_acceleration, outcome.rths.size());
+    q.linear_normalised_rms_rths_error = linear.normalised_rms_rths_error;
+    q.with_linear_normalised_rms_rths_error = std::hypot(linear.normalised_rms_rths_error, q.normalised_rms_rths_error);
+    if (!std::isfinite(q.with_linear_normalised_rms_rths_error)) return;  // never a result
+    outcome.quantisation = q;
+    outcome.has_quantisation = true;
+  } catch (const std::exception&) {
+    // No prediction, and the run's own result stands: the linear loop is unstable (no steady
+    // noise level to predict), or the rig's linear model is not finite (a rig the emulation
+    // runs but whose linearisation overflows, e.g. a bulk modulus of 1e-300).
+  }
 }
 
 TestOutcome run_test(const TestSetup& setup, const TestRunOptions& options) {
@@ -309,6 +346,20 @@ nlohmann::json summary_json(const TestSetup& setup, const TestOutcome& outcome) 
                              {"min_lead_ticks", a.min_lead_ticks}, {"max_lead_ticks", a.max_lead_ticks},
                              {"bound_hits", a.bound_hits},       {"fallen_back", a.fallen_back},
                              {"fit_weighted_at_mode_hz", a.mode_weighted_hz}};
+  if (outcome.has_quantisation) {
+    const QuantisationPrediction& q = outcome.quantisation;
+    summary["converter_quantisation"] = {
+        {"normalised_rms_rths_error", q.normalised_rms_rths_error},
+        {"linear_loop_normalised_rms_rths_error", q.linear_normalised_rms_rths_error},
+        {"with_linear_loop_normalised_rms_rths_error", q.with_linear_normalised_rms_rths_error},
+        {"rms_displacement", q.total_rms},
+        {"rms_displacement_from_command_dac", q.command_rms},
+        {"rms_displacement_from_displacement_adc", q.displacement_rms},
+        {"rms_displacement_from_force_adc", q.force_rms},
+        {"what", "each converter's rounding as white noise of one count through the linear loop (a stage at its equilibrium "
+                 "for this test, as rths analyze takes it); "
+                 "adds in quadrature to the loop's own error"}};
+  }
   if (outcome.has_floor)
     summary["one_tick_floor"] = {{"normalised_rms_rths_error", outcome.floor_normalised_rms_rths_error},
                                  {"what", "a perfect actuator reaching x_d(k+1) exactly one tick later (same test)"}};
@@ -367,6 +418,20 @@ std::string summary_text(const TestSetup& setup, const TestOutcome& outcome) {
                   "floor of the tick (a perfect actuator reaching x_d(k+1) exactly one tick later, same test): "
                   "normalised RMS RTHS error %.4g (achieved %.4g%s)\n",
                   outcome.floor_normalised_rms_rths_error,
+                  outcome.has_noise_free ? outcome.noise_free_metrics.normalised_rms_rths_error : m.normalised_rms_rths_error,
+                  outcome.has_noise_free ? " without noise" : "");
+    result += text;
+  }
+  if (outcome.has_quantisation) {
+    const QuantisationPrediction& q = outcome.quantisation;
+    const ConverterSteps steps = converter_steps(setup.rig.emulated.sensors);
+    std::snprintf(text, sizeof text,
+                  "converters' quantisation alone (white, one count each, through the linear loop): normalised RMS RTHS "
+                  "error %.4g (DAC %.3g, displacement ADC %.3g, force ADC %.3g); the reference peak is %.1f DAC counts\n"
+                  "predicted without noise (the linear loop %.4g and the quantisation in quadrature): %.4g (achieved %.4g%s)\n",
+                  q.normalised_rms_rths_error, q.command_rms / m.reference_peak, q.displacement_rms / m.reference_peak,
+                  q.force_rms / m.reference_peak, m.reference_peak / steps.command, q.linear_normalised_rms_rths_error,
+                  q.with_linear_normalised_rms_rths_error,
                   outcome.has_noise_free ? outcome.noise_free_metrics.normalised_rms_rths_error : m.normalised_rms_rths_error,
                   outcome.has_noise_free ? " without noise" : "");
     result += text;

@@ -6,6 +6,7 @@
 
 #include "bsp/host-emu/lockstep_emulation.hpp"
 #include "host-tools/config/test_file.hpp"
+#include "host-tools/run/converter_quantisation.hpp"
 #include "host-tools/run/rths_metrics.hpp"
 #include "host-tools/run/stability_verdict.hpp"
 // One RTHS test, start to finish, as a library call (used by `rths run` and `rths sweep`):
@@ -27,6 +28,10 @@ struct TestRunOptions {
   // Keep every storey's numerical displacement after each tick (storey_displacement()): the
   // dashboard's drawing of a multi-storey structure.
   bool keep_storey_history = false;
+  // Predict the converters' rounding and the linear loop's own error for the test
+  // (TestOutcome::quantisation): `rths run` and `rths sweep`'s matrix do; off by default, since
+  // it simulates the linear loop over the record once more (a Monte Carlo draw needs none).
+  bool predict_converter_quantisation = false;
 };
 
 struct TestOutcome {
@@ -45,6 +50,11 @@ struct TestOutcome {
   // later. Computed for 1-DOF Chen-Ricles tests (the integrator the floor models).
   bool has_floor = false;
   double floor_normalised_rms_rths_error = 0;
+  // The converters' quantisation alone (run/converter_quantisation.hpp), predicted through the
+  // linear loop with the stage at its final values: for 1-DOF Chen-Ricles tests on a rig whose
+  // actuator has a linear model, when that loop is stable.
+  bool has_quantisation = false;
+  QuantisationPrediction quantisation;
 };
 
 // The emulation's inputs for a test as read: its rig, structure, coefficients and record, all
@@ -100,6 +110,9 @@ class SteppableTestRun {
   TestOutcome finish();
 
  private:
+  // Fills outcome.quantisation (TestOutcome above) after the floor.
+  void predict_quantisation(TestOutcome& outcome) const;
+
   const TestSetup& setup_;
   TestRunOptions options_;
   EmulationInputs inputs_;

@@ -63,6 +63,10 @@ double metric_of(const CaseResult& result, const std::string& metric) {
   const RthsMetrics& m = result.outcome.metrics;
   // The floor and the noise-free companion do not depend on the noisy run's verdict.
   if (metric == "one_tick_floor") return result.outcome.has_floor ? result.outcome.floor_normalised_rms_rths_error : NAN;
+  if (metric == "converter_quantisation")
+    return result.outcome.has_quantisation ? result.outcome.quantisation.normalised_rms_rths_error : NAN;
+  if (metric == "predicted_without_noise")
+    return result.outcome.has_quantisation ? result.outcome.quantisation.with_linear_normalised_rms_rths_error : NAN;
   if (metric == "noise_free_normalised_rms_rths_error")
     return result.outcome.has_noise_free && result.outcome.noise_free_stable ? result.outcome.noise_free_metrics.normalised_rms_rths_error
                                                                              : NAN;
@@ -195,6 +199,7 @@ int sweep(const SweepArguments& arguments) {
       TestRunOptions options;
       options.keep_history = false;
       options.noise_free_companion = plan.noise_free_companion;
+      options.predict_converter_quantisation = true;
       try {
         results[index].outcome = run_test(results[index].setup, options);
       } catch (const std::exception& error) {
@@ -215,7 +220,7 @@ int sweep(const SweepArguments& arguments) {
     if (plan.axes.size() > 1) csv << "," << csv_field(plan.axes[1].name);
     csv << ",stable,reason,ground_motion_scale,reference_peak_displacement,normalised_rms_rths_error,"
            "normalised_peak_rths_error,rms_tracking_error,normalised_rms_tracking_error,delay_ms,peak_measured_force,"
-           "noise_free_normalised_rms_rths_error,one_tick_floor\n";
+           "noise_free_normalised_rms_rths_error,one_tick_floor,converter_quantisation,predicted_without_noise\n";
     for (const CaseResult& r : results) {
       csv << csv_field(plan.axes[0].labels[r.indices[0]]);
       if (plan.axes.size() > 1) csv << "," << csv_field(plan.axes[1].labels[r.indices[1]]);
@@ -229,7 +234,10 @@ int sweep(const SweepArguments& arguments) {
           << number_text(1e3 * m.delay_s) << "," << number_text(r.outcome.emulation.summary.peak_measured_force) << ","
           // empty: no noise-free companion (or it was unstable), or no floor (not a 1-DOF Chen-Ricles test)
           << optional_text(metric_of(r, "noise_free_normalised_rms_rths_error")) << ","
-          << optional_text(metric_of(r, "one_tick_floor")) << "\n";
+          << optional_text(metric_of(r, "one_tick_floor")) << ","
+          // empty: no linear model of the loop (csi rig, MDOF, or the linear loop unstable)
+          << optional_text(metric_of(r, "converter_quantisation")) << ","
+          << optional_text(metric_of(r, "predicted_without_noise")) << "\n";
     }
     csv.commit();
   }
@@ -272,8 +280,8 @@ int sweep(const SweepArguments& arguments) {
   report << "\n## All cases\n\n| " << plan.axes[0].name << (plan.axes.size() > 1 ? " | " + plan.axes[1].name : "")
          << " | stable | scale | normalised RMS RTHS error |"
          << (plan.noise_free_companion ? " the same without sensor noise |" : "")
-         << " floor of the tick | normalised RMS tracking error | delay (ms) |\n|---|"
-         << (plan.axes.size() > 1 ? "---|" : "") << (plan.noise_free_companion ? "---|" : "") << "---|---|---|---|---|---|\n";
+         << " floor of the tick | converters' quantisation (predicted) | normalised RMS tracking error | delay (ms) |\n|---|"
+         << (plan.axes.size() > 1 ? "---|" : "") << (plan.noise_free_companion ? "---|" : "") << "---|---|---|---|---|---|---|\n";
   for (const CaseResult& r : results) {
     const RthsMetrics& m = r.outcome.metrics;
     report << "| " << plan.axes[0].labels[r.indices[0]]
@@ -284,7 +292,7 @@ int sweep(const SweepArguments& arguments) {
            << " | "
            << number_text(r.setup.ground_motion_scale) << " | " << number_text(m.normalised_rms_rths_error) << " | "
            << (plan.noise_free_companion ? optional_text(metric_of(r, "noise_free_normalised_rms_rths_error")) + " | " : "")
-           << optional_text(metric_of(r, "one_tick_floor")) << " | "
+           << optional_text(metric_of(r, "one_tick_floor")) << " | " << optional_text(metric_of(r, "converter_quantisation")) << " | "
            << number_text(m.normalised_rms_tracking_error) << " | " << number_text(1e3 * m.delay_s) << " |\n";
   }
 

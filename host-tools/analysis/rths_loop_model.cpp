@@ -100,9 +100,9 @@ StrategyModel strategy_from_image(const std::string& name, const CoefficientImag
 namespace {
 
 // The 1-DOF tick loop with either the ground acceleration as its one input or, for the
-// converter quantisation (converter_inputs), three: what the DAC adds to the command it
-// writes, what the displacement ADC adds to x_m as the controller reads it, what the force
-// ADC adds to f_m as the integrator reads it.
+// converters' rounding and the sensors' noise (converter_inputs), three: what the DAC adds to
+// the command it writes, what the displacement channel adds to x_m as the controller reads it,
+// what the force channel adds to f_m as the integrator reads it.
 StateSpace sdof_discrete_loop(const PartitionedStructure& s, const StateSpace& plant_continuous, const CoefficientImage& image,
                               double period, int latency, bool converter_inputs) {
   check_plant(plant_continuous);

@@ -36,10 +36,11 @@ struct StrategyModel {
 
 StateSpace discrete_rths_loop(const PartitionedStructure& structure, const StateSpace& plant_continuous,
                               const CoefficientImage& image, double period, int io_latency_ticks);
-// The same 1-DOF loop with the converters' quantisation as its inputs instead of the ground
-// acceleration (run/converter_quantisation.hpp): input 0 what the DAC adds to the command it
-// writes, 1 what the displacement ADC adds to x_m as the controller reads it (the output row 1
-// stays the true x_m), 2 what the force ADC adds to f_m as the integrator reads it.
+// The same 1-DOF loop with the converters' rounding and the sensors' noise as its inputs instead
+// of the ground acceleration (run/loop_noise_prediction.hpp): input 0 what the DAC adds to the
+// command it writes, 1 what the LVDT and displacement ADC add to x_m as the controller reads it
+// (the output row 1 stays the true x_m), 2 what the load cell and force ADC add to f_m as the
+// integrator reads it.
 StateSpace discrete_rths_loop_converter_inputs(const PartitionedStructure& structure, const StateSpace& plant_continuous,
                                                const CoefficientImage& image, double period, int io_latency_ticks);
 // The same tick-exact loop for an MDOF partition: the numerical part's Chen-Ricles step in

@@ -181,7 +181,7 @@ TestOutcome SteppableTestRun::finish() {
   if (!setup_.mdof && setup_.structure.integrator == Integrator::chen_ricles && count > 0) {
     outcome.has_floor = true;
     outcome.floor_normalised_rms_rths_error = one_tick_floor_error(setup_.partition, setup_.ground_acceleration, period, count);
-    if (options_.predict_converter_quantisation) predict_quantisation(outcome);
+    if (options_.predict_noise) predict_noise(outcome);
   }
   if (options_.noise_free_companion && (sensors.displacement_noise_rms > 0 || sensors.force_noise_rms > 0)) {
     TestSetup quiet = setup_;
@@ -193,13 +193,15 @@ TestOutcome SteppableTestRun::finish() {
     quiet_options.show_progress = false;
     const TestOutcome companion = run_test(quiet, quiet_options);
     outcome.has_noise_free = true;
+    outcome.has_noise_free_prediction = companion.has_noise_prediction;
+    outcome.noise_free_prediction = companion.noise_prediction;
     outcome.noise_free_metrics = companion.metrics;
     outcome.noise_free_stable = companion.verdict.stable;
   }
   return outcome;
 }
 
-void SteppableTestRun::predict_quantisation(TestOutcome& outcome) const {
+void SteppableTestRun::predict_noise(TestOutcome& outcome) const {
   if (setup_.rig.emulated.actuator_model == ActuatorModel::csi) return;  // no linear model of it here
   const SensorModel& sensors = setup_.rig.emulated.sensors;
   const double period = 1.0 / double(setup_.rate_hz());
@@ -207,7 +209,11 @@ void SteppableTestRun::predict_quantisation(TestOutcome& outcome) const {
     const PlantPolynomials polynomials = rig_plant(setup_.rig, setup_.file);
     const StateSpace plant = realise(polynomials.numerator, polynomials.denominator);
     CoefficientImage image = setup_.coefficients;
-    if (image.flags & kFlagAdaptiveTracking) {
+    const AdaptationOutcome& stage = outcome.emulation.adaptation;
+    if (stage.enabled && stage.min_amplitude == stage.max_amplitude && stage.min_lead_ticks == stage.max_lead_ticks) {
+      // The stage never stepped (the noise gate held it): it was this all along.
+      image = with_frozen_adaptation(image, stage.amplitude, stage.lead_ticks);
+    } else if (image.flags & kFlagAdaptiveTracking) {
       // The stage at the equilibrium of its fit on this test's reference, as rths analyze takes
       // it (its final values in the run are those of the record's quiet tail, not of the test).
       const StateSpace tracking = tracking_transfer(plant, image, sensors.io_latency_ticks);
@@ -216,15 +222,11 @@ void SteppableTestRun::predict_quantisation(TestOutcome& outcome) const {
                                                          mode_weighting(setup_.partition.reference_frequency_hz, period));
       image = with_frozen_adaptation(image, e.amplitude, e.lead_ticks);
     }
-    QuantisationPrediction q = predict_quantisation_error(setup_.partition, plant, image, sensors.io_latency_ticks,
-                                                          converter_steps(sensors), outcome.metrics.reference_peak);
-    const RthsErrorPrediction linear =
-        predict_rths_error(setup_.partition, plant, image, sensors.io_latency_ticks, setup_.ground_acceleration, outcome.rths.size());
-    q.linear_normalised_rms_rths_error = linear.normalised_rms_rths_error;
-    q.with_linear_normalised_rms_rths_error = std::hypot(linear.normalised_rms_rths_error, q.normalised_rms_rths_error);
-    if (!std::isfinite(q.with_linear_normalised_rms_rths_error)) return;  // never a result
-    outcome.quantisation = q;
-    outcome.has_quantisation = true;
+    const LoopNoisePrediction p = predict_loop_noise(setup_.partition, plant, image, sensors.io_latency_ticks, sensors,
+                                                     setup_.ground_acceleration, outcome.rths.size());
+    if (!std::isfinite(p.with_noise_normalised_rms_rths_error)) return;  // never a result
+    outcome.noise_prediction = p;
+    outcome.has_noise_prediction = true;
   } catch (const std::exception&) {
     // No prediction, and the run's own result stands: the linear loop is unstable (no steady
     // noise level to predict), or the rig's linear model is not finite (a rig the emulation
@@ -338,6 +340,13 @@ nlohmann::json summary_json(const TestSetup& setup, const TestOutcome& outcome) 
                              {"peak_tracking_error", q.peak_tracking_error},
                              {"delay_s", q.delay_s},
                              {"cross_spectrum_delay_s", q.cross_spectrum_delay_s}};
+    if (outcome.has_noise_free_prediction) {
+      const LoopNoisePrediction& p = outcome.noise_free_prediction;
+      summary["noise_free"]["predicted"] = {
+          {"linear_loop_normalised_rms_rths_error", p.linear_normalised_rms_rths_error},
+          {"converter_rounding_normalised_rms_rths_error", p.rounding_normalised_rms_rths_error},
+          {"without_noise_normalised_rms_rths_error", p.without_noise_normalised_rms_rths_error}};
+    }
   }
   const AdaptationOutcome& a = outcome.emulation.adaptation;
   if (a.enabled)
@@ -346,19 +355,24 @@ nlohmann::json summary_json(const TestSetup& setup, const TestOutcome& outcome) 
                              {"min_lead_ticks", a.min_lead_ticks}, {"max_lead_ticks", a.max_lead_ticks},
                              {"bound_hits", a.bound_hits},       {"fallen_back", a.fallen_back},
                              {"fit_weighted_at_mode_hz", a.mode_weighted_hz}};
-  if (outcome.has_quantisation) {
-    const QuantisationPrediction& q = outcome.quantisation;
-    summary["converter_quantisation"] = {
-        {"normalised_rms_rths_error", q.normalised_rms_rths_error},
-        {"linear_loop_normalised_rms_rths_error", q.linear_normalised_rms_rths_error},
-        {"with_linear_loop_normalised_rms_rths_error", q.with_linear_normalised_rms_rths_error},
-        {"rms_displacement", q.total_rms},
-        {"rms_displacement_from_command_dac", q.command_rms},
-        {"rms_displacement_from_displacement_adc", q.displacement_rms},
-        {"rms_displacement_from_force_adc", q.force_rms},
-        {"what", "each converter's rounding as white noise of one count through the linear loop (a stage at its equilibrium "
-                 "for this test, as rths analyze takes it); "
-                 "adds in quadrature to the loop's own error"}};
+  if (outcome.has_noise_prediction) {
+    const LoopNoisePrediction& p = outcome.noise_prediction;
+    // Of this run (with its sensor noise, if any); "noise_free" below has its companion's.
+    summary["predicted"] = {
+        {"linear_loop_normalised_rms_rths_error", p.linear_normalised_rms_rths_error},
+        {"converter_rounding_normalised_rms_rths_error", p.rounding_normalised_rms_rths_error},
+        {"sensor_noise_normalised_rms_rths_error", p.sensor_noise_normalised_rms_rths_error},
+        {"without_noise_normalised_rms_rths_error", p.without_noise_normalised_rms_rths_error},
+        {"with_noise_normalised_rms_rths_error", p.with_noise_normalised_rms_rths_error},
+        {"rms_displacement_from", {{"command_dac_rounding", p.command_rounding_rms},
+                                   {"displacement_adc_rounding", p.displacement_rounding_rms},
+                                   {"force_adc_rounding", p.force_rounding_rms},
+                                   {"displacement_sensor_noise", p.displacement_noise_rms},
+                                   {"force_sensor_noise", p.force_noise_rms}}},
+        {"what", "the tick-exact linear loop (a stage frozen as it stood if it never stepped, else at its equilibrium for "
+                 "this test, as rths analyze takes it) "
+                 "driven by the record, and each converter's rounding (one count, uniform) and each sensor's noise as white "
+                 "noise through it; the parts add in quadrature"}};
   }
   if (outcome.has_floor)
     summary["one_tick_floor"] = {{"normalised_rms_rths_error", outcome.floor_normalised_rms_rths_error},
@@ -422,18 +436,25 @@ std::string summary_text(const TestSetup& setup, const TestOutcome& outcome) {
                   outcome.has_noise_free ? " without noise" : "");
     result += text;
   }
-  if (outcome.has_quantisation) {
-    const QuantisationPrediction& q = outcome.quantisation;
+  const double peak = m.reference_peak;
+  if (const LoopNoisePrediction* p = outcome.prediction_without_noise()) {
     const ConverterSteps steps = converter_steps(setup.rig.emulated.sensors);
     std::snprintf(text, sizeof text,
-                  "converters' quantisation alone (white, one count each, through the linear loop): normalised RMS RTHS "
-                  "error %.4g (DAC %.3g, displacement ADC %.3g, force ADC %.3g); the reference peak is %.1f DAC counts\n"
-                  "predicted without noise (the linear loop %.4g and the quantisation in quadrature): %.4g (achieved %.4g%s)\n",
-                  q.normalised_rms_rths_error, q.command_rms / m.reference_peak, q.displacement_rms / m.reference_peak,
-                  q.force_rms / m.reference_peak, m.reference_peak / steps.command, q.linear_normalised_rms_rths_error,
-                  q.with_linear_normalised_rms_rths_error,
-                  outcome.has_noise_free ? outcome.noise_free_metrics.normalised_rms_rths_error : m.normalised_rms_rths_error,
-                  outcome.has_noise_free ? " without noise" : "");
+                  "predicted by the linear loop (white rounding of one count, white sensor noise; in quadrature): "
+                  "the loop %.4g; the converters' rounding %.3g (DAC %.3g, displacement ADC %.3g, force ADC %.3g; the "
+                  "reference peak is %.1f DAC counts); without noise %.4g (achieved %.4g)\n",
+                  p->linear_normalised_rms_rths_error, p->rounding_normalised_rms_rths_error, p->command_rounding_rms / peak,
+                  p->displacement_rounding_rms / peak, p->force_rounding_rms / peak, peak / steps.command,
+                  p->without_noise_normalised_rms_rths_error,
+                  outcome.has_noise_free ? outcome.noise_free_metrics.normalised_rms_rths_error : m.normalised_rms_rths_error);
+    result += text;
+  }
+  if (outcome.has_noise_prediction && outcome.noise_prediction.sensor_noise_normalised_rms_rths_error > 0) {
+    const LoopNoisePrediction& p = outcome.noise_prediction;
+    std::snprintf(text, sizeof text,
+                  "  the sensors' noise %.3g (LVDT %.3g, load cell %.3g); with noise %.4g (achieved %.4g)\n",
+                  p.sensor_noise_normalised_rms_rths_error, p.displacement_noise_rms / peak, p.force_noise_rms / peak,
+                  p.with_noise_normalised_rms_rths_error, m.normalised_rms_rths_error);
     result += text;
   }
   const AdaptationOutcome& a = outcome.emulation.adaptation;

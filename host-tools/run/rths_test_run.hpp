@@ -6,7 +6,7 @@
 
 #include "bsp/host-emu/lockstep_emulation.hpp"
 #include "host-tools/config/test_file.hpp"
-#include "host-tools/run/converter_quantisation.hpp"
+#include "host-tools/run/loop_noise_prediction.hpp"
 #include "host-tools/run/rths_metrics.hpp"
 #include "host-tools/run/stability_verdict.hpp"
 // One RTHS test, start to finish, as a library call (used by `rths run` and `rths sweep`):
@@ -28,10 +28,11 @@ struct TestRunOptions {
   // Keep every storey's numerical displacement after each tick (storey_displacement()): the
   // dashboard's drawing of a multi-storey structure.
   bool keep_storey_history = false;
-  // Predict the converters' rounding and the linear loop's own error for the test
-  // (TestOutcome::quantisation): `rths run` and `rths sweep`'s matrix do; off by default, since
-  // it simulates the linear loop over the record once more (a Monte Carlo draw needs none).
-  bool predict_converter_quantisation = false;
+  // Predict the linear loop's own error, the converters' rounding and the sensors' noise for the
+  // test (TestOutcome::noise_prediction): `rths run` and `rths sweep`'s matrix do; off by
+  // default, since it simulates the linear loop over the record once more (a Monte Carlo draw
+  // needs none).
+  bool predict_noise = false;
 };
 
 struct TestOutcome {
@@ -50,11 +51,20 @@ struct TestOutcome {
   // later. Computed for 1-DOF Chen-Ricles tests (the integrator the floor models).
   bool has_floor = false;
   double floor_normalised_rms_rths_error = 0;
-  // The converters' quantisation alone (run/converter_quantisation.hpp), predicted through the
-  // linear loop with the stage at its final values: for 1-DOF Chen-Ricles tests on a rig whose
-  // actuator has a linear model, when that loop is stable.
-  bool has_quantisation = false;
-  QuantisationPrediction quantisation;
+  // The linear loop's error, the converters' rounding and the sensors' noise predicted
+  // (run/loop_noise_prediction.hpp), a stage frozen as it stood when it never stepped (the noise
+  // gate held it), else at its equilibrium for the test: for 1-DOF
+  // Chen-Ricles tests on a rig whose actuator has a linear model, when that loop is stable.
+  bool has_noise_prediction = false;
+  LoopNoisePrediction noise_prediction;
+  // The same for the noise-free companion (its stage moves where the noisy run's is gated).
+  bool has_noise_free_prediction = false;
+  LoopNoisePrediction noise_free_prediction;
+  // The prediction of the run without sensor noise: the companion's when there is one.
+  const LoopNoisePrediction* prediction_without_noise() const {
+    if (has_noise_free) return has_noise_free_prediction ? &noise_free_prediction : nullptr;
+    return has_noise_prediction ? &noise_prediction : nullptr;
+  }
 };
 
 // The emulation's inputs for a test as read: its rig, structure, coefficients and record, all
@@ -110,8 +120,8 @@ class SteppableTestRun {
   TestOutcome finish();
 
  private:
-  // Fills outcome.quantisation (TestOutcome above) after the floor.
-  void predict_quantisation(TestOutcome& outcome) const;
+  // Fills outcome.noise_prediction (TestOutcome above) after the floor.
+  void predict_noise(TestOutcome& outcome) const;
 
   const TestSetup& setup_;
   TestRunOptions options_;

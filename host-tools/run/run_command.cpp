@@ -65,7 +65,7 @@ int run(const RunArguments& arguments) {
   TestRunOptions options;
   options.show_progress = true;
   options.noise_free_companion = true;
-  options.predict_converter_quantisation = true;
+  options.predict_noise = true;
   // Real-time pacing (docs/hydraulics.md): SCHED_FIFO and locked memory, or a clear refusal.
   pacing.tick_rate_hz = setup.rate_hz();
   RealtimePacer pacer(pacing);

@@ -63,10 +63,15 @@ double metric_of(const CaseResult& result, const std::string& metric) {
   const RthsMetrics& m = result.outcome.metrics;
   // The floor and the noise-free companion do not depend on the noisy run's verdict.
   if (metric == "one_tick_floor") return result.outcome.has_floor ? result.outcome.floor_normalised_rms_rths_error : NAN;
-  if (metric == "converter_quantisation")
-    return result.outcome.has_quantisation ? result.outcome.quantisation.normalised_rms_rths_error : NAN;
-  if (metric == "predicted_without_noise")
-    return result.outcome.has_quantisation ? result.outcome.quantisation.with_linear_normalised_rms_rths_error : NAN;
+  // The rounding and the error without noise: of the noise-free companion when there is one
+  // (its stage may move where the noisy run's is gated); the noise's parts: of this run.
+  const LoopNoisePrediction* quiet = result.outcome.prediction_without_noise();
+  const LoopNoisePrediction& p = result.outcome.noise_prediction;
+  const bool predicted = result.outcome.has_noise_prediction;
+  if (metric == "converter_rounding") return quiet ? quiet->rounding_normalised_rms_rths_error : NAN;
+  if (metric == "predicted_without_noise") return quiet ? quiet->without_noise_normalised_rms_rths_error : NAN;
+  if (metric == "sensor_noise") return predicted ? p.sensor_noise_normalised_rms_rths_error : NAN;
+  if (metric == "predicted_with_noise") return predicted ? p.with_noise_normalised_rms_rths_error : NAN;
   if (metric == "noise_free_normalised_rms_rths_error")
     return result.outcome.has_noise_free && result.outcome.noise_free_stable ? result.outcome.noise_free_metrics.normalised_rms_rths_error
                                                                              : NAN;
@@ -199,7 +204,7 @@ int sweep(const SweepArguments& arguments) {
       TestRunOptions options;
       options.keep_history = false;
       options.noise_free_companion = plan.noise_free_companion;
-      options.predict_converter_quantisation = true;
+      options.predict_noise = true;
       try {
         results[index].outcome = run_test(results[index].setup, options);
       } catch (const std::exception& error) {
@@ -220,7 +225,8 @@ int sweep(const SweepArguments& arguments) {
     if (plan.axes.size() > 1) csv << "," << csv_field(plan.axes[1].name);
     csv << ",stable,reason,ground_motion_scale,reference_peak_displacement,normalised_rms_rths_error,"
            "normalised_peak_rths_error,rms_tracking_error,normalised_rms_tracking_error,delay_ms,peak_measured_force,"
-           "noise_free_normalised_rms_rths_error,one_tick_floor,converter_quantisation,predicted_without_noise\n";
+           "noise_free_normalised_rms_rths_error,one_tick_floor,converter_rounding,sensor_noise,predicted_without_noise,"
+           "predicted_with_noise\n";
     for (const CaseResult& r : results) {
       csv << csv_field(plan.axes[0].labels[r.indices[0]]);
       if (plan.axes.size() > 1) csv << "," << csv_field(plan.axes[1].labels[r.indices[1]]);
@@ -236,8 +242,9 @@ int sweep(const SweepArguments& arguments) {
           << optional_text(metric_of(r, "noise_free_normalised_rms_rths_error")) << ","
           << optional_text(metric_of(r, "one_tick_floor")) << ","
           // empty: no linear model of the loop (csi rig, MDOF, or the linear loop unstable)
-          << optional_text(metric_of(r, "converter_quantisation")) << ","
-          << optional_text(metric_of(r, "predicted_without_noise")) << "\n";
+          << optional_text(metric_of(r, "converter_rounding")) << "," << optional_text(metric_of(r, "sensor_noise")) << ","
+          << optional_text(metric_of(r, "predicted_without_noise")) << ","
+          << optional_text(metric_of(r, "predicted_with_noise")) << "\n";
     }
     csv.commit();
   }
@@ -280,7 +287,7 @@ int sweep(const SweepArguments& arguments) {
   report << "\n## All cases\n\n| " << plan.axes[0].name << (plan.axes.size() > 1 ? " | " + plan.axes[1].name : "")
          << " | stable | scale | normalised RMS RTHS error |"
          << (plan.noise_free_companion ? " the same without sensor noise |" : "")
-         << " floor of the tick | converters' quantisation (predicted) | normalised RMS tracking error | delay (ms) |\n|---|"
+         << " floor of the tick | converters' rounding (predicted) | normalised RMS tracking error | delay (ms) |\n|---|"
          << (plan.axes.size() > 1 ? "---|" : "") << (plan.noise_free_companion ? "---|" : "") << "---|---|---|---|---|---|---|\n";
   for (const CaseResult& r : results) {
     const RthsMetrics& m = r.outcome.metrics;
@@ -292,7 +299,7 @@ int sweep(const SweepArguments& arguments) {
            << " | "
            << number_text(r.setup.ground_motion_scale) << " | " << number_text(m.normalised_rms_rths_error) << " | "
            << (plan.noise_free_companion ? optional_text(metric_of(r, "noise_free_normalised_rms_rths_error")) + " | " : "")
-           << optional_text(metric_of(r, "one_tick_floor")) << " | " << optional_text(metric_of(r, "converter_quantisation")) << " | "
+           << optional_text(metric_of(r, "one_tick_floor")) << " | " << optional_text(metric_of(r, "converter_rounding")) << " | "
            << number_text(m.normalised_rms_tracking_error) << " | " << number_text(1e3 * m.delay_s) << " |\n";
   }
 

@@ -11,8 +11,8 @@
 
 // `rths sweep` with "noise_free_companion" (issue 14): each noisy case is run again with the
 // sensor noise off, and results.csv gives that error and the floor of the tick beside the noisy
-// one, and the converters' rounding predicted (run/converter_quantisation.hpp). Checked against
-// runs made here, independently of the sweep.
+// one, and the loop's error, the converters' rounding and the sensors' noise predicted
+// (run/loop_noise_prediction.hpp). Checked against runs made here, independently of the sweep.
 namespace {
 
 using namespace rths::host;
@@ -59,12 +59,13 @@ TEST(SweepNoiseFreeCompanion, ResultsGiveTheNoiseFreeErrorAndTheFloorBesideTheNo
     return std::size_t(0);
   };
   const std::size_t noisy = column("normalised_rms_rths_error"), quiet = column("noise_free_normalised_rms_rths_error"),
-                    floor = column("one_tick_floor"), rounding = column("converter_quantisation"),
-                    predicted = column("predicted_without_noise");
+                    floor = column("one_tick_floor"), rounding = column("converter_rounding"),
+                    noise = column("sensor_noise"), predicted = column("predicted_without_noise"),
+                    predicted_noisy = column("predicted_with_noise");
   const double hz[] = {2, 5};
   for (int i = 0; i < 2; ++i) {
     TestRunOptions predicting;
-    predicting.predict_converter_quantisation = true;
+    predicting.predict_noise = true;
     const TestOutcome with_noise = run_test(rths::accuracy::thesis_setup("thesis-hinf-prefilter.json", hz[i], true), predicting);
     const TestOutcome without = run_test(rths::accuracy::thesis_setup("thesis-hinf-prefilter.json", hz[i], false));
     const std::vector<std::string>& row = rows[i + 1];
@@ -73,12 +74,15 @@ TEST(SweepNoiseFreeCompanion, ResultsGiveTheNoiseFreeErrorAndTheFloorBesideTheNo
     EXPECT_NEAR(std::stod(row[quiet]), without.metrics.normalised_rms_rths_error, 1e-5 * without.metrics.normalised_rms_rths_error);
     EXPECT_NE(row[noisy], row[quiet]) << "the noise changes the error";
     EXPECT_NEAR(std::stod(row[floor]), without.floor_normalised_rms_rths_error, 1e-5 * without.floor_normalised_rms_rths_error);
-    // The converters' rounding and the prediction without noise, of the noisy case's run.
-    ASSERT_TRUE(with_noise.has_quantisation);
-    const double q = with_noise.quantisation.normalised_rms_rths_error;
-    EXPECT_NEAR(std::stod(row[rounding]), q, 1e-5 * q);
-    const double p = with_noise.quantisation.with_linear_normalised_rms_rths_error;
-    EXPECT_NEAR(std::stod(row[predicted]), p, 1e-5 * p);
+    // The predicted parts, of the noisy case's run.
+    ASSERT_TRUE(with_noise.has_noise_prediction);
+    const LoopNoisePrediction& p = with_noise.noise_prediction;
+    EXPECT_NEAR(std::stod(row[rounding]), p.rounding_normalised_rms_rths_error, 1e-5 * p.rounding_normalised_rms_rths_error);
+    EXPECT_NEAR(std::stod(row[noise]), p.sensor_noise_normalised_rms_rths_error, 1e-5 * p.sensor_noise_normalised_rms_rths_error);
+    EXPECT_NEAR(std::stod(row[predicted]), p.without_noise_normalised_rms_rths_error,
+                1e-5 * p.without_noise_normalised_rms_rths_error);
+    EXPECT_NEAR(std::stod(row[predicted_noisy]), p.with_noise_normalised_rms_rths_error,
+                1e-5 * p.with_noise_normalised_rms_rths_error);
   }
   std::filesystem::remove_all(directory);
 }

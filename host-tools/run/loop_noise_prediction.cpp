@@ -1,13 +1,11 @@
 #include "host-tools/run/loop_noise_prediction.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include "drivers/adc/adc_frame.hpp"
 #include "drivers/dac/dac_converter.hpp"
 #include "host-tools/analysis/rths_loop_model.hpp"
-#include "host-tools/run/reference_solution.hpp"
 #include "host-tools/run/rths_error_prediction.hpp"
 
 namespace rths::host {
@@ -39,7 +37,8 @@ double white_noise_output_variance(const StateSpace& system, int input, int row)
 
 LoopNoisePrediction predict_loop_noise(const PartitionedStructure& structure, const StateSpace& plant,
                                        const CoefficientImage& image, int latency, const SensorModel& sensors,
-                                       const std::vector<double>& ground, std::size_t ticks) {
+                                       const std::vector<double>& ground, std::size_t ticks, double peak) {
+  if (!(peak > 0)) throw std::invalid_argument("the reference never moves");
   const double period = 1.0 / image.sample_rate_hz;
   const StateSpace loop = discrete_rths_loop_converter_inputs(structure, plant, image, period, latency);
   if (!(spectral_radius(loop.a) < 1)) throw std::invalid_argument("the linear RTHS loop is unstable");
@@ -54,10 +53,6 @@ LoopNoisePrediction predict_loop_noise(const PartitionedStructure& structure, co
   p.displacement_noise_rms = sensors.displacement_noise_rms * std::sqrt(to_displacement);
   p.force_noise_rms = sensors.force_noise_rms * std::sqrt(to_force);
 
-  const std::vector<double> reference = reference_displacement(structure, ground, period, ticks);
-  double peak = 0;
-  for (std::size_t k = 0; k < std::min(ticks, reference.size()); ++k) peak = std::max(peak, std::abs(reference[k]));
-  if (!(peak > 0)) throw std::invalid_argument("the reference never moves");
   const auto normalised = [&](std::initializer_list<double> parts) {
     double sum = 0;
     for (double v : parts) sum += v * v;

@@ -53,10 +53,13 @@ struct LoopNoisePrediction {
 };
 
 // For a 1-DOF test: the loop of `image` (linear: a stage frozen first, with_frozen_adaptation)
-// on the linear plant, driven by the test's record (ticks of it) and by the sources above.
-// Throws std::invalid_argument when that loop is unstable.
+// on the linear plant, driven by the test's record (ticks of it) and by the sources above; the
+// parts normalised by `reference_peak`, the reference's peak over those ticks (the run's
+// RthsMetrics::reference_peak). Throws std::invalid_argument when that loop is unstable or the
+// peak is not positive.
 LoopNoisePrediction predict_loop_noise(const PartitionedStructure& structure, const StateSpace& plant_continuous,
                                        const CoefficientImage& image, int io_latency_ticks, const SensorModel& sensors,
-                                       const std::vector<double>& ground_acceleration, std::size_t ticks);
+                                       const std::vector<double>& ground_acceleration, std::size_t ticks,
+                                       double reference_peak);
 
 }  // namespace rths::host

@@ -223,7 +223,8 @@ void SteppableTestRun::predict_noise(TestOutcome& outcome) const {
       image = with_frozen_adaptation(image, e.amplitude, e.lead_ticks);
     }
     const LoopNoisePrediction p = predict_loop_noise(setup_.partition, plant, image, sensors.io_latency_ticks, sensors,
-                                                     setup_.ground_acceleration, outcome.rths.size());
+                                                     setup_.ground_acceleration, outcome.rths.size(),
+                                                     outcome.metrics.reference_peak);
     if (!std::isfinite(p.with_noise_normalised_rms_rths_error)) return;  // never a result
     outcome.noise_prediction = p;
     outcome.has_noise_prediction = true;

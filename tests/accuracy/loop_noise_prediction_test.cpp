@@ -158,13 +158,14 @@ TEST(LoopNoisePrediction, ExplainsTheNoisyErrorAtHighW) {
 // physical rig model (linearised at the centred piston), and there the prediction is within 2 %
 // of the emulation at 6 Hz (measured 0.08347 against 0.08287, the rounding 1e-4).
 TEST(LoopNoisePrediction, EveryOneDofRunReportsItAlsoOnThePhysicalModel) {
-  const TestOutcome run = run_predicted(rths::accuracy::physical_setup("thesis-hinf.json", 6.0, 3.0));
+  const TestSetup setup = rths::accuracy::physical_setup("thesis-hinf.json", 6.0, 3.0);
+  const TestOutcome run = run_predicted(setup);
   ASSERT_TRUE(run.verdict.stable) << run.verdict.reason;
-  EXPECT_FALSE(run_test(rths::accuracy::physical_setup("thesis-hinf.json", 6.0, 3.0)).has_noise_prediction) << "off by default";
+  EXPECT_FALSE(run_test(setup).has_noise_prediction) << "off by default";
   ASSERT_TRUE(run.has_noise_prediction);
   EXPECT_NEAR(run.metrics.normalised_rms_rths_error / run.noise_prediction.without_noise_normalised_rms_rths_error, 1.0, 0.02);
   EXPECT_GT(run.noise_prediction.rounding_normalised_rms_rths_error, 0.0);
-  const nlohmann::json summary = summary_json(rths::accuracy::physical_setup("thesis-hinf.json", 6.0, 3.0), run);
+  const nlohmann::json summary = summary_json(setup, run);
   ASSERT_TRUE(summary.contains("predicted"));
   EXPECT_DOUBLE_EQ(summary["predicted"]["converter_rounding_normalised_rms_rths_error"].get<double>(),
                    run.noise_prediction.rounding_normalised_rms_rths_error);

@@ -22,6 +22,7 @@ class LockstepEmulation::Engine {
   virtual const InterlockInputs& interlock_inputs() const = 0;
   virtual const InterlockOutputs& interlock_outputs() const = 0;
   virtual const SafetySupervisor& safety() const = 0;
+  virtual const AdaptiveTracking& adaptation() const = 0;
   virtual const std::vector<TickRecord>& history() const = 0;
   virtual const std::vector<double>& true_displacement() const = 0;
   virtual const std::vector<float>& storey_history() const = 0;
@@ -177,6 +178,7 @@ class EngineFor final : public LockstepEmulation::Engine {
   const InterlockInputs& interlock_inputs() const override { return rig_.interlock_inputs; }
   const InterlockOutputs& interlock_outputs() const override { return rig_.interlock_outputs; }
   const SafetySupervisor& safety() const override { return tick_->safety(); }
+  const AdaptiveTracking& adaptation() const override { return tick_->adaptation(); }
   const std::vector<TickRecord>& history() const override { return board_.history; }
   const std::vector<double>& true_displacement() const override { return board_.true_displacement; }
   const std::vector<float>& storey_history() const override { return storey_history_; }
@@ -201,6 +203,9 @@ class EngineFor final : public LockstepEmulation::Engine {
     adaptation_.lead_ticks = stage.lead_ticks();
     adaptation_.bound_hits = stage.bound_hits();
     adaptation_.mode_weighted_hz = stage.mode_weighted() ? inputs_.structure.reference_mode_frequency_hz : 0.0;
+    adaptation_.mode_band = stage.mode_band();
+    adaptation_.mode_amplitude = stage.mode_amplitude();
+    adaptation_.mode_lead_ticks = stage.mode_lead_ticks();
     result.adaptation = adaptation_;
     return result;
   }
@@ -213,6 +218,10 @@ class EngineFor final : public LockstepEmulation::Engine {
     adaptation_.max_amplitude = std::max(adaptation_.max_amplitude, double(stage.amplitude()));
     adaptation_.min_lead_ticks = std::min(adaptation_.min_lead_ticks, double(stage.lead_ticks()));
     adaptation_.max_lead_ticks = std::max(adaptation_.max_lead_ticks, double(stage.lead_ticks()));
+    adaptation_.min_mode_amplitude = std::min(adaptation_.min_mode_amplitude, double(stage.mode_amplitude()));
+    adaptation_.max_mode_amplitude = std::max(adaptation_.max_mode_amplitude, double(stage.mode_amplitude()));
+    adaptation_.min_mode_lead_ticks = std::min(adaptation_.min_mode_lead_ticks, double(stage.mode_lead_ticks()));
+    adaptation_.max_mode_lead_ticks = std::max(adaptation_.max_mode_lead_ticks, double(stage.mode_lead_ticks()));
   }
 
   AdaptationOutcome adaptation_;
@@ -261,6 +270,7 @@ const InterlockInputs& LockstepEmulation::interlock_inputs() const {
 }
 const InterlockOutputs& LockstepEmulation::interlock_outputs() const { return engine_->interlock_outputs(); }
 const SafetySupervisor& LockstepEmulation::safety() const { return engine_->safety(); }
+const AdaptiveTracking& LockstepEmulation::adaptation() const { return engine_->adaptation(); }
 const std::vector<TickRecord>& LockstepEmulation::history() const { return engine_->history(); }
 const std::vector<double>& LockstepEmulation::true_displacement() const { return engine_->true_displacement(); }
 const std::vector<float>& LockstepEmulation::storey_history() const { return engine_->storey_history(); }

@@ -65,6 +65,10 @@ struct AdaptationOutcome {
   double min_amplitude = 1, max_amplitude = 1, min_lead_ticks = 0, max_lead_ticks = 0;
   std::uint32_t bound_hits = 0;
   double mode_weighted_hz = 0;  // the fit's band-pass at the structure's first mode (0: plain fit)
+  // The split stage (kFlagAdaptiveModeBand): the mode band's own pair, at the end and its ranges.
+  bool mode_band = false;
+  double mode_amplitude = 1, mode_lead_ticks = 0;
+  double min_mode_amplitude = 1, max_mode_amplitude = 1, min_mode_lead_ticks = 0, max_mode_lead_ticks = 0;
 };
 
 struct EmulationResult {
@@ -113,6 +117,8 @@ class LockstepEmulation {
   const InterlockInputs& interlock_inputs() const;
   const InterlockOutputs& interlock_outputs() const;
   const SafetySupervisor& safety() const;
+  // The adaptive stage as it stands (its parameters after the last tick).
+  const AdaptiveTracking& adaptation() const;
   // The records kept so far (keep_history), one per tick run.
   const std::vector<TickRecord>& history() const;
   const std::vector<double>& true_displacement() const;

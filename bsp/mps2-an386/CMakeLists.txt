@@ -23,6 +23,8 @@ set(RTHS_TARGET_4096_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst
 
 set(RTHS_TARGET_ADAPTIVE_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-adaptive-5hz.json
     CACHE FILEPATH "The RTHS test compiled into the adaptive-tracking image (issue 14)")
+set(RTHS_TARGET_MODE_BAND_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-mode-band-22hz.json
+    CACHE FILEPATH "The RTHS test compiled into the split adaptive stage's image (issue 14)")
 
 set(RTHS_TARGET_FRAME_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/frame-3storey-si-4096.json
     CACHE FILEPATH "The example lab test (3-storey SI frame, CSI actuator, 4096 Hz) compiled into its images")
@@ -54,6 +56,8 @@ set(RTHS_TARGET_4096_TEST_SOURCE ${RTHS_GENERATED_DIR}/target_test_data_4096.cpp
 rths_export_test(${RTHS_TARGET_4096_TEST_FILE} ${RTHS_TARGET_4096_TEST_SOURCE})
 set(RTHS_TARGET_ADAPTIVE_TEST_SOURCE ${RTHS_GENERATED_DIR}/target_test_data_adaptive.cpp)
 rths_export_test(${RTHS_TARGET_ADAPTIVE_TEST_FILE} ${RTHS_TARGET_ADAPTIVE_TEST_SOURCE})
+set(RTHS_TARGET_MODE_BAND_TEST_SOURCE ${RTHS_GENERATED_DIR}/target_test_data_mode_band.cpp)
+rths_export_test(${RTHS_TARGET_MODE_BAND_TEST_FILE} ${RTHS_TARGET_MODE_BAND_TEST_SOURCE})
 
 set(RTHS_IMAGE_CODE
   ${CMAKE_CURRENT_SOURCE_DIR}/startup.cpp
@@ -117,6 +121,10 @@ rths_finish_image(rths_mps2_an386_4096 rths-mps2-an386-4096)
 add_executable(rths_mps2_an386_adaptive ${RTHS_IMAGE_CODE} ${RTHS_TARGET_ADAPTIVE_TEST_SOURCE})
 target_link_libraries(rths_mps2_an386_adaptive PRIVATE rths_board_mps2_an386)
 rths_finish_image(rths_mps2_an386_adaptive rths-mps2-an386-adaptive)
+# The split adaptive stage (a pair for the band at the structure's mode) at 22 Hz, where it matters.
+add_executable(rths_mps2_an386_mode_band ${RTHS_IMAGE_CODE} ${RTHS_TARGET_MODE_BAND_TEST_SOURCE})
+target_link_libraries(rths_mps2_an386_mode_band PRIVATE rths_board_mps2_an386)
+rths_finish_image(rths_mps2_an386_mode_band rths-mps2-an386-mode-band)
 # The example lab test (examples/tests/frame-3storey-si-4096.json) on the M4F: bit for bit
 # against the host.
 add_executable(rths_mps2_an386_frame ${RTHS_IMAGE_CODE} ${RTHS_TARGET_FRAME_TEST_SOURCE})

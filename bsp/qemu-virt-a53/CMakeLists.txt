@@ -14,6 +14,8 @@ set(RTHS_TARGET_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-worst-case
     CACHE FILEPATH "The RTHS test compiled into the image (default: the thesis's worst case, H-infinity)")
 set(RTHS_TARGET_ADAPTIVE_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-adaptive-5hz.json
     CACHE FILEPATH "The RTHS test compiled into the adaptive-tracking image (issue 14)")
+set(RTHS_TARGET_MODE_BAND_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-mode-band-22hz.json
+    CACHE FILEPATH "The RTHS test compiled into the split adaptive stage's image (issue 14)")
 set(RTHS_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 file(GLOB RTHS_EXAMPLE_RIGS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/rigs/*.json)
 file(GLOB RTHS_EXAMPLE_DESIGNS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/designs/*.json)
@@ -51,3 +53,5 @@ endfunction()
 rths_a53_image(rths_qemu_virt_a53 rths-qemu-virt-a53 ${RTHS_TARGET_TEST_FILE})
 # The thesis's worst case with the adaptive amplitude and lead stage (issue 14).
 rths_a53_image(rths_qemu_virt_a53_adaptive rths-qemu-virt-a53-adaptive ${RTHS_TARGET_ADAPTIVE_TEST_FILE})
+# The split adaptive stage at 22 Hz.
+rths_a53_image(rths_qemu_virt_a53_mode_band rths-qemu-virt-a53-mode-band ${RTHS_TARGET_MODE_BAND_TEST_FILE})

@@ -72,11 +72,12 @@ bool fixed_point_scaling_usable(const CoefficientImage& image) {
   return true;
 }
 
-// Off: all four bytes zero (as every set before the stage). On: each parameter in its range.
+// Off: all four bytes zero (as every set before the stage) and no mode band (a part of the stage).
+// On: each parameter in its range.
 bool adaptation_usable(const CoefficientImage& image) {
   const TrackingAdaptation& p = image.adaptation;
   if ((image.flags & kFlagAdaptiveTracking) == 0)
-    return p.gain_exponent == 0 && p.memory_exponent == 0 && p.amplitude_bound_percent == 0 &&
+    return (image.flags & kFlagAdaptiveModeBand) == 0 && p.gain_exponent == 0 && p.memory_exponent == 0 && p.amplitude_bound_percent == 0 &&
            p.lead_bound_sixteenths == 0;
   return p.gain_exponent >= kMinAdaptationGainExponent && p.gain_exponent <= kMaxAdaptationGainExponent &&
          p.memory_exponent >= kMinAdaptationMemoryExponent && p.memory_exponent <= kMaxAdaptationMemoryExponent &&

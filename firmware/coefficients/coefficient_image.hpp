@@ -43,9 +43,14 @@ inline constexpr std::uint32_t kFlagFixedPointScaled = 1u << 1;
 // The reference is corrected by the adaptive amplitude and lead stage
 // (firmware/signal/adaptive_tracking.hpp) with the parameters in CoefficientImage::adaptation.
 inline constexpr std::uint32_t kFlagAdaptiveTracking = 1u << 2;
+// With kFlagAdaptiveTracking: the stage corrects the band around the structure's first mode with
+// a pair of its own, fitted there, beside the quasi-static pair (the split stage of
+// adaptive_tracking.hpp). A set with this flag but not kFlagAdaptiveTracking is refused.
+inline constexpr std::uint32_t kFlagAdaptiveModeBand = 1u << 3;
 // Flags this firmware understands (a new flag goes here too); a set that asks for anything else
 // was made for a newer firmware and is refused at activation rather than half-honoured.
-inline constexpr std::uint32_t kKnownCoefficientFlags = kFlagBumpless | kFlagFixedPointScaled | kFlagAdaptiveTracking;
+inline constexpr std::uint32_t kKnownCoefficientFlags =
+    kFlagBumpless | kFlagFixedPointScaled | kFlagAdaptiveTracking | kFlagAdaptiveModeBand;
 
 // The adaptive stage's parameters, in the four bytes layout 2 had reserved (zero in every set
 // made before it, and required to be zero in a set without kFlagAdaptiveTracking). Powers of two

@@ -60,6 +60,22 @@
 //     quarter of the desired signal's (RMS error above half the signal's), the parameters return
 //     to (1, 0), the verified linear design, and stay there until the next configuration. The
 //     safety supervisor's own tracking check is untouched and still trips on a real fault.
+// The split stage (kFlagAdaptiveModeBand): one amplitude and one lead cannot be right both at the
+// quasi-static response and at the mode, for T's gain rises from 0.967 at 1-5 Hz to 1.14 at 26 Hz
+// (the best single pair's linear NRMS at 22-26 Hz is 0.011-0.013 on the robust feedback,
+// docs/synthesis.md). So the split stage fits two models and applies both:
+//   - the quasi-static pair, from the plain fit alone (the model over the whole signal);
+//   - the mode pair, from the fit with both sides through a wider band-pass W_b at the mode
+//     (kModeBandDamping, mode_weighting.hpp), alone;
+//     r(k) = x_d(k+1) + (amplitude - 1) x_d(k+1) + lead D x_d(k+1) + alpha y(k) + beta D y(k),
+//     y = W_b x_d(k+1),  D = 1 - z^-1,
+//   with alpha, beta from the difference of the two pairs (mode_band_correction()), so that the
+//   reference gets the quasi-static pair's correction far from the mode and the mode pair's at it.
+// Both pairs are bounded as the single one is, and fall back together. Measured with `rths
+// analyze` at the equilibrium (robust feedback, El Centro, noise-free, no rounding): the largest
+// NRMS from 1 to 32 Hz is 0.0090 on the identified plant and 0.0091 on the physical model (at
+// 14 Hz), where the single pair's reaches 0.0154 and 0.0168 (at 26 Hz); emulated at the record's
+// scale, from (1, 0), at most 0.0088 and 0.0099 (docs/synthesis.md, "The split stage").
 // Arithmetic: single precision on every build (`adaptation_real`), whatever `real` is. The stage
 // computes a correction of a few percent, for which 7 digits are plenty, and the Cortex-M4F has a
 // single-precision FPU but does double in software: in double the stage took the M4F image's
@@ -84,13 +100,27 @@ class AdaptiveTracking {
   static constexpr int kModeWeightExponent = 7;
 
   // `weighting`: the band-pass at the reference structure's first mode (mode_weighting()), or
-  // none (the default) for the plain fit alone.
-  void configure(const CoefficientImage& image, real max_displacement, const ModeWeighting& weighting = {}) {
+  // none (the default) for the plain fit alone. `band`: the split stage's wider band-pass there
+  // (mode_weighting(..., kModeBandDamping)), used when the set asks for the split; without it (no
+  // mode frequency) a split set runs as the plain fit alone.
+  void configure(const CoefficientImage& image, real max_displacement, const ModeWeighting& weighting = {},
+                 const ModeWeighting& band = {}) {
     *this = AdaptiveTracking{};
     enabled_ = (image.flags & kFlagAdaptiveTracking) != 0;
     if (!enabled_) return;
-    reference_weighting_.configure(weighting);
-    measured_weighting_.configure(weighting);
+    const bool split = (image.flags & kFlagAdaptiveModeBand) != 0;
+    split_ = split && band.enabled;
+    const ModeWeighting& fit_weighting = split ? band : weighting;
+    reference_weighting_.configure(fit_weighting);
+    measured_weighting_.configure(fit_weighting);
+    if (split_) {
+      desired_band_.configure(band);
+      const ModeBandCorrection m = mode_band_correction(band);
+      alpha_per_amplitude_ = adaptation_real(m.alpha_per_amplitude);
+      alpha_per_lead_ = adaptation_real(m.alpha_per_lead);
+      beta_per_amplitude_ = adaptation_real(m.beta_per_amplitude);
+      beta_per_lead_ = adaptation_real(m.beta_per_lead);
+    }
     mode_weight_ = adaptation_real(1u << kModeWeightExponent);
     const TrackingAdaptation& p = image.adaptation;
     step_ = power_of_two_fraction(p.gain_exponent);
@@ -120,10 +150,15 @@ class AdaptiveTracking {
       previous_measured_ = previous_previous_measured_ = adaptation_real(measured);
       reference_weighting_.start_at(desired);
       measured_weighting_.start_at(adaptation_real(measured));
+      desired_band_.start_at(desired);
       started_ = true;
     }
-    const adaptation_real correction =
-        (amplitude_ - adaptation_real(1)) * desired + lead_ * (desired - previous_desired_);
+    adaptation_real correction = (amplitude_ - adaptation_real(1)) * desired + lead_ * (desired - previous_desired_);
+    if (split_) {
+      const adaptation_real band = desired_band_.step(desired);
+      correction += alpha_ * band + beta_ * (band - previous_band_);
+      previous_band_ = band;
+    }
     previous_desired_ = desired;
     previous_previous_reference_ = previous_reference_;
     previous_reference_ = desired + correction;
@@ -143,6 +178,10 @@ class AdaptiveTracking {
   adaptation_real model_difference_gain() const { return difference_gain_; }
   bool fallen_back() const { return fallen_back_; }
   bool mode_weighted() const { return reference_weighting_.enabled(); }
+  // The split stage: its mode pair (the quasi-static pair is amplitude() and lead_ticks()).
+  bool mode_band() const { return split_; }
+  adaptation_real mode_amplitude() const { return mode_amplitude_; }
+  adaptation_real mode_lead_ticks() const { return mode_lead_; }
   std::uint32_t bound_hits() const { return bound_hits_; }
 
  private:
@@ -183,14 +222,28 @@ class AdaptiveTracking {
     if (fallen_back_) return;
     if (error_power_ > adaptation_real(0.25) * (desired_power_ + gain_floor_)) {
       fallen_back_ = true;
-      amplitude_ = 1;
-      lead_ = 0;
+      amplitude_ = mode_amplitude_ = 1;
+      lead_ = mode_lead_ = 0;
+      alpha_ = beta_ = 0;
       return;
     }
     const adaptation_real noise_limit = adaptation_real(1u << kSignalToNoiseExponent) * noise_power_;
     if (!may_adapt || gain_power_ <= noise_limit) return;
     const adaptation_real prediction_error = measured - gain_ * gain_regressor - difference_gain_ * difference_regressor;
-    if (weighted) {
+    if (split_) {
+      // Two plain regressions, each normalised by its own regressors' powers: the whole signal
+      // for the quasi-static pair, the band for the mode pair.
+      gain_ += step_ * prediction_error * gain_regressor / (gain_power_ + gain_floor_);
+      difference_gain_ += step_ * prediction_error * difference_regressor / (difference_power_ + difference_floor_);
+      const adaptation_real band_error = weighted_measured - mode_gain_ * weighted_gain_regressor -
+                                         mode_difference_gain_ * weighted_difference_regressor;
+      mode_gain_ += step_ * band_error * weighted_gain_regressor / (weighted_gain_power_ + gain_floor_);
+      mode_difference_gain_ +=
+          step_ * band_error * weighted_difference_regressor / (weighted_difference_power_ + difference_floor_);
+      mode_gain_ = clamp(mode_gain_, lowest_gain_, highest_gain_);
+      mode_amplitude_ = clamp(adaptation_real(1) / mode_gain_, lowest_amplitude_, highest_amplitude_);
+      mode_lead_ = clamp(-mode_difference_gain_ * mode_amplitude_ * mode_amplitude_, -lead_bound_, lead_bound_);
+    } else if (weighted) {
       // The gradient of e^2 + 2^kModeWeightExponent e_w^2, each parameter normalised by its two
       // regressors' powers weighted the same way.
       const adaptation_real weighted_error =
@@ -208,6 +261,11 @@ class AdaptiveTracking {
     gain_ = clamp(gain_, lowest_gain_, highest_gain_);
     amplitude_ = clamp(adaptation_real(1) / gain_, lowest_amplitude_, highest_amplitude_);
     lead_ = clamp(-difference_gain_ * amplitude_ * amplitude_, -lead_bound_, lead_bound_);
+    if (split_) {
+      const adaptation_real amplitude_difference = mode_amplitude_ - amplitude_, lead_difference = mode_lead_ - lead_;
+      alpha_ = alpha_per_amplitude_ * amplitude_difference + alpha_per_lead_ * lead_difference;
+      beta_ = beta_per_amplitude_ * amplitude_difference + beta_per_lead_ * lead_difference;
+    }
   }
 
   adaptation_real clamp(adaptation_real value, adaptation_real low, adaptation_real high) {
@@ -239,6 +297,15 @@ class AdaptiveTracking {
   adaptation_real weighted_reference_ = 0, previous_weighted_reference_ = 0;
   adaptation_real weighted_gain_power_ = 0, weighted_difference_power_ = 0;
   std::uint32_t bound_hits_ = 0;
+  // The split stage: the mode pair's model and its inverse, the band-pass on x_d and what the
+  // two pairs' difference makes of its output.
+  bool split_ = false;
+  adaptation_real mode_gain_ = 1, mode_difference_gain_ = 0;
+  adaptation_real mode_amplitude_ = 1, mode_lead_ = 0;
+  ModeWeightingFilter<adaptation_real> desired_band_;
+  adaptation_real previous_band_ = 0;
+  adaptation_real alpha_ = 0, beta_ = 0;
+  adaptation_real alpha_per_amplitude_ = 0, alpha_per_lead_ = 0, beta_per_amplitude_ = 0, beta_per_lead_ = 0;
 };
 
 }  // namespace rths

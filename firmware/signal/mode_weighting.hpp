@@ -28,12 +28,19 @@ namespace rths {
 
 // The band-pass's damping ratio: half-power width about 2 zeta w0.
 inline constexpr double kModeWeightingDamping = 0.05;
+// The mode band of the split stage (kFlagAdaptiveModeBand, adaptive_tracking.hpp): wider, so that
+// the band's own pair also covers the response beside the mode. Measured with the linear loop on
+// the thesis rig (robust feedback, El Centro, noise-free, both plant models): the largest NRMS
+// from 2 to 32 Hz is 0.0147 with 0.05 (at 22 Hz: the skirts of the mode keep the quasi-static
+// pair), 0.0097 with 0.1, 0.0093 with 0.15, 0.0091 with 0.2 (at 14 Hz; 0.2 costs 0.001 at 26-28 Hz).
+inline constexpr double kModeBandDamping = 0.2;
 
 struct ModeWeighting {
   bool enabled = false;
   double rotation_cosine = 1;  // r cos(w0 T)
   double rotation_sine = 0;    // r sin(w0 T)
   double input_gain = 1;       // b: about 1 / the band-pass's peak gain (2 zeta)
+  double angle = 0;            // w0 T, radians per tick
 };
 
 namespace mode_weighting_detail {
@@ -74,16 +81,60 @@ inline double series_sin(double x) {
 // given), or one that is not below a quarter of the tick rate, gives no weighting (the fit over
 // the whole signal). The structure check refuses a frequency that is negative, not finite or not
 // below half the tick rate (numerical_substructure.cpp).
-inline ModeWeighting mode_weighting(double frequency_hz, double period_s) {
+inline ModeWeighting mode_weighting(double frequency_hz, double period_s, double damping = kModeWeightingDamping) {
   ModeWeighting w;
   const double angle = 2 * 3.14159265358979323846 * frequency_hz * period_s;  // w0 T, radians per tick
   if (!(angle > 0 && angle < 3.14159265358979323846 / 2)) return w;
-  const double radius = mode_weighting_detail::series_exp(-kModeWeightingDamping * angle);
+  const double radius = mode_weighting_detail::series_exp(-damping * angle);
   w.enabled = true;
   w.rotation_cosine = radius * mode_weighting_detail::series_cos(angle);
   w.rotation_sine = radius * mode_weighting_detail::series_sin(angle);
-  w.input_gain = 2 * kModeWeightingDamping;
+  w.input_gain = 2 * damping;
+  w.angle = angle;
   return w;
+}
+
+// The split stage applies its mode pair through the band-pass, as alpha y + beta (y - y(k-1))
+// with y = W x_d: chosen so that at the mode, where W is about 1 but not exactly (0.994 at -2 to
+// +5 degrees for the mode band's damping), the reference gets exactly the mode pair's correction,
+//     (alpha + beta D) W = d_amplitude + d_lead D,   D = 1 - e^(-j w0 T)
+// (d_: the mode pair minus the quasi-static pair, which the reference already has). alpha and beta
+// are linear in (d_amplitude, d_lead): these are the four coefficients, in double from the series.
+struct ModeBandCorrection {
+  double alpha_per_amplitude = 0, alpha_per_lead = 0;
+  double beta_per_amplitude = 0, beta_per_lead = 0;
+};
+
+inline ModeBandCorrection mode_band_correction(const ModeWeighting& w) {
+  ModeBandCorrection m;
+  if (!w.enabled) return m;
+  const double cosine = mode_weighting_detail::series_cos(w.angle), sine = mode_weighting_detail::series_sin(w.angle);
+  // z^-1 = cos - j sin at the mode. The filter's state s(k) = R s(k-1) + e1 b (x(k) - x(k-1)) and
+  // output e2' s(k) give W = e2' (I - z^-1 R)^-1 e1 b (1 - z^-1) = z^-1 rs b (1 - z^-1) / det,
+  // det = (1 - z^-1 rc)^2 + (z^-1 rs)^2 (rc, rs: the rotation's cosine and sine).
+  struct Complex {
+    double re, im;
+  };
+  auto times = [](Complex a, Complex b) { return Complex{a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re}; };
+  auto over = [](Complex a, Complex b) {
+    const double n = b.re * b.re + b.im * b.im;
+    return Complex{(a.re * b.re + a.im * b.im) / n, (a.im * b.re - a.re * b.im) / n};
+  };
+  const Complex delay{cosine, -sine};
+  const Complex difference{1 - cosine, sine};  // D = 1 - z^-1
+  const Complex delayed_sine{delay.re * w.rotation_sine, delay.im * w.rotation_sine};
+  const Complex one_minus{1 - delay.re * w.rotation_cosine, -delay.im * w.rotation_cosine};
+  const Complex a = times(one_minus, one_minus), b = times(delayed_sine, delayed_sine);
+  const Complex determinant{a.re + b.re, a.im + b.im};
+  const Complex numerator = times(times(delayed_sine, Complex{w.input_gain, 0}), difference);
+  const Complex band = over(numerator, determinant);  // W at the mode
+  const Complex per_amplitude = over(Complex{1, 0}, band), per_lead = over(difference, band);
+  // alpha + beta D = q: beta = Im q / sin, alpha = Re q - beta (1 - cos).
+  m.beta_per_amplitude = per_amplitude.im / sine;
+  m.beta_per_lead = per_lead.im / sine;
+  m.alpha_per_amplitude = per_amplitude.re - m.beta_per_amplitude * (1 - cosine);
+  m.alpha_per_lead = per_lead.re - m.beta_per_lead * (1 - cosine);
+  return m;
 }
 
 // W in `Real` arithmetic: the coefficients rounded once, the rotation's two states, the last input.

@@ -74,7 +74,8 @@ class ControlTick {
     safety_limits_max_displacement_ = rig.limits.max_displacement;
     // Computed once here, not at every activation: a set activates between two ticks.
     mode_weighting_ = mode_weighting(structure.reference_mode_frequency_hz, structure.time_step);
-    adaptation_.configure(coefficients, real(rig.limits.max_displacement), mode_weighting_);
+    mode_band_ = mode_weighting(structure.reference_mode_frequency_hz, structure.time_step, kModeBandDamping);
+    adaptation_.configure(coefficients, real(rig.limits.max_displacement), mode_weighting_, mode_band_);
     desired_feedthrough_ = real(coefficients.d[0]);
     safety_.configure(rig.limits, rig.tick_rate_hz);
     command_altered_ = false;
@@ -158,7 +159,7 @@ class ControlTick {
     if (!arithmetic_can_run(*image)) return;
     filter_.configure(*image);
     controller_.configure(*image);
-    adaptation_.configure(*image, real(safety_limits_max_displacement_), mode_weighting_);
+    adaptation_.configure(*image, real(safety_limits_max_displacement_), mode_weighting_, mode_band_);
     desired_feedthrough_ = real(image->d[0]);
     if (image->flags & kFlagBumpless) {
       filter_.preset_steady_state(last_inputs_.measured_displacement);
@@ -190,6 +191,7 @@ class ControlTick {
   bool command_altered_ = false;  // the last tick's command was limited, held or replaced
   double safety_limits_max_displacement_ = 0;  // the rig's, for the adaptive stage's floor
   ModeWeighting mode_weighting_;  // the adaptive stage's band-pass at the structure's first mode
+  ModeWeighting mode_band_;       // the split stage's wider one there (kFlagAdaptiveModeBand)
   real desired_feedthrough_ = 0;  // d[0] of the controller: x_c per unit x_d this tick
   GroundMotionBuffer& ground_motion_;
   std::uint32_t tick_ = 0;

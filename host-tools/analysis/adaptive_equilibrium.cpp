@@ -48,10 +48,45 @@ struct NormalEquations {
 
 }  // namespace
 
+namespace {
+
+// The normal equations solved and the inverse clamped as the firmware clamps it: false when the
+// signal gives no excitation (the stage then stays at (1, 0)).
+bool solve_pair(const NormalEquations& normal, const TrackingAdaptation& bounds, double& gain, double& difference_gain,
+                double& amplitude, double& lead_ticks, bool& at_bound) {
+  const double s00 = normal.s00, s01 = normal.s01, s11 = normal.s11, t0 = normal.t0, t1 = normal.t1;
+  const double determinant = s00 * s11 - s01 * s01;
+  if (!(determinant > 1e-12 * s00 * s11)) return false;  // the outputs keep their (1, 0)
+  gain = (t0 * s11 - t1 * s01) / determinant;
+  difference_gain = (s00 * t1 - s01 * t0) / determinant;
+  const double amplitude_bound = bounds.amplitude_bound_percent / 100.0;
+  const double lead_bound = bounds.lead_bound_sixteenths / 16.0;
+  const double clamped_gain = std::clamp(gain, 1 / (1 + amplitude_bound), 1 / (1 - amplitude_bound));
+  amplitude = std::clamp(1 / clamped_gain, 1 - amplitude_bound, 1 + amplitude_bound);
+  const double lead = -difference_gain * amplitude * amplitude;
+  lead_ticks = std::clamp(lead, -lead_bound, lead_bound);
+  at_bound = at_bound || clamped_gain != gain || lead != lead_ticks;
+  return true;
+}
+
+}  // namespace
+
 AdaptiveEquilibrium adaptive_equilibrium(const StateSpace& tracking, const std::vector<double>& desired,
-                                         const TrackingAdaptation& bounds, const ModeWeighting& weighting) {
+                                         const TrackingAdaptation& bounds, const ModeWeighting& weighting,
+                                         const ModeWeighting& band) {
   AdaptiveEquilibrium e;
   const std::vector<double> measured = respond(tracking, desired);
+  if (band.enabled) {
+    // The split stage: the plain fit for the quasi-static pair, the band's alone for the mode pair.
+    e.mode_band = true;
+    NormalEquations plain, in_band;
+    plain.add(desired, measured, 1);
+    in_band.add(weighted(band, desired), weighted(band, measured), 1);
+    solve_pair(plain, bounds, e.model_gain, e.model_difference_gain, e.amplitude, e.lead_ticks, e.at_bound);
+    solve_pair(in_band, bounds, e.mode_model_gain, e.mode_model_difference_gain, e.mode_amplitude, e.mode_lead_ticks,
+               e.at_bound);
+    return e;
+  }
   // The stage's cost: the plain model error plus 2^kModeWeightExponent times the same model's
   // error with both sides through the stage's weighting W (a linear model filtered on both sides
   // is the same model).
@@ -60,25 +95,56 @@ AdaptiveEquilibrium adaptive_equilibrium(const StateSpace& tracking, const std::
     normal.add(weighted(weighting, desired), weighted(weighting, measured),
                double(1u << AdaptiveTracking::kModeWeightExponent));
   normal.add(desired, measured, 1);
-  const double s00 = normal.s00, s01 = normal.s01, s11 = normal.s11, t0 = normal.t0, t1 = normal.t1;
-  const double determinant = s00 * s11 - s01 * s01;
-  if (!(determinant > 1e-12 * s00 * s11)) return e;  // no excitation: the stage stays at (1, 0)
-  e.model_gain = (t0 * s11 - t1 * s01) / determinant;
-  e.model_difference_gain = (s00 * t1 - s01 * t0) / determinant;
-  const double amplitude_bound = bounds.amplitude_bound_percent / 100.0;
-  const double lead_bound = bounds.lead_bound_sixteenths / 16.0;
-  const double gain = std::clamp(e.model_gain, 1 / (1 + amplitude_bound), 1 / (1 - amplitude_bound));
-  e.amplitude = std::clamp(1 / gain, 1 - amplitude_bound, 1 + amplitude_bound);
-  const double lead = -e.model_difference_gain * e.amplitude * e.amplitude;
-  e.lead_ticks = std::clamp(lead, -lead_bound, lead_bound);
-  e.at_bound = gain != e.model_gain || lead != e.lead_ticks;
+  solve_pair(normal, bounds, e.model_gain, e.model_difference_gain, e.amplitude, e.lead_ticks, e.at_bound);
   return e;
+}
+
+ModeWeighting mode_band_of(const CoefficientImage& image, double mode_hz, double period) {
+  if ((image.flags & kFlagAdaptiveTracking) == 0 || (image.flags & kFlagAdaptiveModeBand) == 0) return {};
+  return mode_weighting(mode_hz, period, kModeBandDamping);
 }
 
 std::vector<double> sinusoid(double hz, double sample_rate_hz, std::size_t ticks) {
   std::vector<double> x(ticks);
   for (std::size_t k = 0; k < ticks; ++k) x[k] = std::sin(2 * M_PI * hz * double(k) / sample_rate_hz);
   return x;
+}
+
+CoefficientImage with_frozen_mode_band(const CoefficientImage& image, double amplitude, double lead_ticks,
+                                       double mode_amplitude, double mode_lead_ticks, const ModeWeighting& band) {
+  const ModeBandCorrection m = mode_band_correction(band);
+  const double amplitude_difference = mode_amplitude - amplitude, lead_difference = mode_lead_ticks - lead_ticks;
+  const double alpha = m.alpha_per_amplitude * amplitude_difference + m.alpha_per_lead * lead_difference;
+  const double beta = m.beta_per_amplitude * amplitude_difference + m.beta_per_lead * lead_difference;
+  // States [x_d(k), W_b's in-phase and quadrature states]; input x_d(k+1). W_b's output this tick
+  // is rs i + rc q (of the states before the step), the last tick's is q.
+  const double cosine = band.rotation_cosine, sine = band.rotation_sine, input_gain = band.input_gain;
+  StateSpace prefilter;
+  prefilter.a = Eigen::MatrixXd::Zero(3, 3);
+  prefilter.a(1, 0) = -input_gain;
+  prefilter.a(1, 1) = cosine;
+  prefilter.a(1, 2) = -sine;
+  prefilter.a(2, 1) = sine;
+  prefilter.a(2, 2) = cosine;
+  prefilter.b = Eigen::MatrixXd::Zero(3, 1);
+  prefilter.b(0, 0) = 1;
+  prefilter.b(1, 0) = input_gain;
+  prefilter.c = Eigen::MatrixXd::Zero(1, 3);
+  prefilter.c(0, 0) = -lead_ticks;
+  prefilter.c(0, 1) = (alpha + beta) * sine;
+  prefilter.c(0, 2) = (alpha + beta) * cosine - beta;
+  prefilter.d = Eigen::MatrixXd::Constant(1, 1, amplitude + lead_ticks);
+  CoefficientImage linear = image;
+  linear.flags &= ~(kFlagAdaptiveTracking | kFlagAdaptiveModeBand);
+  linear.adaptation = TrackingAdaptation{};
+  return with_reference_prefilter(linear, prefilter);
+}
+
+CoefficientImage with_frozen_equilibrium(const CoefficientImage& image, const AdaptiveEquilibrium& e,
+                                         const ModeWeighting& band) {
+  if (e.mode_band)
+    return with_frozen_mode_band(image, e.amplitude, e.lead_ticks, e.mode_amplitude, e.mode_lead_ticks, band);
+  return with_frozen_adaptation(image, e.amplitude, e.lead_ticks);
 }
 
 CoefficientImage with_frozen_adaptation(const CoefficientImage& image, double amplitude, double lead_ticks) {
@@ -88,7 +154,7 @@ CoefficientImage with_frozen_adaptation(const CoefficientImage& image, double am
   prefilter.c = Eigen::MatrixXd::Constant(1, 1, -lead_ticks);
   prefilter.d = Eigen::MatrixXd::Constant(1, 1, amplitude + lead_ticks);
   CoefficientImage linear = image;
-  linear.flags &= ~kFlagAdaptiveTracking;
+  linear.flags &= ~(kFlagAdaptiveTracking | kFlagAdaptiveModeBand);
   linear.adaptation = TrackingAdaptation{};
   return with_reference_prefilter(linear, prefilter);
 }

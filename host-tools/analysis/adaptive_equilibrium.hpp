@@ -21,13 +21,25 @@ struct AdaptiveEquilibrium {
   double model_gain = 1, model_difference_gain = 0;  // g0, g1
   double amplitude = 1, lead_ticks = 0;              // applied (clamped to the image's bounds)
   bool at_bound = false;
+  // The split stage (kFlagAdaptiveModeBand): the pair fitted in the band at the mode alone
+  // (the pair above is then the plain fit's).
+  bool mode_band = false;
+  double mode_model_gain = 1, mode_model_difference_gain = 0;
+  double mode_amplitude = 1, mode_lead_ticks = 0;
 };
 
 // The fit for the desired-displacement sequence `desired` (x_d(k+1) given at tick k) through T
 // (reference_prefilter.hpp's tracking_transfer: x_d(k+1) in tick k -> x_m(k)), both sides
 // weighted as the firmware's stage weights them (mode_weighting.hpp; the default: not at all).
+// With `band` enabled (a split set: mode_weighting(..., kModeBandDamping)) the two fits of the
+// split stage instead: the plain one, and the one through `band` alone.
 AdaptiveEquilibrium adaptive_equilibrium(const StateSpace& tracking, const std::vector<double>& desired,
-                                         const TrackingAdaptation& bounds, const ModeWeighting& weighting = {});
+                                         const TrackingAdaptation& bounds, const ModeWeighting& weighting = {},
+                                         const ModeWeighting& band = {});
+
+// The split stage's band-pass for a set (mode_weighting(hz, period, kModeBandDamping)) when the
+// set asks for the split (kFlagAdaptiveModeBand), else none: what the firmware's tick configures.
+ModeWeighting mode_band_of(const CoefficientImage& image, double mode_hz, double period);
 
 // A sinusoid at `hz` for `ticks` ticks: the signal of a free vibration at the structure's mode,
 // for an analysis without a ground-motion record.
@@ -37,5 +49,15 @@ std::vector<double> sinusoid(double hz, double sample_rate_hz, std::size_t ticks
 // merged in front of the controller's desired input as a one-state prefilter, the adaptive flag
 // and its parameters cleared (a linear set, which every analysis of this project can take).
 CoefficientImage with_frozen_adaptation(const CoefficientImage& image, double amplitude, double lead_ticks);
+
+// The split stage frozen: r = amplitude x_d + lead D x_d + alpha y + beta D y, y = W_b x_d, with
+// alpha, beta from the two pairs as the firmware makes them (mode_band_correction): a three-state
+// prefilter (x_d of the last tick and W_b's two states).
+CoefficientImage with_frozen_mode_band(const CoefficientImage& image, double amplitude, double lead_ticks,
+                                       double mode_amplitude, double mode_lead_ticks, const ModeWeighting& band);
+
+// The image with the stage at `e` (either kind), for the linear analyses.
+CoefficientImage with_frozen_equilibrium(const CoefficientImage& image, const AdaptiveEquilibrium& e,
+                                         const ModeWeighting& band);
 
 }  // namespace rths::host

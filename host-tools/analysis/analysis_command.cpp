@@ -205,13 +205,16 @@ std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup) {
       // The stage weights its fit at the reference structure's first mode (the test file's
       // structure: its natural frequency, which is w here).
       return adaptive_equilibrium(tracking, desired, strategy.model.image.adaptation,
-                                  mode_weighting(structure.reference_frequency_hz, settings.period));
+                                  mode_weighting(structure.reference_frequency_hz, settings.period),
+                                  mode_band_of(strategy.model.image, structure.reference_frequency_hz, settings.period));
     };
     const auto model_at = [&](double hz) {
       if (!sweep.adaptive) return strategy.model;
       const AdaptiveEquilibrium e = equilibrium_at(hz);
       StrategyModel frozen = strategy.model;
-      frozen.image = with_frozen_adaptation(strategy.model.image, e.amplitude, e.lead_ticks);
+      frozen.image = with_frozen_equilibrium(
+          strategy.model.image, e,
+          mode_band_of(strategy.model.image, setup.structure_at(hz).reference_frequency_hz, settings.period));
       return frozen;
     };
     std::vector<bool> discrete_stable, continuous_stable;
@@ -240,7 +243,12 @@ std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup) {
     sweep.tracking_peak_above_50_hz = tracking_peak(response, settings.period);
     for (std::size_t i = 0; i < sweep.equilibria.size(); ++i) {
       const AdaptiveEquilibrium& e = sweep.equilibria[i];
-      const TrackingPeak peak = tracking_peak(response, settings.period, e.amplitude, e.lead_ticks);
+      // A split stage's band-pass reaches above 50 Hz too: its frozen image's own response.
+      const TrackingPeak peak =
+          e.mode_band ? tracking_peak(tracking_response_above(zero_order_hold(setup.plant, settings.period),
+                                                              model_at(sweep.points[i].frequency_hz).image, 50, settings.period),
+                                      settings.period)
+                      : tracking_peak(response, settings.period, e.amplitude, e.lead_ticks);
       if (peak.gain > sweep.tracking_peak_above_50_hz_with_stage.gain)
         sweep.tracking_peak_above_50_hz_with_stage = peak, sweep.tracking_peak_equilibrium_of_hz = sweep.points[i].frequency_hz;
     }
@@ -406,14 +414,20 @@ int analyze(const AnalyzeArguments& arguments) {
       nlohmann::json rows = nlohmann::json::array();
       for (std::size_t i = 0; i < sweep.points.size(); ++i) {
         const AdaptiveEquilibrium& e = sweep.equilibria[i];
-        std::fprintf(text, "%s %.4g Hz %.4f %+.3f%s", i ? "," : "", sweep.points[i].frequency_hz, e.amplitude, e.lead_ticks,
-                     e.at_bound ? "*" : "");
+        std::fprintf(text, "%s %.4g Hz %.4f %+.3f", i ? "," : "", sweep.points[i].frequency_hz, e.amplitude, e.lead_ticks);
+        if (e.mode_band) std::fprintf(text, " (mode band %.4f %+.3f)", e.mode_amplitude, e.mode_lead_ticks);
+        std::fprintf(text, "%s", e.at_bound ? "*" : "");
         rows.push_back({{"frequency_hz", sweep.points[i].frequency_hz},
                         {"amplitude", e.amplitude},
                         {"lead_ticks", e.lead_ticks},
                         {"model_gain", e.model_gain},
                         {"model_difference_gain", e.model_difference_gain},
                         {"at_bound", e.at_bound}});
+        if (e.mode_band)
+          rows.back()["mode_band"] = {{"amplitude", e.mode_amplitude},
+                                      {"lead_ticks", e.mode_lead_ticks},
+                                      {"model_gain", e.mode_model_gain},
+                                      {"model_difference_gain", e.mode_model_difference_gain}};
       }
       std::fprintf(text, "\n");
       entry["adaptive_equilibrium"] = rows;

@@ -13,6 +13,7 @@
 #include "host-tools/command_line/out_directory.hpp"
 #include "host-tools/design/coefficient_image_file.hpp"
 #include "host-tools/design/controller_export.hpp"
+#include "firmware/signal/mode_weighting.hpp"
 #include "host-tools/design/design_file.hpp"
 
 namespace rths::host {
@@ -227,6 +228,10 @@ void print_design(const HInfinityDesign& d, const std::string& design_path, cons
                 "amplitude within 1 +- %.2f, lead within +- %.4g ticks; the feedback and its margins above are the linear "
                 "design's (the set falls back to them)\n",
                 a.gain_exponent, a.memory_exponent, a.amplitude_bound_percent / 100.0, a.lead_bound_sixteenths / 16.0);
+    if (d.image.flags & kFlagAdaptiveModeBand)
+      std::printf("  split: a second pair for the band at the structure's first mode (band-pass damping %.2f), fitted there "
+                  "alone; the first pair from the plain fit\n",
+                  kModeBandDamping);
   }
   const std::int8_t* states = d.image.state_exponent;
   const int order = d.image.controller_order;

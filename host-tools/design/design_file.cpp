@@ -154,7 +154,7 @@ nlohmann::json reference_path_json(const HInfinityDesign& d) {
 // The adaptive stage's parameters, each in the range the firmware's image check accepts
 // (firmware/coefficients/coefficient_image.hpp), so a file the design takes is a set the node takes.
 TrackingAdaptation parse_adaptation(const JsonFields& fields) {
-  fields.only({"comment", "gain_exponent", "memory_exponent", "amplitude_bound", "lead_bound_ticks"});
+  fields.only({"comment", "gain_exponent", "memory_exponent", "amplitude_bound", "lead_bound_ticks", "mode_band"});
   auto integer_in = [&](const char* name, long low, long high, long fallback) {
     const long value = fields.integer_or(name, fallback);
     if (value < low || value > high)
@@ -284,7 +284,10 @@ HInfinityDesignParameters parse_design(const JsonFields& fields) {
       path.fail(path.field_path("order"), "must be 0.." + std::to_string(kMaxControllerOrder) + " (0: all the image has room for)");
     r.order = static_cast<int>(order);
   }
-  if (fields.has("adaptation")) p.adaptation = parse_adaptation(fields.object("adaptation"));
+  if (fields.has("adaptation")) {
+    p.adaptation = parse_adaptation(fields.object("adaptation"));
+    p.adaptation_mode_band = fields.object("adaptation").boolean_or("mode_band", false);
+  }
   if (fields.has("fixed_point_displacement_range")) {
     const double range = fields.positive("fixed_point_displacement_range");
     if (range > std::ldexp(1.0, 30))
@@ -376,7 +379,8 @@ nlohmann::json design_report(const HInfinityDesign& d) {
     r["adaptation"] = {{"gain", std::ldexp(1.0, -p.adaptation.gain_exponent)},
                        {"memory_ticks", std::ldexp(1.0, p.adaptation.memory_exponent)},
                        {"amplitude_bound", p.adaptation.amplitude_bound_percent / 100.0},
-                       {"lead_bound_ticks", p.adaptation.lead_bound_sixteenths / 16.0}};
+                       {"lead_bound_ticks", p.adaptation.lead_bound_sixteenths / 16.0},
+                       {"mode_band", p.adaptation_mode_band}};
   // Loop, S and T, continuous and discrete, on a log grid.
   const double period = 1.0 / p.sample_rate_hz;
   const StateSpace plant_zoh = zero_order_hold(d.plant, period);

@@ -230,6 +230,7 @@ HInfinityDesign design_steps(const HInfinityDesignParameters& parameters) {
     // The stage corrects the reference only: the feedback and its margins are the linear
     // design's, and the image check refuses parameters out of their ranges.
     image.flags |= kFlagAdaptiveTracking;
+    if (p.adaptation_mode_band) image.flags |= kFlagAdaptiveModeBand;
     image.adaptation = p.adaptation;
     seal_coefficient_image(image);
     const Status adaptive = check_coefficient_image(image, image.sample_rate_hz);

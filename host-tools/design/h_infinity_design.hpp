@@ -51,6 +51,9 @@ struct HInfinityDesignParameters {
   // The adaptive amplitude and lead stage (firmware/signal/adaptive_tracking.hpp; issue 14):
   // off unless the design file has "adaptation"; all zero when off (the image check requires it).
   TrackingAdaptation adaptation{};
+  // "adaptation": {"mode_band": true}: the split stage, a pair of its own for the band at the
+  // structure's mode (kFlagAdaptiveModeBand).
+  bool adaptation_mode_band = false;
   std::string displacement_unit = "the plant's displacement unit";  // for exports ("units" field)
   // The Q31 inputs' displacement range ("fixed_point_displacement_range", in the plant's
   // displacement unit); a test run scales the set again for its own rig's range.

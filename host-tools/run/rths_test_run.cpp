@@ -210,17 +210,21 @@ void SteppableTestRun::predict_noise(TestOutcome& outcome) const {
     const StateSpace plant = realise(polynomials.numerator, polynomials.denominator);
     CoefficientImage image = setup_.coefficients;
     const AdaptationOutcome& stage = outcome.emulation.adaptation;
-    if (stage.enabled && stage.min_amplitude == stage.max_amplitude && stage.min_lead_ticks == stage.max_lead_ticks) {
+    const ModeWeighting band = mode_band_of(image, setup_.partition.reference_frequency_hz, period);
+    if (stage.enabled && stage.min_amplitude == stage.max_amplitude && stage.min_lead_ticks == stage.max_lead_ticks &&
+        stage.min_mode_amplitude == stage.max_mode_amplitude && stage.min_mode_lead_ticks == stage.max_mode_lead_ticks) {
       // The stage never stepped (the noise gate held it): it was this all along.
-      image = with_frozen_adaptation(image, stage.amplitude, stage.lead_ticks);
+      image = stage.mode_band ? with_frozen_mode_band(image, stage.amplitude, stage.lead_ticks, stage.mode_amplitude,
+                                                      stage.mode_lead_ticks, band)
+                              : with_frozen_adaptation(image, stage.amplitude, stage.lead_ticks);
     } else if (image.flags & kFlagAdaptiveTracking) {
       // The stage at the equilibrium of its fit on this test's reference, as rths analyze takes
       // it (its final values in the run are those of the record's quiet tail, not of the test).
       const StateSpace tracking = tracking_transfer(plant, image, sensors.io_latency_ticks);
       const std::vector<double> desired(outcome.reference.begin() + 1, outcome.reference.end());  // x_d(k+1) at tick k
-      const AdaptiveEquilibrium e = adaptive_equilibrium(tracking, desired, image.adaptation,
-                                                         mode_weighting(setup_.partition.reference_frequency_hz, period));
-      image = with_frozen_adaptation(image, e.amplitude, e.lead_ticks);
+      const AdaptiveEquilibrium e = adaptive_equilibrium(
+          tracking, desired, image.adaptation, mode_weighting(setup_.partition.reference_frequency_hz, period), band);
+      image = with_frozen_equilibrium(image, e, band);
     }
     const LoopNoisePrediction p = predict_loop_noise(setup_.partition, plant, image, sensors.io_latency_ticks, sensors,
                                                      setup_.ground_acceleration, outcome.rths.size(),
@@ -356,6 +360,11 @@ nlohmann::json summary_json(const TestSetup& setup, const TestOutcome& outcome) 
                              {"min_lead_ticks", a.min_lead_ticks}, {"max_lead_ticks", a.max_lead_ticks},
                              {"bound_hits", a.bound_hits},       {"fallen_back", a.fallen_back},
                              {"fit_weighted_at_mode_hz", a.mode_weighted_hz}};
+  if (a.enabled && a.mode_band)
+    summary["adaptation"]["mode_band"] = {{"amplitude", a.mode_amplitude},         {"lead_ticks", a.mode_lead_ticks},
+                                          {"min_amplitude", a.min_mode_amplitude}, {"max_amplitude", a.max_mode_amplitude},
+                                          {"min_lead_ticks", a.min_mode_lead_ticks}, {"max_lead_ticks", a.max_mode_lead_ticks},
+                                          {"band_pass_damping", kModeBandDamping}};
   if (outcome.has_noise_prediction) {
     const LoopNoisePrediction& p = outcome.noise_prediction;
     // Of this run (with its sensor noise, if any); "noise_free" below has its companion's.
@@ -461,7 +470,9 @@ std::string summary_text(const TestSetup& setup, const TestOutcome& outcome) {
   const AdaptationOutcome& a = outcome.emulation.adaptation;
   if (a.enabled) {
     char mode_text[64];
-    if (a.mode_weighted_hz > 0)
+    if (a.mode_band)
+      std::snprintf(mode_text, sizeof mode_text, "split: plain fit, and the band at the mode, %.3g Hz", a.mode_weighted_hz);
+    else if (a.mode_weighted_hz > 0)
       std::snprintf(mode_text, sizeof mode_text, "fit weighted at the structure's mode, %.3g Hz", a.mode_weighted_hz);
     else
       std::snprintf(mode_text, sizeof mode_text, "plain fit: no mode frequency given");
@@ -471,6 +482,13 @@ std::string summary_text(const TestSetup& setup, const TestOutcome& outcome) {
                   a.amplitude, a.lead_ticks, a.min_amplitude, a.max_amplitude, a.min_lead_ticks, a.max_lead_ticks,
                   a.bound_hits, mode_text, a.fallen_back ? "; FELL BACK to the linear design (one-tick error above half the signal)" : "");
     result += text;
+    if (a.mode_band) {
+      std::snprintf(text, sizeof text,
+                    "  the mode band's pair: amplitude %.4f, lead %.3f ticks at the end (ranges %.4f..%.4f, %.3f..%.3f ticks)\n",
+                    a.mode_amplitude, a.mode_lead_ticks, a.min_mode_amplitude, a.max_mode_amplitude, a.min_mode_lead_ticks,
+                    a.max_mode_lead_ticks);
+      result += text;
+    }
   }
   return result;
 }

@@ -99,6 +99,7 @@ class SteppableTestRun {
   void set_emergency_stop(bool open) { emulation_.interlock_inputs().emergency_stop = open; }
   bool emergency_stop() const { return emulation_.interlock_inputs().emergency_stop; }
   const SafetySupervisor& safety() const { return emulation_.safety(); }
+  const AdaptiveTracking& adaptation() const { return emulation_.adaptation(); }
   const InterlockOutputs& interlock_outputs() const { return emulation_.interlock_outputs(); }
 
   // What ran so far: the tick records and the reference solution x_ref(k) for every tick.

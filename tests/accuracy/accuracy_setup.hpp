@@ -17,13 +17,14 @@ namespace rths::accuracy {
 
 inline std::string source(const std::string& relative) { return std::string(RTHS_SOURCE_DIR) + "/" + relative; }
 
-// The test matrix's scaling and the noise switch, on a parsed test.
-inline host::TestSetup scaled_like_the_test_matrix(host::TestSetup setup, bool noise) {
+// The test matrix's scaling and the noise switch, on a parsed test. `max_scale`: the test
+// matrix's cap (0.2); 1.0 is the record at its own scale wherever the force rule allows it.
+inline host::TestSetup scaled_like_the_test_matrix(host::TestSetup setup, bool noise, double max_scale = 0.2) {
   const std::vector<double> reference =
       host::reference_displacement(setup.partition, setup.ground_acceleration, 1.0 / setup.rate_hz(), setup.ticks);
   double peak = 0;
   for (double x : reference) peak = std::max(peak, std::abs(x));
-  const double scale = std::min(0.2, setup.ground_motion_scale * 500.0 / (peak * setup.partition.physical_stiffness));
+  const double scale = std::min(max_scale, setup.ground_motion_scale * 500.0 / (peak * setup.partition.physical_stiffness));
   for (double& a : setup.ground_acceleration) a *= scale / setup.ground_motion_scale;
   setup.ground_motion_scale = scale;
   if (!noise) {
@@ -34,20 +35,20 @@ inline host::TestSetup scaled_like_the_test_matrix(host::TestSetup setup, bool n
 }
 
 inline host::TestSetup thesis_setup(const std::string& design, double frequency_hz, bool noise,
-                                    const std::string& arithmetic = "floating_point") {
+                                    const std::string& arithmetic = "floating_point", double max_scale = 0.2) {
   const std::string base = source("examples/tests/thesis-worst-case-5hz.json");
   std::ifstream stream(base);
   nlohmann::json test = nlohmann::json::parse(stream);
   test["structure"]["frequency_hz"] = frequency_hz;
   test["controller"] = {{"design", "../designs/" + design}};
   if (arithmetic != "floating_point") test["controller_arithmetic"] = arithmetic;
-  return scaled_like_the_test_matrix(host::parse_test(test, base), noise);
+  return scaled_like_the_test_matrix(host::parse_test(test, base), noise, max_scale);
 }
 
 // The physical rig model (examples/rigs/thesis-rig-physical.json: servo-valve, oil column, the
 // SC6000's PID) with the inner-loop P gain set, as examples/sweeps/robustness-p-gain-*.json do.
 inline host::TestSetup physical_setup(const std::string& design, double frequency_hz, double proportional_gain,
-                                      bool noise = false) {
+                                      bool noise = false, double max_scale = 0.2) {
   const std::string base = source("examples/tests/thesis-physical-6hz.json");
   std::ifstream stream(base);
   nlohmann::json test = nlohmann::json::parse(stream);
@@ -57,7 +58,7 @@ inline host::TestSetup physical_setup(const std::string& design, double frequenc
   test["rig"] = rig;
   test["structure"]["frequency_hz"] = frequency_hz;
   test["controller"] = {{"design", "../designs/" + design}};
-  return scaled_like_the_test_matrix(host::parse_test(test, base), noise);
+  return scaled_like_the_test_matrix(host::parse_test(test, base), noise, max_scale);
 }
 
 }  // namespace rths::accuracy

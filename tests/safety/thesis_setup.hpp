@@ -19,15 +19,17 @@ struct HostSetup {
   ScenarioSetup scenario{};
 };
 
-// The thesis's worst case with the three controllers the safety suite runs everything on: the
+// The thesis's worst case with the four controllers the safety suite runs everything on: the
 // lab's H-infinity design (the default: what the lab runs, and the thesis's worst case), the
-// linear inverse compensation (feed-forward only: x_c does not depend on x_m), and the
-// H-infinity design with the adaptive amplitude and lead stage (issue 14: every fault's path to
-// the DAC also through a reference that adapts).
+// linear inverse compensation (feed-forward only: x_c does not depend on x_m), the H-infinity
+// design with the adaptive amplitude and lead stage (issue 14: every fault's path to the DAC also
+// through a reference that adapts), and the robust feedback with the split stage (a second pair
+// for the band at the mode, kFlagAdaptiveModeBand).
 inline constexpr const char* kThesisTestFiles[] = {"examples/tests/thesis-worst-case-5hz.json",
                                                    "examples/tests/thesis-linear-inverse-5hz.json",
-                                                   "examples/tests/thesis-adaptive-5hz.json"};
-inline constexpr const char* kThesisControllerNames[] = {"HInfinity", "LinearInverse", "Adaptive"};
+                                                   "examples/tests/thesis-adaptive-5hz.json",
+                                                   "examples/tests/thesis-mode-band-5hz.json"};
+inline constexpr const char* kThesisControllerNames[] = {"HInfinity", "LinearInverse", "Adaptive", "ModeBand"};
 inline constexpr int kThesisTestFileCount = int(sizeof(kThesisTestFiles) / sizeof(kThesisTestFiles[0]));
 
 // A test name for (test file, fault scenario): "HInfinity_LVDT_stuck".

@@ -34,3 +34,15 @@ set_tests_properties(target_a53_adaptive_qemu_run PROPERTIES LABELS target FIXTU
 add_test(NAME target_a53_adaptive_agrees_with_host
          COMMAND ${PROJECT_SOURCE_DIR}/tests/target/check_host_agreement.sh ${RTHS_A53_RUN_DIR}-adaptive)
 set_tests_properties(target_a53_adaptive_agrees_with_host PROPERTIES LABELS target FIXTURES_REQUIRED rths_a53_run_adaptive)
+
+# The split adaptive stage (a pair for the band at the mode) at 22 Hz on the A53: bit for bit.
+set(RTHS_A53_MODE_BAND_IMAGE ${CMAKE_BINARY_DIR}/qemu-virt-a53/bsp/qemu-virt-a53/rths-qemu-virt-a53-mode-band.elf)
+set(RTHS_A53_MODE_BAND_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-mode-band-22hz.json)
+add_test(NAME target_a53_mode_band_qemu_run
+         COMMAND ${RTHS_A53_SCRIPTS}/run_a53_image.sh ${RTHS_A53_MODE_BAND_IMAGE} $<TARGET_FILE:rths> ${RTHS_A53_MODE_BAND_TEST_FILE}
+                 ${RTHS_A53_RUN_DIR}-mode-band)
+set_tests_properties(target_a53_mode_band_qemu_run PROPERTIES LABELS target FIXTURES_REQUIRED rths_a53_image
+                     FIXTURES_SETUP rths_a53_run_mode_band TIMEOUT 180)
+add_test(NAME target_a53_mode_band_agrees_with_host
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/target/check_host_agreement.sh ${RTHS_A53_RUN_DIR}-mode-band)
+set_tests_properties(target_a53_mode_band_agrees_with_host PROPERTIES LABELS target FIXTURES_REQUIRED rths_a53_run_mode_band)

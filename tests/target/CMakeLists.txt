@@ -149,6 +149,10 @@ rths_target_run(4096 rths-mps2-an386-4096.elf ${RTHS_TARGET_4096_TEST_FILE} "" n
 # period (the stage's cost is the difference to target_timer_driven's share: docs/target.md).
 set(RTHS_TARGET_ADAPTIVE_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-adaptive-5hz.json)
 rths_target_run(adaptive rths-mps2-an386-adaptive.elf ${RTHS_TARGET_ADAPTIVE_TEST_FILE} "" 100)
+# The split stage (kFlagAdaptiveModeBand) at 22 Hz: bit for bit with the host, the worst tick
+# inside the period (its cost over target_adaptive_timer_driven's: docs/target.md).
+set(RTHS_TARGET_MODE_BAND_TEST_FILE ${PROJECT_SOURCE_DIR}/examples/tests/thesis-mode-band-22hz.json)
+rths_target_run(mode_band rths-mps2-an386-mode-band.elf ${RTHS_TARGET_MODE_BAND_TEST_FILE} "" 100)
 
 # The example lab test (3-storey SI frame, first storey physical, CSI actuator, 4096 Hz): the M4F
 # image agrees with the host bit for bit. The M7 images of it and of the 10-DOF frame give the

@@ -75,7 +75,9 @@
 // analyze` at the equilibrium (robust feedback, El Centro, noise-free, no rounding): the largest
 // NRMS from 1 to 32 Hz is 0.0090 on the identified plant and 0.0091 on the physical model (at
 // 14 Hz), where the single pair's reaches 0.0154 and 0.0168 (at 26 Hz); emulated at the record's
-// scale, from (1, 0), at most 0.0088 and 0.0099 (docs/synthesis.md, "The split stage").
+// scale, from (1, 0), at most 0.0086 and 0.0093 (docs/synthesis.md, "The split stage"). The
+// split's gate also counts the DAC's rounding as noise, and its mode pair has a lower
+// excitation floor (kModeBandFloorExponent); the single pair's stage is as it was.
 // Arithmetic: single precision on every build (`adaptation_real`), whatever `real` is. The stage
 // computes a correction of a few percent, for which 7 digits are plenty, and the Cortex-M4F has a
 // single-precision FPU but does double in software: in double the stage took the M4F image's
@@ -98,13 +100,24 @@ class AdaptiveTracking {
   static constexpr int kSignalToNoiseExponent = 6;
   // The mode-weighted prediction error counts 2^7 = 128 times the plain one.
   static constexpr int kModeWeightExponent = 7;
+  // The split stage's mode pair divides by a floor 2^-4 of the plain one: the band carries a
+  // fraction of the signal's power, and with the plain floor its steps were too slow to converge
+  // within a record's strong motion at the test matrix's scale (at 24 Hz, 0.2: NRMS 0.0154 with
+  // the plain floor, 0.0108 with this one; 2^-6 drove the mode pair's lead further in the quiet
+  // tail for little more: docs/synthesis.md, "The split stage").
+  static constexpr int kModeBandFloorExponent = 4;
 
   // `weighting`: the band-pass at the reference structure's first mode (mode_weighting()), or
   // none (the default) for the plain fit alone. `band`: the split stage's wider band-pass there
   // (mode_weighting(..., kModeBandDamping)), used when the set asks for the split; without it (no
   // mode frequency) a split set runs as the plain fit alone.
+  //
+  // `command_step`: one count of the DAC in displacement units (0: not known). The split stage
+  // counts the command's rounding, step^2 / 12, as noise in its gate: near a few counts the
+  // rounding is not white, and fitted, it drove the mode pair's lead to its bound in a record's
+  // quiet tail.
   void configure(const CoefficientImage& image, real max_displacement, const ModeWeighting& weighting = {},
-                 const ModeWeighting& band = {}) {
+                 const ModeWeighting& band = {}, real command_step = 0) {
     *this = AdaptiveTracking{};
     enabled_ = (image.flags & kFlagAdaptiveTracking) != 0;
     if (!enabled_) return;
@@ -114,6 +127,8 @@ class AdaptiveTracking {
     reference_weighting_.configure(fit_weighting);
     measured_weighting_.configure(fit_weighting);
     if (split_) {
+      const adaptation_real step = adaptation_real(command_step);
+      rounding_power_ = step * step / adaptation_real(12);
       desired_band_.configure(band);
       const ModeBandCorrection m = mode_band_correction(band);
       alpha_per_amplitude_ = adaptation_real(m.alpha_per_amplitude);
@@ -136,6 +151,8 @@ class AdaptiveTracking {
     gain_floor_ = floor_amplitude * floor_amplitude;
     // A first difference of a signal in the RTHS band is w T of it (1/8 at 20 Hz and 1024 Hz).
     difference_floor_ = gain_floor_ * power_of_two_fraction(6);
+    band_gain_floor_ = gain_floor_ * power_of_two_fraction(kModeBandFloorExponent);
+    band_difference_floor_ = difference_floor_ * power_of_two_fraction(kModeBandFloorExponent);
   }
 
   // One tick: the reference for the controller from x_d(k+1), after the step x_m(k) allows.
@@ -227,7 +244,7 @@ class AdaptiveTracking {
       alpha_ = beta_ = 0;
       return;
     }
-    const adaptation_real noise_limit = adaptation_real(1u << kSignalToNoiseExponent) * noise_power_;
+    const adaptation_real noise_limit = adaptation_real(1u << kSignalToNoiseExponent) * (noise_power_ + rounding_power_);
     if (!may_adapt || gain_power_ <= noise_limit) return;
     const adaptation_real prediction_error = measured - gain_ * gain_regressor - difference_gain_ * difference_regressor;
     if (split_) {
@@ -237,9 +254,9 @@ class AdaptiveTracking {
       difference_gain_ += step_ * prediction_error * difference_regressor / (difference_power_ + difference_floor_);
       const adaptation_real band_error = weighted_measured - mode_gain_ * weighted_gain_regressor -
                                          mode_difference_gain_ * weighted_difference_regressor;
-      mode_gain_ += step_ * band_error * weighted_gain_regressor / (weighted_gain_power_ + gain_floor_);
+      mode_gain_ += step_ * band_error * weighted_gain_regressor / (weighted_gain_power_ + band_gain_floor_);
       mode_difference_gain_ +=
-          step_ * band_error * weighted_difference_regressor / (weighted_difference_power_ + difference_floor_);
+          step_ * band_error * weighted_difference_regressor / (weighted_difference_power_ + band_difference_floor_);
       mode_gain_ = clamp(mode_gain_, lowest_gain_, highest_gain_);
       mode_amplitude_ = clamp(adaptation_real(1) / mode_gain_, lowest_amplitude_, highest_amplitude_);
       mode_lead_ = clamp(-mode_difference_gain_ * mode_amplitude_ * mode_amplitude_, -lead_bound_, lead_bound_);
@@ -306,6 +323,8 @@ class AdaptiveTracking {
   adaptation_real previous_band_ = 0;
   adaptation_real alpha_ = 0, beta_ = 0;
   adaptation_real alpha_per_amplitude_ = 0, alpha_per_lead_ = 0, beta_per_amplitude_ = 0, beta_per_lead_ = 0;
+  adaptation_real band_gain_floor_ = 0, band_difference_floor_ = 0;
+  adaptation_real rounding_power_ = 0;  // the DAC's rounding as noise (split stage)
 };
 
 }  // namespace rths

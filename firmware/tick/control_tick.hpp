@@ -75,7 +75,8 @@ class ControlTick {
     // Computed once here, not at every activation: a set activates between two ticks.
     mode_weighting_ = mode_weighting(structure.reference_mode_frequency_hz, structure.time_step);
     mode_band_ = mode_weighting(structure.reference_mode_frequency_hz, structure.time_step, kModeBandDamping);
-    adaptation_.configure(coefficients, real(rig.limits.max_displacement), mode_weighting_, mode_band_);
+    adaptation_.configure(coefficients, real(rig.limits.max_displacement), mode_weighting_, mode_band_,
+                          command_scaling_.to_units(1) - command_scaling_.to_units(0));
     desired_feedthrough_ = real(coefficients.d[0]);
     safety_.configure(rig.limits, rig.tick_rate_hz);
     command_altered_ = false;
@@ -159,7 +160,8 @@ class ControlTick {
     if (!arithmetic_can_run(*image)) return;
     filter_.configure(*image);
     controller_.configure(*image);
-    adaptation_.configure(*image, real(safety_limits_max_displacement_), mode_weighting_, mode_band_);
+    adaptation_.configure(*image, real(safety_limits_max_displacement_), mode_weighting_, mode_band_,
+                          command_scaling_.to_units(1) - command_scaling_.to_units(0));
     desired_feedthrough_ = real(image->d[0]);
     if (image->flags & kFlagBumpless) {
       filter_.preset_steady_state(last_inputs_.measured_displacement);

@@ -235,6 +235,27 @@ TEST(ModeBandStage, AStuckActuatorMakesBothPairsFallBack) {
   }
 }
 
+// The split stage's gate counts the DAC's rounding as noise: a signal of about one count RMS (a
+// record's quiet tail at the test matrix's scale) takes no step when the stage knows the count,
+// and the same signal does step when it does not.
+TEST(ModeBandStage, ASignalOfAFewDacCountsTakesNoStep) {
+  const double count = 0.2 * 10 / 32768.0;  // the thesis rig's 16-bit DAC: 6.1e-5 in
+  auto run = [&](double command_step) {
+    AdaptiveTracking stage;
+    stage.configure(split_image(), kMaxDisplacement, rths::mode_weighting(kModeHz, 1 / kRate), band(), rths::real(command_step));
+    ResonantLoop loop;
+    for (std::uint32_t k = 0; k < 20000; ++k) {
+      const double desired_next = count * std::sin(2 * kPi * kModeHz * (k + 1) / kRate);  // 0.7 count RMS
+      loop.take(stage.reference(desired_next, loop.measure(), true));
+    }
+    return std::pair{stage.mode_amplitude(), stage.mode_lead_ticks()};
+  };
+  const auto gated = run(count), ungated = run(0);
+  EXPECT_EQ(gated.first, 1.0f);
+  EXPECT_EQ(gated.second, 0.0f);
+  EXPECT_NE(ungated.second, 0.0f) << "without the count the same signal steps";
+}
+
 // Without a mode frequency (a structure that gives none) a split set is the plain fit alone:
 // bit for bit the single stage without weighting. A set that asks for the split without the
 // stage is refused by the image check.

@@ -32,7 +32,7 @@ inline constexpr double kModeWeightingDamping = 0.05;
 // the band's own pair also covers the response beside the mode. Measured with the linear loop on
 // the thesis rig (robust feedback, El Centro, noise-free, both plant models): the largest NRMS
 // from 2 to 32 Hz is 0.0147 with 0.05 (at 22 Hz: the skirts of the mode keep the quasi-static
-// pair), 0.0097 with 0.1, 0.0093 with 0.15, 0.0091 with 0.2 (at 14 Hz; 0.2 costs 0.001 at 26-28 Hz).
+// pair), 0.0096 with 0.1, 0.0093 with 0.15, 0.0091 with 0.2 (at 14 Hz; 0.2 costs 0.001 at 26-28 Hz).
 inline constexpr double kModeBandDamping = 0.2;
 
 struct ModeWeighting {

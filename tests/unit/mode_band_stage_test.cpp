@@ -116,10 +116,16 @@ double desired_at(std::uint32_t k) {
   return 0.002 * std::sin(2 * kPi * 2 * t) + 0.002 * std::sin(2 * kPi * kModeHz * t);
 }
 
+// The least and largest value a parameter took over a run.
+struct Range {
+  double low, high;
+  explicit Range(double start) : low(start), high(start) {}
+  void note(double value) { low = std::min(low, value), high = std::max(high, value); }
+};
+
 struct SplitRun {
   double final_mode_error = 0;  // RMS one-tick tracking error, last second
-  double min_amplitude = 1, max_amplitude = 1, min_lead = 0, max_lead = 0;
-  double min_mode_amplitude = 1, max_mode_amplitude = 1, min_mode_lead = 0, max_mode_lead = 0;
+  Range amplitude{1}, lead{0}, mode_amplitude{1}, mode_lead{0};
 };
 
 template <typename Plant>
@@ -135,14 +141,10 @@ SplitRun close_loop(AdaptiveTracking& stage, Plant& plant, std::uint32_t ticks) 
       sum += e * e;
       ++counted;
     }
-    run.min_amplitude = std::min(run.min_amplitude, double(stage.amplitude()));
-    run.max_amplitude = std::max(run.max_amplitude, double(stage.amplitude()));
-    run.min_lead = std::min(run.min_lead, double(stage.lead_ticks()));
-    run.max_lead = std::max(run.max_lead, double(stage.lead_ticks()));
-    run.min_mode_amplitude = std::min(run.min_mode_amplitude, double(stage.mode_amplitude()));
-    run.max_mode_amplitude = std::max(run.max_mode_amplitude, double(stage.mode_amplitude()));
-    run.min_mode_lead = std::min(run.min_mode_lead, double(stage.mode_lead_ticks()));
-    run.max_mode_lead = std::max(run.max_mode_lead, double(stage.mode_lead_ticks()));
+    run.amplitude.note(stage.amplitude());
+    run.lead.note(stage.lead_ticks());
+    run.mode_amplitude.note(stage.mode_amplitude());
+    run.mode_lead.note(stage.mode_lead_ticks());
   }
   run.final_mode_error = std::sqrt(sum / counted);
   return run;
@@ -201,17 +203,16 @@ TEST(ModeBandStage, AWrongPlantPushesBothPairsToTheirBoundsNeverPast) {
   stage.configure(split_image(), kMaxDisplacement, rths::mode_weighting(kModeHz, 1 / kRate), band());
   const SplitRun run = close_loop(stage, plant, 30000);
   const double single = 1e-6;
-  EXPECT_GE(run.min_amplitude, 0.8 - single);
-  EXPECT_LE(run.max_amplitude, 1.2 + single);
-  EXPECT_GE(run.min_mode_amplitude, 0.8 - single);
-  EXPECT_LE(run.max_mode_amplitude, 1.2 + single);
-  EXPECT_GE(run.min_lead, -2.0);
-  EXPECT_LE(run.max_lead, 2.0);
-  EXPECT_GE(run.min_mode_lead, -2.0);
-  EXPECT_LE(run.max_mode_lead, 2.0);
+  for (const Range* amplitude : {&run.amplitude, &run.mode_amplitude}) {
+    EXPECT_GE(amplitude->low, 0.8 - single);
+    EXPECT_LE(amplitude->high, 1.2 + single);
+    EXPECT_NEAR(amplitude->high, 1.2, single) << "each pair reached its amplitude bound";
+  }
+  for (const Range* lead : {&run.lead, &run.mode_lead}) {
+    EXPECT_GE(lead->low, -2.0);
+    EXPECT_LE(lead->high, 2.0);
+  }
   EXPECT_GT(stage.bound_hits(), 0u);
-  EXPECT_NEAR(run.max_amplitude, 1.2, single) << "the quasi-static pair reached its amplitude bound";
-  EXPECT_NEAR(run.max_mode_amplitude, 1.2, single) << "the mode pair reached its amplitude bound";
 }
 
 // A stuck actuator: the one-tick error exceeds half the signal, both pairs return to (1, 0) and

@@ -78,7 +78,8 @@ TEST(CalibrationPages, RunningTestAcceptsOnlyBumpless) {
 }
 
 // An adaptive set (issue 14) activates like any other; one whose adaptation bytes are out of
-// range, or set without their flag, is refused by name and the running set stays.
+// range, or set without their flag, is refused by name and the running set stays; the same for
+// the split stage's flag.
 TEST(CalibrationPages, AnAdaptiveSetActivatesAndABadOneNeverReachesTheTick) {
   static CalibrationPages pages;
   test::MemoryStore store;
@@ -109,6 +110,23 @@ TEST(CalibrationPages, AnAdaptiveSetActivatesAndABadOneNeverReachesTheTick) {
   EXPECT_EQ(pages.activate_staged(idle_request(&store)), Status::bad_adaptation);
   EXPECT_EQ(pages.active().design_id, 7u);
   EXPECT_EQ(store.saves, 1) << "only the good set was stored";
+
+  // The split stage (kFlagAdaptiveModeBand) travels the same way; the flag without the stage it
+  // is a part of is refused by name and the running set stays.
+  CoefficientImage split = test::linear_inverse(15.0, 10, kFlagAdaptiveTracking | kFlagAdaptiveModeBand);
+  split.adaptation = {8, 8, 20, 32};
+  seal_coefficient_image(split);
+  pages.staged() = split;
+  ASSERT_EQ(pages.activate_staged(idle_request(&store)), Status::ok);
+  const CoefficientImage* split_taken = pages.take_pending();
+  ASSERT_NE(split_taken, nullptr);
+  EXPECT_TRUE(test::same_bytes(*split_taken, split));
+  CoefficientImage orphan_band = test::linear_inverse(15.0, 11, kFlagAdaptiveModeBand);
+  seal_coefficient_image(orphan_band);
+  pages.staged() = orphan_band;
+  EXPECT_EQ(pages.activate_staged(idle_request(&store)), Status::bad_adaptation);
+  EXPECT_EQ(pages.take_pending(), nullptr) << "nothing published";
+  EXPECT_EQ(pages.active().design_id, 10u) << "the split set stays";
 }
 
 // The tick (a second thread standing in for the timer interrupt) takes sets while the main loop

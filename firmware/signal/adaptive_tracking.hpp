@@ -247,20 +247,7 @@ class AdaptiveTracking {
     const adaptation_real noise_limit = adaptation_real(1u << kSignalToNoiseExponent) * (noise_power_ + rounding_power_);
     if (!may_adapt || gain_power_ <= noise_limit) return;
     const adaptation_real prediction_error = measured - gain_ * gain_regressor - difference_gain_ * difference_regressor;
-    if (split_) {
-      // Two plain regressions, each normalised by its own regressors' powers: the whole signal
-      // for the quasi-static pair, the band for the mode pair.
-      gain_ += step_ * prediction_error * gain_regressor / (gain_power_ + gain_floor_);
-      difference_gain_ += step_ * prediction_error * difference_regressor / (difference_power_ + difference_floor_);
-      const adaptation_real band_error = weighted_measured - mode_gain_ * weighted_gain_regressor -
-                                         mode_difference_gain_ * weighted_difference_regressor;
-      mode_gain_ += step_ * band_error * weighted_gain_regressor / (weighted_gain_power_ + band_gain_floor_);
-      mode_difference_gain_ +=
-          step_ * band_error * weighted_difference_regressor / (weighted_difference_power_ + band_difference_floor_);
-      mode_gain_ = clamp(mode_gain_, lowest_gain_, highest_gain_);
-      mode_amplitude_ = clamp(adaptation_real(1) / mode_gain_, lowest_amplitude_, highest_amplitude_);
-      mode_lead_ = clamp(-mode_difference_gain_ * mode_amplitude_ * mode_amplitude_, -lead_bound_, lead_bound_);
-    } else if (weighted) {
+    if (weighted && !split_) {
       // The gradient of e^2 + 2^kModeWeightExponent e_w^2, each parameter normalised by its two
       // regressors' powers weighted the same way.
       const adaptation_real weighted_error =
@@ -271,18 +258,33 @@ class AdaptiveTracking {
           step_ * (prediction_error * difference_regressor + mode_weight_ * weighted_error * weighted_difference_regressor) /
           (difference_power_ + mode_weight_ * weighted_difference_power_ + difference_floor_);
     } else {
+      // The plain fit: the single stage without a mode, or the split stage's quasi-static pair.
       gain_ += step_ * prediction_error * gain_regressor / (gain_power_ + gain_floor_);
       difference_gain_ += step_ * prediction_error * difference_regressor / (difference_power_ + difference_floor_);
     }
-    // The model's gain stays where its inverse is inside the amplitude bound (and far from 0).
-    gain_ = clamp(gain_, lowest_gain_, highest_gain_);
-    amplitude_ = clamp(adaptation_real(1) / gain_, lowest_amplitude_, highest_amplitude_);
-    lead_ = clamp(-difference_gain_ * amplitude_ * amplitude_, -lead_bound_, lead_bound_);
+    invert(gain_, difference_gain_, amplitude_, lead_);
     if (split_) {
+      // The mode pair: the same regression on both sides through the band, normalised by the
+      // band's own regressor powers.
+      const adaptation_real band_error = weighted_measured - mode_gain_ * weighted_gain_regressor -
+                                         mode_difference_gain_ * weighted_difference_regressor;
+      mode_gain_ += step_ * band_error * weighted_gain_regressor / (weighted_gain_power_ + band_gain_floor_);
+      mode_difference_gain_ +=
+          step_ * band_error * weighted_difference_regressor / (weighted_difference_power_ + band_difference_floor_);
+      invert(mode_gain_, mode_difference_gain_, mode_amplitude_, mode_lead_);
       const adaptation_real amplitude_difference = mode_amplitude_ - amplitude_, lead_difference = mode_lead_ - lead_;
       alpha_ = alpha_per_amplitude_ * amplitude_difference + alpha_per_lead_ * lead_difference;
       beta_ = beta_per_amplitude_ * amplitude_difference + beta_per_lead_ * lead_difference;
     }
+  }
+
+  // A model's first-order inverse, bounded: its gain stays where the inverse is inside the
+  // amplitude bound (and far from 0), amplitude = 1 / g0, lead = -g1 / g0^2 within the lead bound.
+  void invert(adaptation_real& model_gain, adaptation_real model_difference_gain, adaptation_real& amplitude,
+              adaptation_real& lead) {
+    model_gain = clamp(model_gain, lowest_gain_, highest_gain_);
+    amplitude = clamp(adaptation_real(1) / model_gain, lowest_amplitude_, highest_amplitude_);
+    lead = clamp(-model_difference_gain * amplitude * amplitude, -lead_bound_, lead_bound_);
   }
 
   adaptation_real clamp(adaptation_real value, adaptation_real low, adaptation_real high) {

@@ -75,8 +75,7 @@ class ControlTick {
     // Computed once here, not at every activation: a set activates between two ticks.
     mode_weighting_ = mode_weighting(structure.reference_mode_frequency_hz, structure.time_step);
     mode_band_ = mode_weighting(structure.reference_mode_frequency_hz, structure.time_step, kModeBandDamping);
-    adaptation_.configure(coefficients, real(rig.limits.max_displacement), mode_weighting_, mode_band_,
-                          command_scaling_.to_units(1) - command_scaling_.to_units(0));
+    configure_adaptation(coefficients);
     desired_feedthrough_ = real(coefficients.d[0]);
     safety_.configure(rig.limits, rig.tick_rate_hz);
     command_altered_ = false;
@@ -148,6 +147,14 @@ class ControlTick {
   const AdaptiveTracking& adaptation() const { return adaptation_; }
 
  private:
+  // The adaptive stage for a set, at configuration and at every activation: the structure's mode
+  // band-passes computed once in configure(), the rig's displacement limit for its excitation
+  // floor, and one DAC count in displacement units for the split stage's gate.
+  void configure_adaptation(const CoefficientImage& image) {
+    adaptation_.configure(image, real(safety_limits_max_displacement_), mode_weighting_, mode_band_,
+                          command_scaling_.to_units(1) - command_scaling_.to_units(0));
+  }
+
   // A set published by the calibration pages replaces the filter and controller coefficients
   // at a tick boundary. A bumpless set (kFlagBumpless, the only kind accepted while a test
   // runs) starts from the filter's steady state at the last measurement and the controller
@@ -160,8 +167,7 @@ class ControlTick {
     if (!arithmetic_can_run(*image)) return;
     filter_.configure(*image);
     controller_.configure(*image);
-    adaptation_.configure(*image, real(safety_limits_max_displacement_), mode_weighting_, mode_band_,
-                          command_scaling_.to_units(1) - command_scaling_.to_units(0));
+    configure_adaptation(*image);
     desired_feedthrough_ = real(image->d[0]);
     if (image->flags & kFlagBumpless) {
       filter_.preset_steady_state(last_inputs_.measured_displacement);

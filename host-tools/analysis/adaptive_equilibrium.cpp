@@ -46,10 +46,6 @@ struct NormalEquations {
   }
 };
 
-}  // namespace
-
-namespace {
-
 // The normal equations solved and the inverse clamped as the firmware clamps it: false when the
 // signal gives no excitation (the stage then stays at (1, 0)).
 bool solve_pair(const NormalEquations& normal, const TrackingAdaptation& bounds, double& gain, double& difference_gain,
@@ -67,6 +63,15 @@ bool solve_pair(const NormalEquations& normal, const TrackingAdaptation& bounds,
   lead_ticks = std::clamp(lead, -lead_bound, lead_bound);
   at_bound = at_bound || clamped_gain != gain || lead != lead_ticks;
   return true;
+}
+
+// A frozen stage's prefilter merged in front of the controller, the stage's flags and parameters
+// cleared: the linear set every analysis takes.
+CoefficientImage as_linear_set(const CoefficientImage& image, const StateSpace& prefilter) {
+  CoefficientImage linear = image;
+  linear.flags &= ~(kFlagAdaptiveTracking | kFlagAdaptiveModeBand);
+  linear.adaptation = TrackingAdaptation{};
+  return with_reference_prefilter(linear, prefilter);
 }
 
 }  // namespace
@@ -134,10 +139,7 @@ CoefficientImage with_frozen_mode_band(const CoefficientImage& image, double amp
   prefilter.c(0, 1) = (alpha + beta) * sine;
   prefilter.c(0, 2) = (alpha + beta) * cosine - beta;
   prefilter.d = Eigen::MatrixXd::Constant(1, 1, amplitude + lead_ticks);
-  CoefficientImage linear = image;
-  linear.flags &= ~(kFlagAdaptiveTracking | kFlagAdaptiveModeBand);
-  linear.adaptation = TrackingAdaptation{};
-  return with_reference_prefilter(linear, prefilter);
+  return as_linear_set(image, prefilter);
 }
 
 CoefficientImage with_frozen_equilibrium(const CoefficientImage& image, const AdaptiveEquilibrium& e,
@@ -153,10 +155,7 @@ CoefficientImage with_frozen_adaptation(const CoefficientImage& image, double am
   prefilter.b = Eigen::MatrixXd::Ones(1, 1);
   prefilter.c = Eigen::MatrixXd::Constant(1, 1, -lead_ticks);
   prefilter.d = Eigen::MatrixXd::Constant(1, 1, amplitude + lead_ticks);
-  CoefficientImage linear = image;
-  linear.flags &= ~(kFlagAdaptiveTracking | kFlagAdaptiveModeBand);
-  linear.adaptation = TrackingAdaptation{};
-  return with_reference_prefilter(linear, prefilter);
+  return as_linear_set(image, prefilter);
 }
 
 }  // namespace rths::host

@@ -208,19 +208,23 @@ std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup) {
                                   mode_weighting(structure.reference_frequency_hz, settings.period),
                                   mode_band_of(strategy.model.image, structure.reference_frequency_hz, settings.period));
     };
-    const auto model_at = [&](double hz) {
-      if (!sweep.adaptive) return strategy.model;
-      const AdaptiveEquilibrium e = equilibrium_at(hz);
+    const auto frozen_at = [&](double hz, const AdaptiveEquilibrium& e) {
       StrategyModel frozen = strategy.model;
       frozen.image = with_frozen_equilibrium(
           strategy.model.image, e,
           mode_band_of(strategy.model.image, setup.structure_at(hz).reference_frequency_hz, settings.period));
       return frozen;
     };
+    const auto model_at = [&](double hz) { return sweep.adaptive ? frozen_at(hz, equilibrium_at(hz)) : strategy.model; };
     std::vector<bool> discrete_stable, continuous_stable;
+    std::vector<CoefficientImage> frozen_images;  // an adaptive set's, at each sweep point
     for (double hz : setup.sweep_hz) {
-      const StrategyModel model = model_at(hz);
-      if (sweep.adaptive) sweep.equilibria.push_back(equilibrium_at(hz));
+      StrategyModel model = strategy.model;
+      if (sweep.adaptive) {
+        sweep.equilibria.push_back(equilibrium_at(hz));
+        model = frozen_at(hz, sweep.equilibria.back());
+        frozen_images.push_back(model.image);
+      }
       sweep.points.push_back(analyse_point(setup.structure_at(hz), setup.plant, model, settings));
       AnalysisPoint& point = sweep.points.back();
       if (!setup.accuracy_test_file.empty()) {
@@ -246,7 +250,7 @@ std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup) {
       // A split stage's band-pass reaches above 50 Hz too: its frozen image's own response.
       const TrackingPeak peak =
           e.mode_band ? tracking_peak(tracking_response_above(zero_order_hold(setup.plant, settings.period),
-                                                              model_at(sweep.points[i].frequency_hz).image, 50, settings.period),
+                                                              frozen_images[i], 50, settings.period),
                                       settings.period)
                       : tracking_peak(response, settings.period, e.amplitude, e.lead_ticks);
       if (peak.gain > sweep.tracking_peak_above_50_hz_with_stage.gain)

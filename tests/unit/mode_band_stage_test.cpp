@@ -124,7 +124,7 @@ struct Range {
 };
 
 struct SplitRun {
-  double final_mode_error = 0;  // RMS one-tick tracking error, last second
+  double final_rms_error = 0;  // RMS one-tick tracking error, last second
   Range amplitude{1}, lead{0}, mode_amplitude{1}, mode_lead{0};
 };
 
@@ -146,7 +146,7 @@ SplitRun close_loop(AdaptiveTracking& stage, Plant& plant, std::uint32_t ticks) 
     run.mode_amplitude.note(stage.mode_amplitude());
     run.mode_lead.note(stage.mode_lead_ticks());
   }
-  run.final_mode_error = std::sqrt(sum / counted);
+  run.final_rms_error = std::sqrt(sum / counted);
   return run;
 }
 
@@ -183,9 +183,9 @@ TEST(ModeBandStage, FitsEachBandAsTheLeastSquaresEquilibriumAndTracksBetterThanO
   EXPECT_FALSE(single.mode_band());
   ResonantLoop same;
   const SplitRun one_pair = close_loop(single, same, 60000);
-  std::printf("one-tick RMS tracking error: split %.3g in, one pair weighted at the mode %.3g in\n", split.final_mode_error,
-              one_pair.final_mode_error);
-  EXPECT_LT(split.final_mode_error, one_pair.final_mode_error / 1.5);
+  std::printf("one-tick RMS tracking error: split %.3g in, one pair weighted at the mode %.3g in\n", split.final_rms_error,
+              one_pair.final_rms_error);
+  EXPECT_LT(split.final_rms_error, one_pair.final_rms_error / 1.5);
 }
 
 // A plant far outside the bounds (half the gain, two ticks late): both pairs go to their bounds

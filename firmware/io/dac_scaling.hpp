@@ -18,8 +18,13 @@ class DacChannelScaling {
     offset_ = real(calibration.offset);
   }
 
-  std::int32_t to_counts(real value) const {
-    const real counts = (value - offset_) * counts_per_unit_;
+  std::int32_t to_counts(real value) const { return rounded(exact_counts(value)); }
+
+  // The command in counts before rounding (NaN stays NaN: rounded() maps it to mid-scale).
+  real exact_counts(real value) const { return (value - offset_) * counts_per_unit_; }
+
+  // Counts to the nearest whole count, saturating at the converter's ends.
+  std::int32_t rounded(real counts) const {
     if (!(counts == counts)) return 0;  // NaN
     if (counts >= real(max_count_)) return max_count_;
     if (counts <= real(-max_count_ - 1)) return -max_count_ - 1;

@@ -5,6 +5,7 @@
 #include "firmware/calibration/calibration_pages.hpp"
 #include "firmware/coefficients/coefficient_image.hpp"
 #include "firmware/io/adc_scaling.hpp"
+#include "firmware/io/dac_noise_shaping.hpp"
 #include "firmware/io/dac_scaling.hpp"
 #include "firmware/safety/anti_windup.hpp"
 #include "firmware/safety/safety_supervisor.hpp"
@@ -69,6 +70,8 @@ class ControlTick {
     displacement_scaling_.configure(rig.displacement_sensor);
     force_scaling_.configure(rig.force_sensor);
     command_scaling_.configure(rig.command_output, rig.dac_bits);
+    command_shaping_.configure(rig.dac_noise_shaping, command_scaling_.to_counts(real(-rig.limits.max_command)),
+                               command_scaling_.to_counts(real(rig.limits.max_command)));
     filter_.configure(coefficients);
     controller_.configure(coefficients);
     safety_limits_max_displacement_ = rig.limits.max_displacement;
@@ -114,7 +117,9 @@ class ControlTick {
     commit_controller(reference, filtered_displacement, requested_command, command, saturated);
     command_altered_ = saturated || command != requested_command;
 
-    const std::int32_t dac_counts = command_scaling_.to_counts(command);
+    // The DAC's rounding error is carried on only while the loop's own command is written.
+    const bool loop_command = safety_.state() == SafetyState::running && !command_altered_;
+    const std::int32_t dac_counts = command_shaping_.to_counts(command_scaling_, command, loop_command);
     board_.write_interlock_outputs(safety_.outputs());
     board_.write_dac(dac_counts);
 
@@ -191,6 +196,7 @@ class ControlTick {
   AdcChannelScaling displacement_scaling_;
   AdcChannelScaling force_scaling_;
   DacChannelScaling command_scaling_;
+  DacNoiseShaping command_shaping_;
   typename Arithmetic::FeedbackFilter filter_;
   NumericalSubstructure substructure_;
   typename Arithmetic::TrackingController controller_;

@@ -26,6 +26,8 @@ struct RigConfiguration {
   ChannelCalibration force_sensor;         // load cell: units per volt
   ChannelCalibration command_output;       // DAC: displacement units per volt of command
   int dac_bits;                            // 16 or 18
+  // First-order noise shaping of the DAC's rounding (firmware/io/dac_noise_shaping.hpp).
+  bool dac_noise_shaping = false;
   CommandLimits limits;
 };
 

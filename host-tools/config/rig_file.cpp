@@ -230,7 +230,7 @@ Rig parse_rig(const JsonFields& fields) {
 
   const JsonFields sensors = fields.object("sensors");
   sensors.only({"lvdt_units_per_volt", "load_cell_units_per_volt", "command_units_per_volt", "dac_bits",
-                "lvdt_noise_rms", "load_cell_noise_rms", "noise_seed", "io_latency_ticks",
+                "dac_noise_shaping", "lvdt_noise_rms", "load_cell_noise_rms", "noise_seed", "io_latency_ticks",
                 "fixed_point_displacement_range"});
   SensorModel& model_sensors = rig.emulated.sensors;
   model_sensors.displacement_sensor = calibration(sensors, "lvdt_units_per_volt");
@@ -254,6 +254,8 @@ Rig parse_rig(const JsonFields& fields) {
   rig.firmware.force_sensor = model_sensors.force_sensor;
   rig.firmware.command_output = model_sensors.command_input;
   rig.firmware.dac_bits = model_sensors.dac_bits;
+  // The firmware's, not the converter's: the emulated DAC converts whatever counts it is given.
+  rig.firmware.dac_noise_shaping = sensors.boolean_or("dac_noise_shaping", false);
 
   const JsonFields limits = fields.object("limits");
   parse_limits(limits, rig.firmware.tick_rate_hz, rig.firmware.limits);

@@ -35,15 +35,35 @@ double white_noise_output_variance(const StateSpace& system, int input, int row)
   return (system.c.row(row) * gramian * system.c.row(row).transpose())(0, 0) + d * d;
 }
 
+double differenced_white_noise_output_variance(const StateSpace& system, int input, int row) {
+  // x(k+1) = A x + b (e(k) - s(k)), s(k+1) = e(k), y = c x + d (e(k) - s(k)).
+  const Eigen::Index n = system.a.rows();
+  StateSpace cascade;
+  cascade.a = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  cascade.a.topLeftCorner(n, n) = system.a;
+  cascade.a.topRightCorner(n, 1) = -system.b.col(input);
+  cascade.b = Eigen::MatrixXd::Zero(n + 1, 1);
+  cascade.b.topRows(n) = system.b.col(input);
+  cascade.b(n, 0) = 1;
+  cascade.c = Eigen::MatrixXd::Zero(1, n + 1);
+  cascade.c.leftCols(n) = system.c.row(row);
+  cascade.c(0, n) = -system.d(row, input);
+  cascade.d = Eigen::MatrixXd::Constant(1, 1, system.d(row, input));
+  return white_noise_output_variance(cascade, 0, 0);
+}
+
 LoopNoisePrediction predict_loop_noise(const PartitionedStructure& structure, const StateSpace& plant,
                                        const CoefficientImage& image, int latency, const SensorModel& sensors,
-                                       const std::vector<double>& ground, std::size_t ticks, double peak) {
+                                       const std::vector<double>& ground, std::size_t ticks, double peak,
+                                       bool dac_noise_shaping) {
   if (!(peak > 0)) throw std::invalid_argument("the reference never moves");
   const double period = 1.0 / image.sample_rate_hz;
   const StateSpace loop = discrete_rths_loop_converter_inputs(structure, plant, image, period, latency);
   if (!(spectral_radius(loop.a) < 1)) throw std::invalid_argument("the linear RTHS loop is unstable");
   // Energy of the impulse response from each source to x: inputs 0 command, 1 x_m, 2 force.
-  const double to_command = white_noise_output_variance(loop, 0, 0), to_displacement = white_noise_output_variance(loop, 1, 0),
+  const double to_command = dac_noise_shaping ? differenced_white_noise_output_variance(loop, 0, 0)
+                                             : white_noise_output_variance(loop, 0, 0),
+               to_displacement = white_noise_output_variance(loop, 1, 0),
                to_force = white_noise_output_variance(loop, 2, 0);
   const ConverterSteps steps = converter_steps(sensors);
   LoopNoisePrediction p;

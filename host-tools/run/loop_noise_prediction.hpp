@@ -40,6 +40,11 @@ ConverterSteps converter_steps(const SensorModel& sensors);
 // Throws std::invalid_argument for a system that is not stable.
 double white_noise_output_variance(const StateSpace& system, int input, int row);
 
+// The same with the white noise passed through 1 - z^-1 first: the DAC's rounding under
+// first-order noise shaping (firmware/io/dac_noise_shaping.hpp). The cascade's own state holds
+// the last tick's noise; its variance is computed as above.
+double differenced_white_noise_output_variance(const StateSpace& system, int input, int row);
+
 struct LoopNoisePrediction {
   // RMS of the structure's displacement x that each source alone causes.
   double command_rounding_rms = 0, displacement_rounding_rms = 0, force_rounding_rms = 0;
@@ -56,10 +61,11 @@ struct LoopNoisePrediction {
 // on the linear plant, driven by the test's record (ticks of it) and by the sources above; the
 // parts normalised by `reference_peak`, the reference's peak over those ticks (the run's
 // RthsMetrics::reference_peak). Throws std::invalid_argument when that loop is unstable or the
-// peak is not positive.
+// peak is not positive. `dac_noise_shaping`: the firmware shapes the DAC's rounding
+// (RigConfiguration::dac_noise_shaping), so the DAC's part is differenced white rounding.
 LoopNoisePrediction predict_loop_noise(const PartitionedStructure& structure, const StateSpace& plant_continuous,
                                        const CoefficientImage& image, int io_latency_ticks, const SensorModel& sensors,
                                        const std::vector<double>& ground_acceleration, std::size_t ticks,
-                                       double reference_peak);
+                                       double reference_peak, bool dac_noise_shaping = false);
 
 }  // namespace rths::host

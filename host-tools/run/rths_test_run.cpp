@@ -228,7 +228,7 @@ void SteppableTestRun::predict_noise(TestOutcome& outcome) const {
     }
     const LoopNoisePrediction p = predict_loop_noise(setup_.partition, plant, image, sensors.io_latency_ticks, sensors,
                                                      setup_.ground_acceleration, outcome.rths.size(),
-                                                     outcome.metrics.reference_peak);
+                                                     outcome.metrics.reference_peak, setup_.rig.firmware.dac_noise_shaping);
     if (!std::isfinite(p.with_noise_normalised_rms_rths_error)) return;  // never a result
     outcome.noise_prediction = p;
     outcome.has_noise_prediction = true;
@@ -451,9 +451,10 @@ std::string summary_text(const TestSetup& setup, const TestOutcome& outcome) {
     const ConverterSteps steps = converter_steps(setup.rig.emulated.sensors);
     std::snprintf(text, sizeof text,
                   "predicted by the linear loop (white rounding of one count, white sensor noise; in quadrature): "
-                  "the loop %.4g; the converters' rounding %.3g (DAC %.3g, displacement ADC %.3g, force ADC %.3g; the "
+                  "the loop %.4g; the converters' rounding %.3g (DAC %.3g%s, displacement ADC %.3g, force ADC %.3g; the "
                   "reference peak is %.1f DAC counts); without noise %.4g (achieved %.4g)\n",
                   p->linear_normalised_rms_rths_error, p->rounding_normalised_rms_rths_error, p->command_rounding_rms / peak,
+                  setup.rig.firmware.dac_noise_shaping ? " noise-shaped" : "",
                   p->displacement_rounding_rms / peak, p->force_rounding_rms / peak, peak / steps.command,
                   p->without_noise_normalised_rms_rths_error,
                   outcome.has_noise_free ? outcome.noise_free_metrics.normalised_rms_rths_error : m.normalised_rms_rths_error);

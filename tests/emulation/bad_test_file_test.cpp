@@ -50,6 +50,8 @@ TEST(BadTestFile, EachBadFieldIsNamed) {
       {"/ground_motion/units", "furlongs", "/ground_motion/units"},
       {"/ground_motion/file", "/nonexistent/record.AT2", "/ground_motion/file"},
       {"/rig/sensors/dac_bits", 12, "/rig/sensors/dac_bits"},
+      {"/rig/sensors/dac_noise_shaping", "yes", "/rig/sensors/dac_noise_shaping"},
+      {"/rig/sensors/dac_noise_shaping", 1, "/rig/sensors/dac_noise_shaping"},
       {"/rig/sensors/lvdt_noise_rms", -1e-4, "/rig/sensors/lvdt_noise_rms"},
       {"/rig/limits/max_displacement", 3.0, "/rig/limits/max_displacement"},
       {"/rig/actuator/denominator", nlohmann::json::array({1.0}), "/rig/actuator/denominator"},

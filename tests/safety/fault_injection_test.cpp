@@ -74,6 +74,13 @@ TEST_P(EveryFault, IsDetectedReactedToAndLatched) {
   // true displacement within 0.2 in of the soft stroke limit.
   EXPECT_LE(r.invariants.largest_step, limits.max_command_step * (1 + 1e-12));
   EXPECT_LT(r.peak_true_displacement, limits.max_displacement + 0.2);
+  // Every fault path writes the supervisor's command rounded; with the DAC noise-shaped
+  // (thesis-mode-band-5hz.json's rig) the shaping did run before the fault, and not after it.
+  EXPECT_EQ(r.fault_ticks_off_the_command, 0u) << scenario.name;
+  if (setup.scenario.rig.dac_noise_shaping)
+    EXPECT_GT(r.running_ticks_shaped, 0u) << scenario.name;
+  else
+    EXPECT_EQ(r.running_ticks_shaped, 0u) << scenario.name;
 }
 
 INSTANTIATE_TEST_SUITE_P(Safety, EveryFault,

@@ -96,6 +96,11 @@ struct ScenarioResult {
   double peak_true_displacement = 0.0;
   double peak_true_force = 0.0;
   InvariantChecker invariants;
+  // The DAC on a fault path: ticks outside "running" whose counts are not the supervisor's
+  // command rounded (must be none: a noise-shaped DAC carries nothing into a fault), and
+  // running ticks whose counts differ from that rounding (the shaping at work, when on).
+  std::uint32_t fault_ticks_off_the_command = 0;
+  std::uint32_t running_ticks_shaped = 0;
 };
 
 inline double absolute(double x) { return x < 0 ? -x : x; }
@@ -218,6 +223,13 @@ ScenarioResult run_fault_scenario(const ScenarioSetup& setup, const FaultScenari
     rig.advance();
     result.invariants.observe(board.last_record, queued == SafetyCommand::reset,
                               tick.safety().last_command_result());
+    const TickRecord& written = board.last_record;
+    if (written.dac_counts != dac.to_counts(written.command)) {
+      if (written.safety_state == SafetyState::running)
+        ++result.running_ticks_shaped;
+      else
+        ++result.fault_ticks_off_the_command;
+    }
     const double x = absolute(rig.displacement());
     const double f = absolute(rig.force());
     if (x > result.peak_true_displacement) result.peak_true_displacement = x;

@@ -24,7 +24,8 @@ struct HostSetup {
 // linear inverse compensation (feed-forward only: x_c does not depend on x_m), the H-infinity
 // design with the adaptive amplitude and lead stage (issue 14: every fault's path to the DAC also
 // through a reference that adapts), and the robust feedback with the split stage (a second pair
-// for the band at the mode, kFlagAdaptiveModeBand).
+// for the band at the mode, kFlagAdaptiveModeBand) on a rig whose DAC the firmware noise-shapes
+// (examples/rigs/thesis-rig-dac-shaped.json: every fault's path to a DAC that carries its rounding).
 inline constexpr const char* kThesisTestFiles[] = {"examples/tests/thesis-worst-case-5hz.json",
                                                    "examples/tests/thesis-linear-inverse-5hz.json",
                                                    "examples/tests/thesis-adaptive-5hz.json",

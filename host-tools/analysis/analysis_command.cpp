@@ -245,6 +245,10 @@ std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup) {
     const std::vector<TrackingSample> response =
         tracking_response_above(zero_order_hold(setup.plant, settings.period), strategy.model.image, 50, settings.period);
     sweep.tracking_peak_above_50_hz = tracking_peak(response, settings.period);
+    sweep.reference_path_bound =
+        least_reference_path_lag(zero_order_hold(setup.plant, settings.period), strategy.model.image, settings.period,
+                                 kBoundBandHz, kBoundCapFromHz, kBoundCap, kBoundMaxGain,
+                                 std::vector<double>(std::begin(kBoundAtHz), std::end(kBoundAtHz)));
     for (std::size_t i = 0; i < sweep.equilibria.size(); ++i) {
       const AdaptiveEquilibrium& e = sweep.equilibria[i];
       // A split stage's band-pass reaches above 50 Hz too: its frozen image's own response.
@@ -345,6 +349,20 @@ int analyze(const AnalyzeArguments& arguments) {
       const TrackingPeak& peak = sweep.tracking_peak_above_50_hz;
       std::fprintf(text, "%s tracking |x_m/x_d| above 50 Hz: at most %.3f (at %.2f Hz)%s\n", strategy.model.name.c_str(), peak.gain,
                    peak.hz, sweep.adaptive ? " (the feedback alone; with the stage: below)" : "");
+      const ReferencePathBound& b = sweep.reference_path_bound;
+      if (!b.at.empty()) {
+        std::string lags, where;
+        for (const ReferencePathLag& l : b.at) {
+          lags += (lags.empty() ? "" : " / ") + std::to_string(l.least_lag_ms).substr(0, 6);
+          where += (where.empty() ? "" : " / ") + std::to_string(int(std::lround(l.hz)));
+        }
+        std::fprintf(text,
+                     "%s a reference path before it holding |x_m/x_d| to 1 up to %.0f Hz and to %.1f from %.0f Hz lags the "
+                     "floor at least %s ms at %s Hz (negative: lead to spare; the minimum-phase bound, |R| at most %.0f: "
+                     "reached from %.1f Hz)\n",
+                     strategy.model.name.c_str(), b.band_hz, b.cap, b.cap_from_hz, lags.c_str(), where.c_str(), b.max_gain,
+                     b.gain_ceiling_from_hz);
+      }
     }
     if (!strategy.design) continue;
     const HInfinityDesign& d = *strategy.design;
@@ -381,6 +399,20 @@ int analyze(const AnalyzeArguments& arguments) {
           << number(p.floor_normalised_rms_rths_error) << "\n";
     nlohmann::json entry;
     entry["tracking_peak_above_50_hz"] = {{"gain", sweep.tracking_peak_above_50_hz.gain}, {"hz", sweep.tracking_peak_above_50_hz.hz}};
+    if (!sweep.reference_path_bound.at.empty()) {
+      const ReferencePathBound& b = sweep.reference_path_bound;
+      nlohmann::json lags = nlohmann::json::array();
+      for (const ReferencePathLag& l : b.at)
+        lags.push_back({{"hz", l.hz},
+                        {"least_lag_ms", json_number(l.least_lag_ms)},
+                        {"reference_path_gain", json_number(l.reference_path_gain)}});
+      entry["reference_path_bound"] = {{"band_hz", b.band_hz},
+                                       {"cap_from_hz", b.cap_from_hz},
+                                       {"cap", b.cap},
+                                       {"max_gain", b.max_gain},
+                                       {"gain_ceiling_from_hz", json_number(b.gain_ceiling_from_hz)},
+                                       {"at", lags}};
+    }
     const auto limit_json = [](const StabilityLimit& l) {
       return nlohmann::json{{"stable_to_hz", json_number(l.refined_hz)},
                             {"last_stable_sweep_hz", json_number(l.last_stable_hz)},

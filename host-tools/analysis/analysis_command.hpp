@@ -5,6 +5,7 @@
 
 #include "host-tools/analysis/adaptive_equilibrium.hpp"
 #include "host-tools/analysis/analysis_file.hpp"
+#include "host-tools/analysis/reference_path_bound.hpp"
 // `rths analyze ANALYSIS.json [--out DIR]`: for each strategy over the sweep: stability
 // (discrete, tick-exact; continuous), Es, tracking amplitude and delay, delay bounds, the
 // stability limit; CSV tables, a JSON summary and PNG figures like the thesis's Figures 5, 7,
@@ -29,7 +30,12 @@ struct StrategySweep {
   TrackingPeak tracking_peak_above_50_hz;
   TrackingPeak tracking_peak_above_50_hz_with_stage;
   double tracking_peak_equilibrium_of_hz = NAN;
+  // The least lag any reference path before this image's feedback can have with |x_m/x_d| held
+  // to 1 up to kBoundBandHz and to 1.5 from 50 Hz (reference_path_bound.hpp), at kBoundAtHz.
+  ReferencePathBound reference_path_bound;
 };
+inline constexpr double kBoundBandHz = 30, kBoundCapFromHz = 50, kBoundCap = 1.5, kBoundMaxGain = 10;
+inline constexpr double kBoundAtHz[] = {5, 10, 20, 30};
 
 std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup);
 

@@ -47,7 +47,6 @@ class DacNoiseShaping {
     return counts;
   }
 
-  bool enabled() const { return enabled_; }
   real carried_counts() const { return carried_counts_; }
 
  private:

@@ -353,8 +353,11 @@ int analyze(const AnalyzeArguments& arguments) {
       if (!b.at.empty()) {
         std::string lags, where;
         for (const ReferencePathLag& l : b.at) {
-          lags += (lags.empty() ? "" : " / ") + std::to_string(l.least_lag_ms).substr(0, 6);
-          where += (where.empty() ? "" : " / ") + std::to_string(int(std::lround(l.hz)));
+          char value[48];
+          std::snprintf(value, sizeof value, "%s%.3f", lags.empty() ? "" : " / ", l.least_lag_ms);
+          lags += value;
+          std::snprintf(value, sizeof value, "%s%.0f", where.empty() ? "" : " / ", l.hz);
+          where += value;
         }
         std::fprintf(text,
                      "%s a reference path before it holding |x_m/x_d| to 1 up to %.0f Hz and to %.1f from %.0f Hz lags the "

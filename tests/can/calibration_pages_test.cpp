@@ -84,31 +84,38 @@ TEST(CalibrationPages, AnAdaptiveSetActivatesAndABadOneNeverReachesTheTick) {
   static CalibrationPages pages;
   test::MemoryStore store;
   pages.boot(nullptr, make_inner_loop_only_image(kThesisTickRateHz), kThesisTickRateHz);
+  // A good set activates and reaches the tick byte for byte.
+  const auto activates = [&](const CoefficientImage& image) {
+    pages.staged() = image;
+    ASSERT_EQ(pages.activate_staged(idle_request(&store)), Status::ok);
+    const CoefficientImage* taken = pages.take_pending();
+    ASSERT_NE(taken, nullptr);
+    EXPECT_TRUE(test::same_bytes(*taken, image));
+  };
+  // A bad one is refused by name, nothing is published, and the running set stays.
+  const auto refused = [&](const CoefficientImage& image, std::uint32_t running_design) {
+    pages.staged() = image;
+    EXPECT_EQ(pages.activate_staged(idle_request(&store)), Status::bad_adaptation) << image.design_id;
+    EXPECT_EQ(pages.last_activation_status(), Status::bad_adaptation) << image.design_id;
+    EXPECT_EQ(pages.take_pending(), nullptr) << "nothing published: " << image.design_id;
+    EXPECT_EQ(pages.active().design_id, running_design) << "the running set stays: " << image.design_id;
+  };
+
   CoefficientImage adaptive = test::linear_inverse(15.0, 7, kFlagAdaptiveTracking);
   adaptive.adaptation = {8, 8, 20, 32};
   seal_coefficient_image(adaptive);
-  pages.staged() = adaptive;
-  ASSERT_EQ(pages.activate_staged(idle_request(&store)), Status::ok);
-  const CoefficientImage* taken = pages.take_pending();
-  ASSERT_NE(taken, nullptr);
-  EXPECT_TRUE(test::same_bytes(*taken, adaptive));
+  activates(adaptive);
 
   CoefficientImage too_fast = adaptive;
   too_fast.design_id = 8;
   too_fast.adaptation.gain_exponent = 3;  // a step of 2^-3 per tick: refused
   seal_coefficient_image(too_fast);
-  pages.staged() = too_fast;
-  EXPECT_EQ(pages.activate_staged(idle_request(&store)), Status::bad_adaptation);
-  EXPECT_EQ(pages.last_activation_status(), Status::bad_adaptation);
-  EXPECT_EQ(pages.take_pending(), nullptr) << "nothing published";
-  EXPECT_EQ(pages.active().design_id, 7u) << "the adaptive set stays";
+  refused(too_fast, 7);
 
   CoefficientImage without_flag = test::linear_inverse(15.0, 9);
   without_flag.adaptation = {8, 8, 20, 32};  // bytes that a linear set must leave zero
   seal_coefficient_image(without_flag);
-  pages.staged() = without_flag;
-  EXPECT_EQ(pages.activate_staged(idle_request(&store)), Status::bad_adaptation);
-  EXPECT_EQ(pages.active().design_id, 7u);
+  refused(without_flag, 7);
   EXPECT_EQ(store.saves, 1) << "only the good set was stored";
 
   // The split stage (kFlagAdaptiveModeBand) travels the same way; the flag without the stage it
@@ -116,17 +123,10 @@ TEST(CalibrationPages, AnAdaptiveSetActivatesAndABadOneNeverReachesTheTick) {
   CoefficientImage split = test::linear_inverse(15.0, 10, kFlagAdaptiveTracking | kFlagAdaptiveModeBand);
   split.adaptation = {8, 8, 20, 32};
   seal_coefficient_image(split);
-  pages.staged() = split;
-  ASSERT_EQ(pages.activate_staged(idle_request(&store)), Status::ok);
-  const CoefficientImage* split_taken = pages.take_pending();
-  ASSERT_NE(split_taken, nullptr);
-  EXPECT_TRUE(test::same_bytes(*split_taken, split));
+  activates(split);
   CoefficientImage orphan_band = test::linear_inverse(15.0, 11, kFlagAdaptiveModeBand);
   seal_coefficient_image(orphan_band);
-  pages.staged() = orphan_band;
-  EXPECT_EQ(pages.activate_staged(idle_request(&store)), Status::bad_adaptation);
-  EXPECT_EQ(pages.take_pending(), nullptr) << "nothing published";
-  EXPECT_EQ(pages.active().design_id, 10u) << "the split set stays";
+  refused(orphan_band, 10);
 }
 
 // The tick (a second thread standing in for the timer interrupt) takes sets while the main loop

@@ -1,4 +1,5 @@
 #pragma once
+#include "firmware/coefficients/coefficient_image.hpp"
 #include "firmware/core/real.hpp"
 #include "firmware/signal/tracking_arithmetic.hpp"
 // Anti-windup and bumpless transfer of the tracking controller (docs/safety-concept.md,
@@ -14,6 +15,19 @@
 // non-finite request means the state is already lost: it is cleared, so that a restart after
 // the supervisor's trip begins from rest.
 namespace rths {
+
+// Whether the controller's command depends on the measured displacement. For such a controller
+// the tick does not back-calculate a tick that only the rate limiter clipped: back-calculated,
+// the feedback ran with its zeros as poles and sensor noise's sporadic clips fed a limit cycle
+// (SafetySupervisor::anti_windup_command(), docs/safety-concept.md). A feed-forward controller
+// (linear inverse, model-based) has no loop of its own there and keeps following every
+// command written.
+inline bool feeds_back_displacement(const CoefficientImage& image) {
+  if (image.d[1] != 0.0) return true;
+  for (int i = 0; i < image.controller_order && i < kMaxControllerOrder; ++i)
+    if (image.b[i][1] != 0.0) return true;
+  return false;
+}
 
 template <class Controller>
 inline void commit_with_anti_windup(Controller& controller, real desired_feedthrough, real desired,

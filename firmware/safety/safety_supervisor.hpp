@@ -7,6 +7,7 @@
 #include "firmware/core/status.hpp"
 #include "firmware/safety/command_limits.hpp"
 #include "firmware/safety/safety_causes.hpp"
+#include "firmware/safety/rate_limit_oscillation.hpp"
 #include "firmware/safety/sensor_monitor.hpp"
 // The last word before the DAC (docs/safety-concept.md). Every tick, after the controller and
 // before the DAC write, it takes the interlock and watchdog inputs, the measurements and the
@@ -90,6 +91,7 @@ class SafetySupervisor {
     last_result_ = CommandResult::none;
     tracking_error_ticks_ = 0;
     command_deviation_ticks_ = 0;
+    rate_limit_oscillation_.configure(tick_rate_hz / RateLimitOscillation::kWindowsPerSecond);
     previous_desired_ = real(0);
     have_previous_desired_ = false;
     velocity_samples_ = 0;
@@ -126,9 +128,27 @@ class SafetySupervisor {
     command = clamp(command, max_command_);
     if (!is_finite(command)) command = last_command_;  // cannot happen; never let NaN through
     command_altered = state_ != SafetyState::running || command != in.requested_command;
+    // Running, the controller's state follows its request limited in magnitude only; the rate
+    // limit's clip is left to the loop (see anti_windup_command()).
+    anti_windup_command_ = state_ == SafetyState::running && is_finite(in.requested_command) ? target : command;
     last_command_ = command;
     return command;
   }
+
+  // The command the controller's state is to describe after this tick (firmware/safety/
+  // anti_windup.hpp): outside "running" the command written (held, ramping, tripped), so control
+  // comes back bumplessly; running, the request clamped to +-max_command but not to the rate
+  // limit. Back-calculated, a rate-limited tick runs the controller with its zeros as poles
+  // (A - b0 c / d0; for the H-infinity designs one is the Tustin zero at z = -1): the state is
+  // pulled to the clipped command instead of acting on the error. With sensor noise, which
+  // clips sporadic ticks, that turned into a limit cycle at about 30 Hz (the loop's crossover)
+  // with the command held at the rate limit, and a trip: thesis rig, LVDT noise 3e-4 in RMS,
+  // robust design, at every w from 2 to 15 Hz. Without it those runs are stable, their error
+  // that of the noise-free run (docs/safety-concept.md, "Saturation, anti-windup and bumpless
+  // transfer"). A clip
+  // of a few ticks is not windup: the loop sees the actuator behind and corrects it as any
+  // disturbance, and the rate limiter still bounds every step written.
+  real anti_windup_command() const { return anti_windup_command_; }
 
   InterlockOutputs outputs() const {
     InterlockOutputs out{};
@@ -186,7 +206,15 @@ class SafetySupervisor {
     const bool running = state_ == SafetyState::running;
     const real requested = in.requested_command;
     mark(running && magnitude(requested) > max_command_, TripCause::command_magnitude);
-    mark(running && magnitude(requested - last_command_) > max_step_, TripCause::command_rate);
+    const real step_asked = requested - last_command_;
+    mark(running && magnitude(step_asked) > max_step_, TripCause::command_rate);
+    // A loop mode held at the rate limit (rate_limit_oscillation.hpp): the test is over.
+    if (running) {
+      const int side = step_asked > max_step_ ? 1 : (step_asked < -max_step_ ? -1 : 0);
+      mark(rate_limit_oscillation_.update(side), TripCause::divergence);
+    } else {
+      rate_limit_oscillation_.reset();
+    }
 
     // Velocity over a window of LVDT samples: a difference over one tick would turn the LVDT's
     // noise into 1.4 times the rate times its RMS.
@@ -272,6 +300,7 @@ class SafetySupervisor {
           state_ = SafetyState::running;
           tracking_error_ticks_ = 0;
           command_deviation_ticks_ = 0;
+          rate_limit_oscillation_.reset();
           result = CommandResult::accepted;
         }
         break;
@@ -338,9 +367,11 @@ class SafetySupervisor {
   std::uint8_t taken_sequence_ = 0;
   CommandResult last_result_ = CommandResult::none;
   real last_command_ = 0;
+  real anti_windup_command_ = 0;  // what the controller's state follows (anti_windup_command())
 
   std::uint32_t tracking_error_ticks_ = 0;
   std::uint32_t command_deviation_ticks_ = 0;
+  RateLimitOscillation rate_limit_oscillation_;
   real previous_desired_ = 0;
   bool have_previous_desired_ = false;
   real velocity_per_window_change_ = 0;  // tick rate / window ticks: 1/(window in seconds)

@@ -80,6 +80,7 @@ class ControlTick {
     mode_band_ = mode_weighting(structure.reference_mode_frequency_hz, structure.time_step, kModeBandDamping);
     configure_adaptation(coefficients);
     desired_feedthrough_ = real(coefficients.d[0]);
+    displacement_feedback_ = feeds_back_displacement(coefficients);
     safety_.configure(rig.limits, rig.tick_rate_hz);
     command_altered_ = false;
     tick_ = 0;
@@ -114,7 +115,11 @@ class ControlTick {
                                      measured_displacement, measured_force,
                                      desired_displacement,  requested_command};
     const real command = safety_.supervise(safety_inputs, saturated);
-    commit_controller(reference, filtered_displacement, requested_command, command, saturated);
+    // A feedback controller's state does not follow the rate limiter's clip (safety_supervisor.hpp,
+    // anti_windup_command()); a feed-forward one's follows every command written, as before.
+    const real anti_windup_command = displacement_feedback_ ? safety_.anti_windup_command() : command;
+    commit_controller(reference, filtered_displacement, requested_command, anti_windup_command,
+                      safety_.state() != SafetyState::running || anti_windup_command != requested_command);
     command_altered_ = saturated || command != requested_command;
 
     // The DAC's rounding error is carried on only while the loop's own command is written.
@@ -174,6 +179,7 @@ class ControlTick {
     controller_.configure(*image);
     configure_adaptation(*image);
     desired_feedthrough_ = real(image->d[0]);
+    displacement_feedback_ = feeds_back_displacement(*image);
     if (image->flags & kFlagBumpless) {
       filter_.preset_steady_state(last_inputs_.measured_displacement);
       real state[kMaxControllerOrder];
@@ -207,6 +213,7 @@ class ControlTick {
   ModeWeighting mode_weighting_;  // the adaptive stage's band-pass at the structure's first mode
   ModeWeighting mode_band_;       // the split stage's wider one there (kFlagAdaptiveModeBand)
   real desired_feedthrough_ = 0;  // d[0] of the controller: x_c per unit x_d this tick
+  bool displacement_feedback_ = false;  // the controller's command depends on x_m (anti_windup.hpp)
   GroundMotionBuffer& ground_motion_;
   std::uint32_t tick_ = 0;
   CalibrationPages* calibration_ = nullptr;

@@ -11,6 +11,7 @@ add_executable(safety_tests
   tick_watchdog_test.cpp
   detection_time_test.cpp
   anti_windup_test.cpp
+  rate_limit_oscillation_test.cpp
   q31_fault_injection_test.cpp)
 target_link_libraries(safety_tests PRIVATE rths_host_tools GTest::gtest_main)
 target_compile_definitions(safety_tests PRIVATE RTHS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

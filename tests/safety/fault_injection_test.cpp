@@ -233,6 +233,9 @@ TEST_P(CommandLimiting, MagnitudeIsClampedAndIndicated) {
   setup.scenario.rig.limits.max_tracking_error = 0;
   setup.scenario.rig.limits.max_command_deviation = 0;
   setup.scenario.rig.limits.max_desired_displacement = 0;
+  // ... and the command oscillating at the rate limit, the other form of divergence
+  // (rate_limit_oscillation.hpp), is only indicated.
+  setup.scenario.rig.limits.action[static_cast<int>(TripCause::divergence)] = LimitAction::indicate;
   Bench bench(setup.scenario.rig);
   ControlTick<FaultBoard>& tick = *bench.tick;
   ASSERT_EQ(bench.start(setup.scenario), Status::ok);
@@ -265,6 +268,9 @@ TEST_P(CommandLimiting, RateIsLimitedAndIndicated) {
   setup.scenario.rig.limits.max_tracking_error = 0;  // as above: only the limiter is looked at
   setup.scenario.rig.limits.max_command_deviation = 0;
   setup.scenario.rig.limits.max_desired_displacement = 0;
+  // A limit below the test's own rate clips the feed-forward's command on both swings: the
+  // command oscillates at the rate limit, which the supervisor would end as divergence.
+  setup.scenario.rig.limits.action[static_cast<int>(TripCause::divergence)] = LimitAction::indicate;
   Bench bench(setup.scenario.rig);
   ControlTick<FaultBoard>& tick = *bench.tick;
   ASSERT_EQ(bench.start(setup.scenario), Status::ok);

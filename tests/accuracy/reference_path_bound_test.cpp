@@ -9,6 +9,7 @@
 
 #include "host-tools/analysis/analysis_file.hpp"
 #include "host-tools/control_math/minimum_phase.hpp"
+#include "host-tools/design/design_file.hpp"
 #include "tests/accuracy/accuracy_setup.hpp"
 
 // Issue 14's |x_m/x_d| <= 1.5 above 50 Hz against its accuracy goals, for every
@@ -134,6 +135,57 @@ TEST(ReferencePathBound, WithXmOverXdAtMostOnePointFiveAboveFiftyHzEveryReferenc
       else
         EXPECT_LT(looser_ceiling.at[i].least_lag_ms, 0.0) << bound.at[i].hz << " Hz";
     }
+  }
+}
+
+// What the bound asks of the feedback (session 14): the same robust design with
+// only the precompensator's roll-off moved from 600 Hz to 5000 Hz (a double
+// Tustin pole near z = -0.88 instead of one at 600 Hz). T then rolls off later,
+// |R| <= 10 holds |x_m/x_d| near 1 further up, and the bound falls: measured
+// on the physical model from 0.426 / 0.408 / 0.317 to 0.102 / 0.083 / -0.009
+// ms at 5 / 10 / 20 Hz, on G to lead to spare (-0.19 / -0.21 / -0.30). The
+// price is the controller's gain near Nyquist, which carries the LVDT's noise
+// to the valve command: with the rig's noise the split stage on that feedback
+// tripped the supervisor at 5 Hz (docs/synthesis.md, "What the bound asks of
+// the feedback"), which is why the shipped design keeps its 600 Hz roll-off.
+TEST(ReferencePathBound, ThePrecompensatorsRollOffIsWhatTheBoundPaysForAndWhatKeepsNoiseOffTheCommand) {
+  const std::vector<double> at_hz = {5, 10, 20};
+  HInfinityDesignParameters parameters = read_design_file(source("examples/designs/thesis-hinf-robust.json"));
+  const HInfinityDesign robust = design_h_infinity(parameters);
+  parameters.roll_off_hz = 5000;
+  const HInfinityDesign wide = design_h_infinity(parameters);
+  for (const char* file : {"thesis-analysis-physical-rig.json", "thesis-analysis-robust.json"}) {
+    const Strategy s = robust_feedback(file);
+    const bool physical = std::string(file).find("physical") != std::string::npos;
+    const ReferencePathBound robust_bound =
+        least_reference_path_lag(s.plant_zoh, robust.image, s.period, 30, 50, 1.5, 10, at_hz);
+    const ReferencePathBound wide_bound =
+        least_reference_path_lag(s.plant_zoh, wide.image, s.period, 30, 50, 1.5, 10, at_hz);
+    for (std::size_t i = 0; i < at_hz.size(); ++i) {
+      std::printf("%s, %.0f Hz: least lag %.3f ms with the 600 Hz roll-off, %.3f ms with 5000 Hz\n",
+                  physical ? "physical" : "identified", at_hz[i], robust_bound.at[i].least_lag_ms,
+                  wide_bound.at[i].least_lag_ms);
+      // The analysis file's own robust strategy is the same design.
+      EXPECT_NEAR(robust_bound.at[i].least_lag_ms,
+                  least_reference_path_lag(s.plant_zoh, s.image, s.period, 30, 50, 1.5, 10, at_hz).at[i].least_lag_ms,
+                  1e-9);
+      EXPECT_LT(wide_bound.at[i].least_lag_ms, robust_bound.at[i].least_lag_ms - 0.25) << at_hz[i] << " Hz";
+      if (physical && i < 2) {
+        EXPECT_LT(wide_bound.at[i].least_lag_ms, 0.15) << at_hz[i] << " Hz";
+      }
+      if (!physical) {
+        EXPECT_LT(wide_bound.at[i].least_lag_ms, 0.0) << at_hz[i] << " Hz";
+      }
+    }
+  }
+  // The price: near Nyquist the wider roll-off's controller has several times
+  // the gain (measured 1.5 / 3.1 / 21 times at 300 / 400 / 480 Hz).
+  for (double hz : {400.0, 480.0}) {
+    const std::complex<double> z = std::polar(1.0, 2 * M_PI * hz / parameters.sample_rate_hz);
+    const double robust_gain = std::abs(siso_response(robust.controller_discrete, z));
+    const double wide_gain = std::abs(siso_response(wide.controller_discrete, z));
+    std::printf("|C| at %.0f Hz: %.3f with the 600 Hz roll-off, %.3f with 5000 Hz\n", hz, robust_gain, wide_gain);
+    EXPECT_GT(wide_gain, 2.5 * robust_gain) << hz << " Hz";
   }
 }
 

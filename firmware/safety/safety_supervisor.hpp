@@ -117,9 +117,13 @@ class SafetySupervisor {
 
     real target = last_command_;
     real step = max_step_;
+    bool follows_request = false;  // the target is the controller's request (anti_windup_command())
     if (state_ == SafetyState::running) {
       const real requested = in.requested_command;
-      if (is_finite(requested)) target = clamp(requested, max_command_);
+      if (is_finite(requested)) {
+        target = clamp(requested, max_command_);
+        follows_request = true;
+      }
     } else if (state_ == SafetyState::tripped && reaction() == LimitAction::ramp_to_safe) {
       target = real(limits_.safe_position);
       step = ramp_step_;
@@ -130,7 +134,7 @@ class SafetySupervisor {
     command_altered = state_ != SafetyState::running || command != in.requested_command;
     // Running, the controller's state follows its request limited in magnitude only; the rate
     // limit's clip is left to the loop (see anti_windup_command()).
-    anti_windup_command_ = state_ == SafetyState::running && is_finite(in.requested_command) ? target : command;
+    anti_windup_command_ = follows_request ? target : command;
     last_command_ = command;
     return command;
   }
@@ -207,10 +211,11 @@ class SafetySupervisor {
     const real requested = in.requested_command;
     mark(running && magnitude(requested) > max_command_, TripCause::command_magnitude);
     const real step_asked = requested - last_command_;
-    mark(running && magnitude(step_asked) > max_step_, TripCause::command_rate);
+    const bool beyond_rate = running && magnitude(step_asked) > max_step_;
+    mark(beyond_rate, TripCause::command_rate);
     // A loop mode held at the rate limit (rate_limit_oscillation.hpp): the test is over.
     if (running) {
-      const int side = step_asked > max_step_ ? 1 : (step_asked < -max_step_ ? -1 : 0);
+      const int side = beyond_rate ? (step_asked > 0 ? 1 : -1) : 0;
       mark(rate_limit_oscillation_.update(side), TripCause::divergence);
     } else {
       rate_limit_oscillation_.reset();

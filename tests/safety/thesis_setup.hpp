@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "bsp/host-emu/host_board.hpp"
+#include "firmware/safety/anti_windup.hpp"
 #include "firmware/tick/control_tick.hpp"
 #include "host-tools/config/test_file.hpp"
 #include "tests/safety/fault_scenarios.hpp"
@@ -55,13 +56,8 @@ inline std::unique_ptr<HostSetup> thesis_setup(const std::string& test_file = kT
 }
 
 // Whether the controller's command depends on the measured displacement (a feedback
-// controller follows a wrong LVDT reading with the actuator).
-inline bool has_displacement_feedback(const CoefficientImage& image) {
-  if (image.d[1] != 0.0) return true;
-  for (int i = 0; i < image.controller_order; ++i)
-    if (image.b[i][1] != 0.0) return true;
-  return false;
-}
+// controller follows a wrong LVDT reading with the actuator): the firmware's own test.
+inline bool has_displacement_feedback(const CoefficientImage& image) { return feeds_back_displacement(image); }
 
 // The tick and its board. The board's 512 KiB ground-motion buffer is on the heap here.
 // `Arithmetic`: the filter's and controller's (the build's floating point, or Q31 as the

@@ -184,6 +184,8 @@ std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup) {
   AnalysisSettings settings;
   settings.period = 1.0 / setup.sample_rate_hz;
   settings.io_latency_ticks = setup.io_latency_ticks;
+  // The plant as the tick sees it, for the responses above 50 Hz and the reference-path bound.
+  const StateSpace plant_zoh = zero_order_hold(setup.plant, settings.period);
   std::vector<StrategySweep> result;
   for (const auto& strategy : setup.strategies) {
     StrategySweep sweep;
@@ -243,18 +245,16 @@ std::vector<StrategySweep> run_analysis(const AnalysisSetup& setup) {
     // The image's response above 50 Hz once; each equilibrium's stage multiplies it by its own
     // gain (the prefilter that with_frozen_adaptation merges into the image for the loop).
     const std::vector<TrackingSample> response =
-        tracking_response_above(zero_order_hold(setup.plant, settings.period), strategy.model.image, 50, settings.period);
+        tracking_response_above(plant_zoh, strategy.model.image, 50, settings.period);
     sweep.tracking_peak_above_50_hz = tracking_peak(response, settings.period);
     sweep.reference_path_bound =
-        least_reference_path_lag(zero_order_hold(setup.plant, settings.period), strategy.model.image, settings.period,
-                                 kBoundBandHz, kBoundCapFromHz, kBoundCap, kBoundMaxGain,
-                                 std::vector<double>(std::begin(kBoundAtHz), std::end(kBoundAtHz)));
+        least_reference_path_lag(plant_zoh, strategy.model.image, settings.period, kBoundBandHz, kBoundCapFromHz, kBoundCap,
+                                 kBoundMaxGain, std::vector<double>(std::begin(kBoundAtHz), std::end(kBoundAtHz)));
     for (std::size_t i = 0; i < sweep.equilibria.size(); ++i) {
       const AdaptiveEquilibrium& e = sweep.equilibria[i];
       // A split stage's band-pass reaches above 50 Hz too: its frozen image's own response.
       const TrackingPeak peak =
-          e.mode_band ? tracking_peak(tracking_response_above(zero_order_hold(setup.plant, settings.period),
-                                                              frozen_images[i], 50, settings.period),
+          e.mode_band ? tracking_peak(tracking_response_above(plant_zoh, frozen_images[i], 50, settings.period),
                                       settings.period)
                       : tracking_peak(response, settings.period, e.amplitude, e.lead_ticks);
       if (peak.gain > sweep.tracking_peak_above_50_hz_with_stage.gain)

@@ -48,7 +48,6 @@ ReferencePathBound least_reference_path_lag(const StateSpace& plant_zoh, const C
     }
     log_reference_gain[k] = std::log(gain);
     if (k > 0 && k < n / 2) log_reference_gain[n - k] = log_reference_gain[k];
-    if (gain > bound.largest_reference_path_gain) bound.largest_reference_path_gain = gain, bound.largest_gain_hz = hz;
   }
   const std::vector<double> phase = minimum_phase(log_reference_gain);
   for (double hz : at_hz) {

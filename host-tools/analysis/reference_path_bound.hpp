@@ -31,8 +31,6 @@ struct ReferencePathLag {
 
 struct ReferencePathBound {
   double band_hz = 0, cap_from_hz = 0, cap = 0, max_gain = 0;
-  double largest_reference_path_gain = 0;  // max |R| over the grid: what the bound asks above the band
-  double largest_gain_hz = 0;              // the lowest frequency where |R| is at that
   double gain_ceiling_from_hz = NAN;       // the lowest frequency where max_gain holds |R| (NAN: nowhere)
   std::vector<ReferencePathLag> at;        // empty when T is not finite somewhere on the grid
 };

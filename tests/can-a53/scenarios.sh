@@ -119,7 +119,13 @@ check_switch() {
 }
 
 echo "$(date +%T) session start"
-for spec in "classic 13 0x13" "brs 12 0x12" "relay1 11 0x11" "relay2 14 0x14" "cut 10 0x10"; do
+# The uploaded sets are linear inverse laws that keep run 1's test (the thesis worst case, w = 5 Hz)
+# stable to its end, so the state rths status reads is a running test, whenever status comes.
+# On the host board (rths run, thesis-linear-inverse-5hz.json with its alpha changed) alpha 15-20
+# are stable (NRMS 0.076-0.138, over-compensated from 16: lead), 13 is marginal (NRMS 0.45) and
+# 12 trips on the force limit. The session once used 13 and 12: run 1 then tripped on the force
+# limit about 6 400 ticks after the FD set, and a53_status raced that trip.
+for spec in "classic 16 0x16" "brs 15 0x15" "relay1 17 0x17" "relay2 18 0x18" "cut 19 0x19"; do
   set -- $spec
   "$T/can_make_image" "$S/$1.img" --alpha "$2" --design-id "$3" --bumpless
 done
@@ -140,8 +146,8 @@ stop_pid $candump_pid
 check "classic upload exits 0" test "$rc" = 0
 check "classic: read back" grep -q "^read back: ok (2704 bytes match)" "$S/classic.err"
 check "classic: connect MAX_CTO 8" grep -q "^connect: ok (MAX_CTO 8" "$S/classic.err"
-check "the tick took the set during the run" wait_for "$S/run1.console" "^target: switch tick=[0-9]* design_id=0x00000013$" 100
-check "the switch in the history: bumpless, then alpha 13's law" check_switch "$S/run1.console" 0x00000013 13
+check "the tick took the set during the run" wait_for "$S/run1.console" "^target: switch tick=[0-9]* design_id=0x00000016$" 100
+check "the switch in the history: bumpless, then alpha 16's law" check_switch "$S/run1.console" 0x00000016 16
 check "candump: the log is complete (>= 451 data frames)" test "$(grep -cE ' 7F0#(F0|EF)' "$S/classic.candump")" -ge 451
 check "candump: the image's classic answers" grep -q " 7F1#FF" "$S/classic.candump"
 finish
@@ -156,8 +162,8 @@ stop_pid $candump_pid
 check "FD upload exits 0" test "$rc" = 0
 check "FD: connect MAX_CTO 64" grep -q "^connect: ok (MAX_CTO 64" "$S/brs.err"
 check "FD: read back" grep -q "^read back: ok (2704 bytes match)" "$S/brs.err"
-check "the tick took the FD set during the run" wait_for "$S/run1.console" "^target: switch tick=[0-9]* design_id=0x00000012$" 100
-check "the switch in the history: bumpless, then alpha 12's law" check_switch "$S/run1.console" 0x00000012 12
+check "the tick took the FD set during the run" wait_for "$S/run1.console" "^target: switch tick=[0-9]* design_id=0x00000015$" 100
+check "the switch in the history: bumpless, then alpha 15's law" check_switch "$S/run1.console" 0x00000015 15
 # A full DOWNLOAD_NEXT in a CAN FD frame with BRS (flags bit 0), and the image's FD answers.
 check "candump: 64-byte DOWNLOAD_NEXT frames with BRS" grep -Eq " 7F0##[13579BDF]EF[0-9A-F]{126}$" "$S/brs.candump"
 check "candump: the log is complete (>= 44 data frames)" test "$(grep -cE " 7F0##.(F0|EF)" "$S/brs.candump")" -ge 44
@@ -199,7 +205,7 @@ upload corrupt_all --iface vcan1 --timeout-ms 1000 --retries 1 --total-timeout-s
 stop_pid $relay_pid
 check "all frames corrupted: the upload fails" test "$rc" != 0
 check "all frames corrupted: the active set is unchanged" test "$(active_crc)" = "$before"
-check "the image never took the corrupted set" sh -c "! grep -q 'design_id[= ]0x00000010' '$S/run1.console'"
+check "the image never took the corrupted set" sh -c "! grep -q 'design_id[= ]0x00000019' '$S/run1.console'"
 finish
 
 # ---- run 1's report (the tick with bus traffic), then the power cut ----------------------------
@@ -246,8 +252,10 @@ check "run 1 ran every tick in the interrupt" test "$(sed -n 's/^target: isr_ent
 check "run 2 ran every tick in the interrupt" test "$(sed -n 's/^target: isr_entries=//p' "$S/run2.console")" = 5120
 check "run 1 had bus traffic during its ticks" test "$(sed -n 's/^target: can_frames_received=//p' "$S/run1.console")" -gt 400
 check "run 2 had none" test "$(sed -n 's/^target: can_frames_received=//p' "$S/run2.console")" = 0
-# The tick watchdog saw every tick on time in both runs (a safety trip of another cause, e.g.
-# the force limit under a just-uploaded controller, is the supervisor's business, not timing).
+# The tick watchdog saw every tick on time in both runs, and run 1's test, under the uploaded
+# sets, ran to its end without a trip (it did trip on the force limit when the sets were alpha 13
+# and 12, under-compensated; see the sets above).
+check "run 1: the test ran to its end under the uploaded sets, no trip" grep -q '^target: trip_cause=none$' "$S/run1.console"
 for run in run1 run2; do
   check "$run: no missed tick" grep -q '^target: watchdog_missed_ticks=0$' "$S/$run.console"
   check "$run: no tick overran its period" grep -q '^target: watchdog_overruns=0$' "$S/$run.console"

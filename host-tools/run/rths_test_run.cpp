@@ -39,6 +39,21 @@ std::vector<double> structure_displacements(const std::vector<TickRecord>& histo
   return rths;
 }
 
+// A trip's verdict names the supervisor's first cause and when it latched, so that a run (and
+// each case of a sweep, whose "reason" column this is) says why it stopped without a second look
+// at the history: "force_limit" and "divergence" call for different fixes.
+void name_the_trip(StabilityVerdict& verdict, const EmulationResult& emulation, double period) {
+  std::size_t first = emulation.history.size();
+  for (std::size_t k = 0; k < emulation.history.size(); ++k)
+    if (emulation.history[k].safety_state == SafetyState::tripped) { first = k; break; }
+  char text[120];
+  if (first < emulation.history.size())
+    std::snprintf(text, sizeof text, " (%s at t = %.3f s)", cause_name(emulation.trip_cause), double(first) * period);
+  else
+    std::snprintf(text, sizeof text, " (%s)", cause_name(emulation.trip_cause));
+  verdict.reason += text;
+}
+
 // Where the first non-finite value of a run arose, or "" when every result is finite: the
 // simulated plant, the numerical substructure, the reference solution, or a metric.
 std::string non_finite_origin(const TestSetup& setup, const TestOutcome& outcome) {
@@ -165,6 +180,7 @@ TestOutcome SteppableTestRun::finish() {
   criteria.displacement_noise_rms = sensors.displacement_noise_rms;
   outcome.verdict = judge_stability(outcome.rths, outcome.reference, setup_.ground_acceleration.size(), period, tripped,
                                     outcome.emulation.aborted, criteria);
+  if (tripped && outcome.emulation.trip_cause != TripCause::none) name_the_trip(outcome.verdict, outcome.emulation, period);
   if (growth_may_be_noise(outcome.verdict, criteria) && (sensors.displacement_noise_rms > 0 || sensors.force_noise_rms > 0)) {
     // The same test with the sensor noise alone (same seed, no ground motion): what the tail's
     // level would be without any response to the record.
@@ -317,6 +333,7 @@ nlohmann::json summary_json(const TestSetup& setup, const TestOutcome& outcome) 
       {"diverging_at_s", outcome.verdict.diverging_at_s},
       {"tail_growth_ratio", outcome.verdict.tail_growth_ratio},
       {"safety_state", s.final_safety_state == SafetyState::running ? "running" : "tripped"},
+      {"trip_cause", cause_name(outcome.emulation.trip_cause)},  // "none" when the supervisor never tripped
       {"reference_peak_displacement", m.reference_peak},
       {"rths_peak_displacement", m.rths_peak},
       {"normalised_rms_rths_error", m.normalised_rms_rths_error},

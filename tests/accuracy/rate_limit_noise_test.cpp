@@ -61,6 +61,14 @@ TEST(RateLimitNoise, NoiseThatKeepsTheCommandAtTheRateLimitEndsTheTestAsDivergen
               verdict_word(run.verdict), rths::cause_name(run.emulation.trip_cause), run.emulation.history.size());
   EXPECT_FALSE(run.verdict.stable);
   EXPECT_EQ(run.emulation.trip_cause, rths::TripCause::divergence);
+  // The verdict (rths run's summary, a sweep's "reason") names the cause and when it latched: the
+  // first tick whose recorded state is tripped.
+  std::size_t first = 0;
+  while (first < run.emulation.history.size() && run.emulation.history[first].safety_state != rths::SafetyState::tripped) ++first;
+  ASSERT_LT(first, run.emulation.history.size());
+  char expected[120];
+  std::snprintf(expected, sizeof expected, "the safety supervisor tripped (divergence at t = %.3f s)", double(first) / 1024.0);
+  EXPECT_EQ(run.verdict.reason, expected);
 }
 
 }  // namespace rate_limit_noise_test

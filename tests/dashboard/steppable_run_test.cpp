@@ -113,7 +113,9 @@ TEST(SteppableRun, AnEmergencyStopInStrongMotionKeepsTheTwoSecondsAfterTheTrip) 
   const rths::host::TestOutcome outcome = run.finish();
   EXPECT_FALSE(outcome.emulation.aborted);
   EXPECT_FALSE(outcome.verdict.stable);
-  EXPECT_EQ(outcome.verdict.reason, "the safety supervisor tripped");
+  // The verdict names the cause and the tick it latched at: 4301 / 1024 Hz = 4.200 s.
+  EXPECT_EQ(outcome.verdict.reason, "the safety supervisor tripped (emergency_stop at t = 4.200 s)");
+  EXPECT_EQ(outcome.emulation.trip_cause, rths::TripCause::emergency_stop);
 }
 
 TEST(SteppableRun, HoldHoldsTheCommandAndStartResumesRunning) {

@@ -207,6 +207,11 @@ TestOutcome SteppableTestRun::finish() {
     quiet_options.noise_free_companion = false;
     quiet_options.keep_history = false;
     quiet_options.show_progress = false;
+    // The companion is analysis, not the test: it runs in lockstep virtual time. Paced, it
+    // doubled a paced run's wall time, its start reset the pacer's statistics (rths run then
+    // printed the companion's pacing as the test's), and a late wake-up of the shared machine
+    // could trip it on missed_ticks and so report a noise-free error of a tripped run.
+    quiet_options.pacer = nullptr;
     const TestOutcome companion = run_test(quiet, quiet_options);
     outcome.has_noise_free = true;
     outcome.has_noise_free_prediction = companion.has_noise_prediction;

@@ -137,6 +137,45 @@ TEST(RealtimePacer, PacedRunGivesTheIdenticalHistoryAndCountsAnInjectedOverrun) 
   EXPECT_EQ(paced.trip_cause, TripCause::none);
 }
 
+void count_waits(std::uint64_t, void* context) { ++*static_cast<std::uint64_t*>(context); }
+
+// `rths run --realtime` on a rig with sensor noise: only the test itself is paced. The
+// noise-free companion (TestRunOptions::noise_free_companion) runs in lockstep, so the pacer
+// waits for the test's ticks alone, its statistics are the test's, and the companion's result
+// is exactly the unpaced one whatever the machine's wake-up latency (a late wake-up used to be
+// able to trip the companion on missed_ticks).
+TEST(RealtimePacer, OnlyTheTestIsPacedNotItsNoiseFreeCompanion) {
+  host::TestSetup setup = host::read_test_file(RTHS_SOURCE_DIR "/examples/tests/thesis-worst-case-5hz.json");
+  setup.rig = host::read_rig_file(RTHS_SOURCE_DIR "/examples/rigs/thesis-rig-physical.json");
+  ASSERT_GT(setup.rig.emulated.sensors.displacement_noise_rms, 0.0);  // so there is a companion
+  setup.rig.firmware.limits.action[int(TripCause::tick_overrun)] = LimitAction::indicate;
+  setup.rig.firmware.limits.action[int(TripCause::missed_ticks)] = LimitAction::indicate;
+  setup.ticks = 256;
+  host::TestRunOptions options;
+  options.noise_free_companion = true;
+  const host::TestOutcome unpaced = host::run_test(setup, options);
+  ASSERT_TRUE(unpaced.has_noise_free);
+
+  std::uint64_t waits = 0;
+  RealtimePacingSettings settings;
+  settings.tick_rate_hz = setup.rate_hz();
+  settings.allow_degraded = true;
+  settings.before_wait = count_waits;
+  settings.before_wait_context = &waits;
+  RealtimePacer pacer(settings);
+  ASSERT_TRUE(pacer.start().started);
+  options.pacer = &pacer;
+  const host::TestOutcome paced = host::run_test(setup, options);
+  pacer.stop();
+
+  EXPECT_EQ(waits, 256u) << "the pacer waited for the companion's ticks too";
+  EXPECT_EQ(pacer.statistics().ticks, 256u);
+  ASSERT_TRUE(paced.has_noise_free);
+  EXPECT_EQ(paced.noise_free_metrics.normalised_rms_rths_error, unpaced.noise_free_metrics.normalised_rms_rths_error);
+  EXPECT_EQ(paced.noise_free_stable, unpaced.noise_free_stable);
+  EXPECT_EQ(paced.emulation.summary.checksum, unpaced.emulation.summary.checksum);
+}
+
 TEST(RealtimePacer, WithoutASlowTickOverrunsAreOnlyWhatTheMachineCaused) {
   // The overrun counter must not count on-time ticks: 200 empty ticks, then one 3 ms stall.
   // On an idle machine the first part gives 0 overruns; a shared VM may add a few, so the check

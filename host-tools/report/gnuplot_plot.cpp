@@ -35,13 +35,18 @@ void plot(const PlotRequest& request) {
            << "set title " << quoted(request.title) << "\n"
            << "set xlabel " << quoted(request.x_label) << "\n"
            << "set ylabel " << quoted(request.y_label) << "\n";
-    if (request.log_x) script << "set logscale x\n";
+    if (request.log_x && !request.categorical_x) script << "set logscale x\n";
+    if (request.categorical_x) script << "set offsets 0.25, 0.25, 0, 0\nset xtics rotate by -20\n";
     if (request.log_y) script << "set logscale y\n";
     script << "plot ";
     for (std::size_t i = 0; i < request.series.size(); ++i) {
       const PlotSeries& s = request.series[i];
-      script << (i ? ", \\\n     " : "") << quoted(request.csv_path) << " using " << s.x_column << ":" << s.y_column
-             << " with " << s.style << " title " << quoted(s.label);
+      script << (i ? ", \\\n     " : "") << quoted(request.csv_path) << " using ";
+      if (request.categorical_x)
+        script << "0:" << s.y_column << ":xtic(" << s.x_column << ")";
+      else
+        script << s.x_column << ":" << s.y_column;
+      script << " with " << s.style << " title " << quoted(s.label);
     }
     script << "\n";
     script.close();

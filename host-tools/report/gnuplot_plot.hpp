@@ -22,6 +22,9 @@ struct PlotRequest {
   std::vector<PlotSeries> series;
   bool log_x = false;
   bool log_y = false;
+  // The x column holds names, not numbers (a sweep whose first axis is the controller): the
+  // points go at 0, 1, 2, ... in the CSV's order, each tic named by its x field.
+  bool categorical_x = false;
   int width = 1000;
   int height = 500;
 };

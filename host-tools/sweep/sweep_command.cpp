@@ -1,9 +1,11 @@
 #include "host-tools/sweep/sweep_command.hpp"
 
+#include <algorithm>
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -360,6 +362,12 @@ int sweep(const SweepArguments& arguments) {
       if (with_floor)
         request.series.push_back({1, static_cast<int>((with_noise_free ? 2 : 1) * second_count) + 2, "floor of the tick", "lines"});
       request.log_y = metric == "normalised_rms_rths_error" || metric == "normalised_rms_tracking_error";
+      // A first axis of names (controllers, rigs) has no numeric x: plot it by position.
+      request.categorical_x = !std::all_of(plan.axes[0].labels.begin(), plan.axes[0].labels.end(), [](const std::string& label) {
+        char* end = nullptr;
+        std::strtod(label.c_str(), &end);
+        return !label.empty() && end == label.c_str() + label.size();
+      });
       plot(request);
       report << "![" << title << "](" << metric << ".png)\n\n";
     }

@@ -17,3 +17,8 @@ add_test(NAME sweep_runs_cases_on_two_threads
   COMMAND ${CMAKE_COMMAND} -DRTHS=$<TARGET_FILE:rths> -DSOURCE=${PROJECT_SOURCE_DIR}
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/two-threads-sweep -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_threads_check.cmake)
 set_tests_properties(sweep_runs_cases_on_two_threads PROPERTIES LABELS "emulation;threads" TIMEOUT 300)
+# A sweep whose first axis is the controller: its plots by position, with the controllers' names.
+add_test(NAME sweep_plots_a_first_axis_of_names
+  COMMAND ${CMAKE_COMMAND} -DRTHS=$<TARGET_FILE:rths> -DSOURCE=${PROJECT_SOURCE_DIR}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/named-first-axis-sweep -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_named_axis_check.cmake)
+set_tests_properties(sweep_plots_a_first_axis_of_names PROPERTIES LABELS emulation TIMEOUT 300)

@@ -96,8 +96,12 @@ std::string write_monte_carlo_outputs(const SweepPlan& plan, const std::vector<M
           << "," << number_text(d.worst) << "\n";
   }
   std::ostringstream report;
-  report << "# " << plan.name << "\n\nSweep file: `" << plan.file << "`; base test: `" << plan.base_test_file << "`.\n"
-         << "Monte Carlo: " << mc.draws << " seeded draws (seed " << mc.seed << ") of:\n\n";
+  report << "# " << plan.name << "\n\nSweep file: `" << plan.file << "`; base test: `" << plan.base_test_file << "`.\n";
+  // What the plan's "set" changed in every draw's test: without it a reader of the report sees the
+  // base test's controller or duration, not the ones that ran.
+  for (auto it = plan.settings.begin(); it != plan.settings.end(); ++it)
+    report << "Set for every draw: `" << it.key() << "` = `" << it.value().dump() << "`.\n";
+  report << "Monte Carlo: " << mc.draws << " seeded draws (seed " << mc.seed << ") of:\n\n";
   for (const MonteCarloParameter& q : mc.parameters) {
     report << "- `" << q.path << "`: ";
     if (q.kind == MonteCarloParameter::Kind::uniform) report << "uniform " << number_text(q.minimum) << " .. " << number_text(q.maximum);

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 
 #include "host-tools/config/config_error.hpp"
@@ -88,10 +89,12 @@ TEST(MonteCarlo, PercentilesFollowTheirDefinition) {
   EXPECT_TRUE(std::isnan(distribution_of({}).median));
 }
 
-std::string write_plan(const std::string& name, const nlohmann::json& monte_carlo) {
-  const nlohmann::json plan = {{"name", name},
-                               {"base_test", kSource + "/examples/tests/thesis-worst-case-5hz.json"},
-                               {"monte_carlo", monte_carlo}};
+std::string write_plan(const std::string& name, const nlohmann::json& monte_carlo,
+                       const nlohmann::json& settings = nlohmann::json::object()) {
+  nlohmann::json plan = {{"name", name},
+                         {"base_test", kSource + "/examples/tests/thesis-worst-case-5hz.json"},
+                         {"monte_carlo", monte_carlo}};
+  if (!settings.empty()) plan["set"] = settings;
   const std::string path = (std::filesystem::temp_directory_path() / ("rths-monte-carlo-" + name + ".json")).string();
   std::ofstream(path) << plan.dump(2);
   return path;
@@ -132,7 +135,8 @@ TEST(MonteCarlo, SmallSeededStudyOfTheThesisCaseRuns) {
                              {"parameters",
                               {{{"path", "rig.specimen.stiffness"}, {"mean", 8600}, {"std", 200}},
                                {{"path", "rig.sensors.noise_seed"}, {"min", 1}, {"max", 1000}, {"integer", true}}}}};
-  const std::string path = write_plan("small", mc);
+  // The thesis rig's default, set explicitly: the report must say what "set" changed.
+  const std::string path = write_plan("small", mc, {{"rig.sensors.dac_noise_shaping", false}});
   const SweepPlan a = read_sweep_file(path), b = read_sweep_file(path);
   ASSERT_EQ(a.draws.drawn.size(), 4u);
   for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(a.draws.drawn[i], b.draws.drawn[i]);
@@ -156,6 +160,9 @@ TEST(MonteCarlo, SmallSeededStudyOfTheThesisCaseRuns) {
   EXPECT_EQ(rows, 4);
   EXPECT_GE(stable, 2);
   EXPECT_NE(printed.find("Stable: " + std::to_string(stable) + " of 4 draws"), std::string::npos) << printed;
+  std::ifstream report_file(out + "/report.md");
+  const std::string report((std::istreambuf_iterator<char>(report_file)), std::istreambuf_iterator<char>());
+  EXPECT_NE(report.find("Set for every draw: `rig.sensors.dac_noise_shaping` = `false`."), std::string::npos) << report;
   std::ifstream distributions(out + "/distributions.csv");
   std::getline(distributions, header);
   ASSERT_TRUE(std::getline(distributions, line));  // normalised_rms_rths_error

@@ -5,9 +5,42 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <stdexcept>
 
+#include "host-tools/report/gnuplot_script.hpp"
+
 namespace rths::host {
+namespace {
+
+// Es and the spectral radius over the swept parameter, one line per strategy, from mdof_sweep.csv
+// (the table is the result; the figure only shows it, so a figure that cannot be drawn is
+// reported and the analysis stands, as for the 1-DOF figures). An unstable point has no Es
+// ("nan" in the table) and so no point in the upper panel; its radius above 1 is in the lower.
+void plot_mdof_sweep(const AnalysisSetup& setup, const std::string& out) {
+  const std::string x_label = setup.sweep_parameter == "frequency_scale" ? "frequency scale" : "specimen stiffness ratio";
+  std::ostringstream script;
+  script << "set terminal pngcairo size 900,700 noenhanced\nset datafile separator ','\nset key outside right\nset grid\n"
+         << "set output 'mdof_es.png'\nset multiplot layout 2,1 title 'MDOF partition: Es and the loop''s spectral radius'\n"
+         << "set ylabel 'Es (discrete, tick-exact)'\nset logscale y\nplot ";
+  for (std::size_t i = 0; i < setup.strategies.size(); ++i)
+    script << (i ? ", " : "") << "'mdof_sweep.csv' using 2:(strcol(1) eq '" << setup.strategies[i].model.name
+           << "' ? $6 : NaN) with linespoints lt " << i + 1 << " title '" << setup.strategies[i].model.name << "'";
+  script << "\nunset logscale y\nset xlabel '" << x_label << "'\nset ylabel 'spectral radius (stable below 1)'\nplot 1 with lines lc 'black' dt 2 title 'unit circle'";
+  // The same line type per strategy in both panels.
+  for (std::size_t i = 0; i < setup.strategies.size(); ++i)
+    script << ", 'mdof_sweep.csv' using 2:(strcol(1) eq '" << setup.strategies[i].model.name << "' ? $5 : NaN) with linespoints lt "
+           << i + 1 << " title '" << setup.strategies[i].model.name << "'";
+  script << "\nunset multiplot\n";
+  try {
+    run_gnuplot_script(out + "/mdof_es.gp", script.str());
+    std::printf("figures: %s/mdof_es.png\n", out.c_str());
+  } catch (const std::runtime_error& problem) {
+    std::printf("figures: %s\n", problem.what());
+  }
+}
+
+}  // namespace
 
 int mdof_analysis_report(const AnalysisSetup& setup, const std::string& out) {
   std::filesystem::create_directories(out);
@@ -49,8 +82,10 @@ int mdof_analysis_report(const AnalysisSetup& setup, const std::string& out) {
     std::printf("  stable at %d of %zu points\n", stable_points, setup.sweep_values.size());
     summary["strategies"][strategy.model.name] = points;
   }
+  csv.close();
   std::ofstream(out + "/summary.json") << summary.dump(2) << "\n";
   std::printf("tables: %s/mdof_sweep.csv, %s/summary.json\n", out.c_str(), out.c_str());
+  if (setup.plots) plot_mdof_sweep(setup, out);
   return 0;
 }
 

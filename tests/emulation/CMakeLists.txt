@@ -22,3 +22,8 @@ add_test(NAME sweep_plots_a_first_axis_of_names
   COMMAND ${CMAKE_COMMAND} -DRTHS=$<TARGET_FILE:rths> -DSOURCE=${PROJECT_SOURCE_DIR}
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/named-first-axis-sweep -P ${CMAKE_CURRENT_SOURCE_DIR}/sweep_named_axis_check.cmake)
 set_tests_properties(sweep_plots_a_first_axis_of_names PROPERTIES LABELS emulation TIMEOUT 300)
+# `rths analyze` on the MDOF frame: every point of its table consistent, and its figure drawn.
+add_test(NAME analyze_mdof_frame_table_and_figure
+  COMMAND ${CMAKE_COMMAND} -DRTHS=$<TARGET_FILE:rths> -DSOURCE=${PROJECT_SOURCE_DIR}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mdof-frame-analysis -P ${CMAKE_CURRENT_SOURCE_DIR}/mdof_analysis_check.cmake)
+set_tests_properties(analyze_mdof_frame_table_and_figure PROPERTIES LABELS emulation TIMEOUT 300)

@@ -142,6 +142,7 @@ class EngineFor final : public LockstepEmulation::Engine {
       // dashboard) ends that trip.
       const bool tripped = tick_->safety().state() == SafetyState::tripped;
       if (tripped && !tripped_) trip_tick_ = k;
+      if (tripped && first_trip_tick_ < 0) first_trip_tick_ = k;
       tripped_ = tripped;
       if (tripped_ && inputs_.stop_ticks_after_trip > 0 && k - trip_tick_ >= inputs_.stop_ticks_after_trip) {
         finished_ = true;
@@ -189,6 +190,7 @@ class EngineFor final : public LockstepEmulation::Engine {
     result.ticks_run = next_tick_;
     result.aborted = aborted_;
     result.plant_diverged_tick = plant_diverged_tick_;
+    result.first_trip_tick = first_trip_tick_;
     result.summary = board_.summary;
     result.history = std::move(board_.history);
     result.true_displacement = std::move(board_.true_displacement);
@@ -236,6 +238,7 @@ class EngineFor final : public LockstepEmulation::Engine {
   bool tripped_ = false;
   bool aborted_ = false;
   std::int64_t plant_diverged_tick_ = -1;
+  std::int64_t first_trip_tick_ = -1;
   bool finished_ = true;
   bool scheduled_ = false;
   TickClock clock_;

@@ -81,6 +81,7 @@ struct EmulationResult {
   // The supervisor at the end: the cause that tripped it first (none: never tripped), every
   // latched cause (cause_bit mask), and what the tick watchdog counted.
   TripCause trip_cause = TripCause::none;
+  std::int64_t first_trip_tick = -1;  // the tick after which the supervisor first stood tripped (-1: never)
   std::uint32_t latched_causes = 0;
   std::uint32_t watchdog_overruns = 0;
   std::uint64_t watchdog_missed_ticks = 0;

@@ -43,12 +43,9 @@ std::vector<double> structure_displacements(const std::vector<TickRecord>& histo
 // each case of a sweep, whose "reason" column this is) says why it stopped without a second look
 // at the history: "force_limit" and "divergence" call for different fixes.
 void name_the_trip(StabilityVerdict& verdict, const EmulationResult& emulation, double period) {
-  std::size_t first = emulation.history.size();
-  for (std::size_t k = 0; k < emulation.history.size(); ++k)
-    if (emulation.history[k].safety_state == SafetyState::tripped) { first = k; break; }
   char text[120];
-  if (first < emulation.history.size())
-    std::snprintf(text, sizeof text, " (%s at t = %.3f s)", cause_name(emulation.trip_cause), double(first) * period);
+  if (emulation.first_trip_tick >= 0)
+    std::snprintf(text, sizeof text, " (%s at t = %.3f s)", cause_name(emulation.trip_cause), double(emulation.first_trip_tick) * period);
   else
     std::snprintf(text, sizeof text, " (%s)", cause_name(emulation.trip_cause));
   verdict.reason += text;

@@ -111,7 +111,7 @@ void write_figures(const AnalysisSetup& setup, const std::vector<StrategySweep>&
     break;
   }
   if (!setup.plots) return;
-  const std::string common = "set terminal pngcairo size 900,600 noenhanced\nset datafile separator ','\nset key outside right\nset grid\n";
+  const std::string common = analysis_figure_preamble(900, 600);
   std::ostringstream fig9;
   fig9 << common << "set output 'fig9_transfer_functions.png'\nset logscale xy\nset xlabel 'frequency (Hz)'\n"
        << "set ylabel '|x / xg''| (s^2)'\nset title 'RTHS and reference transfer functions at w = " << setup.transfer_plot_hz << " Hz'\n"

@@ -20,8 +20,7 @@ namespace {
 void plot_mdof_sweep(const AnalysisSetup& setup, const std::string& out) {
   const std::string x_label = setup.sweep_parameter == "frequency_scale" ? "frequency scale" : "specimen stiffness ratio";
   std::ostringstream script;
-  script << "set terminal pngcairo size 900,700 noenhanced\nset datafile separator ','\nset key outside right\nset grid\n"
-         << "set output 'mdof_es.png'\nset multiplot layout 2,1 title 'MDOF partition: Es and the loop''s spectral radius'\n"
+  script << analysis_figure_preamble(900, 700) << "set output 'mdof_es.png'\nset multiplot layout 2,1 title 'MDOF partition: Es and the loop''s spectral radius'\n"
          << "set ylabel 'Es (discrete, tick-exact)'\nset logscale y\nplot ";
   for (std::size_t i = 0; i < setup.strategies.size(); ++i)
     script << (i ? ", " : "") << "'mdof_sweep.csv' using 2:(strcol(1) eq '" << setup.strategies[i].model.name

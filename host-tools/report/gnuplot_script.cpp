@@ -23,4 +23,9 @@ void run_gnuplot_script(const std::string& script_path, const std::string& scrip
   if (std::system(command.c_str()) != 0) throw std::runtime_error(script_path + ": gnuplot failed");
 }
 
+std::string analysis_figure_preamble(int width, int height) {
+  return "set terminal pngcairo size " + std::to_string(width) + "," + std::to_string(height) +
+         " noenhanced\nset datafile separator ','\nset key outside right\nset grid\n";
+}
+
 }  // namespace rths::host

@@ -11,4 +11,8 @@ namespace rths::host {
 // (install gnuplot-nox: host-tools/setup-debian.sh) or gnuplot fails.
 void run_gnuplot_script(const std::string& script_path, const std::string& script);
 
+// The opening every analysis figure shares: a PNG of width x height, comma-separated tables, the
+// key outside on the right, a grid.
+std::string analysis_figure_preamble(int width, int height);
+
 }  // namespace rths::host

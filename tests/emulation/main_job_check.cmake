@@ -1,11 +1,6 @@
 # Runs the main job's test file as the README does and checks what it leaves behind.
-file(REMOVE_RECURSE ${OUT})
-execute_process(COMMAND ${RTHS} run ${SOURCE}/examples/tests/thesis-worst-case-5hz.json --out ${OUT}
-                RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE errors)
-message("${output}")
-if(NOT result EQUAL 0)
-  message(FATAL_ERROR "rths run failed (${result}): ${errors}")
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/run_rths.cmake)
+run_rths_into_empty_out(run ${SOURCE}/examples/tests/thesis-worst-case-5hz.json --out ${OUT})
 foreach(file history.csv summary.json report.md displacement.png errors.png force.png command.png)
   if(NOT EXISTS ${OUT}/${file})
     message(FATAL_ERROR "missing ${OUT}/${file}")

@@ -4,13 +4,8 @@
 # (stable exactly when below 1) and only a stable row has an Es; the inner loop alone is unstable
 # at every point (the thesis's finding for the PID alone, on this frame too) and the H-infinity
 # design stable at every one; the figure of Es and the radius is drawn.
-file(REMOVE_RECURSE ${OUT})
-execute_process(COMMAND ${RTHS} analyze ${SOURCE}/examples/designs/frame-3storey-analysis.json --out ${OUT}
-                RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE errors)
-message("${output}")
-if(NOT result EQUAL 0)
-  message(FATAL_ERROR "rths analyze failed (${result}): ${errors}")
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/run_rths.cmake)
+run_rths_into_empty_out(analyze ${SOURCE}/examples/designs/frame-3storey-analysis.json --out ${OUT})
 file(STRINGS ${OUT}/mdof_sweep.csv rows)
 list(POP_FRONT rows header)
 if(NOT header STREQUAL "strategy,specimen_stiffness_ratio,first_mode_hz,stable,spectral_radius,es,peak_rths_hz,peak_reference_hz")

@@ -2,13 +2,8 @@
 # axis as gnuplot's x column, gnuplot found no valid points, and the sweep failed (exit 1) after
 # writing results.csv. Now such an axis is plotted by position, each tic named: the sweep exits
 # 0, every plot is written, and its script places points by row with the names as tics.
-file(REMOVE_RECURSE ${OUT})
-execute_process(COMMAND ${RTHS} sweep ${SOURCE}/tests/emulation/data/named-first-axis-sweep.json --out ${OUT}
-                RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE errors)
-message("${output}")
-if(NOT result EQUAL 0)
-  message(FATAL_ERROR "rths sweep failed (${result}): ${errors}")
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/run_rths.cmake)
+run_rths_into_empty_out(sweep ${SOURCE}/tests/emulation/data/named-first-axis-sweep.json --out ${OUT})
 file(GLOB scripts ${OUT}/*.gp)
 list(LENGTH scripts script_count)
 if(script_count EQUAL 0)

@@ -2,13 +2,8 @@
 # one row per case (and, in the tsan build, no ThreadSanitizer report: it fails the process).
 # Its second axis's labels hold a comma and a double quote, which results.csv must quote
 # (RFC 4180) so that every row keeps its column count.
-file(REMOVE_RECURSE ${OUT})
-execute_process(COMMAND ${RTHS} sweep ${SOURCE}/tests/emulation/data/two-threads-sweep.json --out ${OUT} --no-plots
-                RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE errors)
-message("${output}")
-if(NOT result EQUAL 0)
-  message(FATAL_ERROR "rths sweep failed (${result}): ${errors}")
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/run_rths.cmake)
+run_rths_into_empty_out(sweep ${SOURCE}/tests/emulation/data/two-threads-sweep.json --out ${OUT} --no-plots)
 file(STRINGS ${OUT}/results.csv rows)
 list(LENGTH rows count)
 if(NOT count EQUAL 9)

@@ -332,6 +332,11 @@ std::string XcpMaster::get_id(std::uint8_t type) {
 }
 
 void XcpMaster::unlock_calibration(const std::uint8_t* secret) {
+  // The key is kept for restore_session whatever this session needed: a reconnect locks the node
+  // again, and a "not protected" answer to GET_SEED may have been a stale frame taken for it
+  // (can_uml_two_masters, once: master B then never unlocked, and every retry was refused as
+  // locked). restore_session unlocks only when GET_STATUS says the node is locked.
+  secret_ = secret;
   for (int attempt = 0;; ++attempt) {
     try {
       with_retries("unlock", [&] {
@@ -347,7 +352,6 @@ void XcpMaster::unlock_calibration(const std::uint8_t* secret) {
         const XcpPacket r = exchange(command, 1)[0];
         if (r.length >= 2 && (r.data[1] & kResourceCalibrationPaging))
           throw XcpFailure(XcpFailure::Kind::protocol, "UNLOCK answered but calibration is still locked");
-        secret_ = secret;
         return 0;
       }, RefusalPolicy::final_refusals);
       return;

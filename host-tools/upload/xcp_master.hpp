@@ -109,7 +109,7 @@ class XcpMaster {
   XcpMasterOptions options_;
   XcpConnection connection_{};
   std::uint32_t retries_used_ = 0;
-  const std::uint8_t* secret_ = nullptr;  // set by unlock_calibration, for restore_session
+  const std::uint8_t* secret_ = nullptr;  // the caller's key from unlock_calibration, for restore_session
   int xcp_page_ = -1;                     // set by set_cal_page (XCP mode), for restore_session
   // Where the node's MTA stands after this master's last clean download block (the slave moves
   // it past the block); any other exchange forgets it. Consecutive blocks need no SET_MTA.

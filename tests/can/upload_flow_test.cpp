@@ -343,6 +343,30 @@ TEST_F(UploadFlow, AStatusBlockShuffledOnTheWayIsReadAgain) {
   EXPECT_TRUE(active_is(image));
 }
 
+// A stale answer taken for GET_SEED's: "positive, seed length 0" says calibration is not
+// protected, so this session sends no UNLOCK, and the node stays locked. The first protected
+// command is then refused as locked, and the retry reconnects (which locks again). The restore
+// must unlock with the caller's key. It had no key to unlock with, because the master kept the
+// key only after an UNLOCK it had sent: every retry was refused as locked (can_uml_two_masters,
+// once: master A's late frames answered master B's GET_SEED as "not protected").
+TEST_F(UploadFlow, AStaleNotProtectedAnswerToGetSeedIsUnlockedOnTheRetry) {
+  const CoefficientImage image = test::linear_inverse(15.0, 0x5EED);
+  bool replaced = false;
+  const auto stale_seed_answer = [&](const CanFrame& command, std::deque<CanFrame>& answers) {
+    if (!replaced && command.data[0] == xcp::GET_SEED && !answers.empty()) {
+      CanFrame& answer = answers.back();
+      answer.length = 2;
+      answer.data[0] = 0xFF;  // positive response
+      answer.data[1] = 0;     // seed length 0: "not protected"
+      replaced = true;
+    }
+  };
+  const Outcome outcome = upload(image, {}, 1, false, xcp::kDefaultSeedKeySecret, {}, stale_seed_answer);
+  ASSERT_TRUE(replaced);
+  EXPECT_EQ(outcome.exit_status, 0) << outcome.errors;
+  EXPECT_TRUE(active_is(image));
+}
+
 TEST_F(UploadFlow, CleanUploadEndsByCheckingTheActiveSetIsItsOwn) {
   const Outcome outcome = upload(test::linear_inverse(15.0, 0x71));
   EXPECT_EQ(outcome.exit_status, 0) << outcome.errors;
